@@ -1,0 +1,33 @@
+# The host side of rigcook: the scene model, the plugin host and the CLI.
+
+# The scene model and its C-ABI conversion, shared by the host and every plugin.
+add_library(rigcook_scene STATIC
+  src/status.cpp
+  src/scene.cpp
+  src/scene_validate.cpp
+  src/scene_abi.cpp
+  src/file_io.cpp
+  src/glb_container.cpp
+  src/mesh_repair.cpp)
+target_include_directories(rigcook_scene PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+rigcook_set_warnings(rigcook_scene)
+
+# What a plugin links: the scene model plus the C++ wrapper of the C ABI.
+add_library(rigcook_plugin_sdk STATIC src/plugin_sdk.cpp)
+target_link_libraries(rigcook_plugin_sdk PUBLIC rigcook_scene)
+rigcook_set_warnings(rigcook_plugin_sdk)
+
+# The host: plugin discovery and loading, the pipeline steps.
+add_library(rigcook_importer STATIC
+  src/plugin_host.cpp
+  src/pipeline.cpp)
+target_link_libraries(rigcook_importer
+  PUBLIC rigcook_scene
+  PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+rigcook_set_warnings(rigcook_importer)
+
+add_executable(rigcook cli/main.cpp cli/inspect.cpp)
+target_include_directories(rigcook PRIVATE cli)
+target_link_libraries(rigcook PRIVATE rigcook_importer CLI11::CLI11)
+target_compile_definitions(rigcook PRIVATE RIGCOOK_VERSION="${PROJECT_VERSION}")
+rigcook_set_warnings(rigcook)

@@ -1,0 +1,181 @@
+// rigcook: the command line. See `rigcook --help` and SPEC.md.
+//
+// Exit status: 0 success, 1 a failure (one line on stderr names the file, the
+// object and what is wrong), 2 a usage error.
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "inspect.h"
+#include "rigcook/pipeline.h"
+#include "rigcook/plugin_host.h"
+
+namespace {
+
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+
+struct GlobalOptions {
+  std::vector<std::string> plugin_folders;
+  bool quiet = false;
+};
+
+int Fail(const rigcook::Status& status) {
+  std::fprintf(stderr, "rigcook: error: %s\n", status.message().c_str());
+  return status.code() == rigcook::StatusCode::kInvalidArgument ? kExitUsage : kExitFailure;
+}
+
+rigcook::Reporter MakeReporter(const GlobalOptions& global) {
+  return rigcook::Reporter([quiet = global.quiet](rigcook::Severity severity, const std::string& file,
+                                                  const std::string& object,
+                                                  const std::string& message) {
+    if (quiet || severity == rigcook::Severity::kInfo) return;
+    std::fprintf(stderr, "rigcook: warning: %s\n",
+                 rigcook::FormatMessage(file, object, message).c_str());
+  });
+}
+
+rigcook::PluginRegistry Discover(const GlobalOptions& global) {
+  rigcook::PluginRegistry registry =
+      rigcook::PluginRegistry::Discover(rigcook::DefaultPluginFolders(global.plugin_folders));
+  if (!global.quiet) {
+    for (const std::string& problem : registry.problems()) {
+      std::fprintf(stderr, "rigcook: warning: %s\n", problem.c_str());
+    }
+  }
+  return registry;
+}
+
+struct ConvertOptions {
+  std::string input, output;
+  int position_bits = 14, normal_bits = 10, texcoord_bits = 12, generic_bits = 12;
+};
+
+int RunConvert(const GlobalOptions& global, const ConvertOptions& options) {
+  rigcook::PluginRegistry registry = Discover(global);
+  rigcook::Reporter reporter = MakeReporter(global);
+  const rigcook::Options writer_options = {
+      {"draco.position_bits", std::to_string(options.position_bits)},
+      {"draco.normal_bits", std::to_string(options.normal_bits)},
+      {"draco.texcoord_bits", std::to_string(options.texcoord_bits)},
+      {"draco.generic_bits", std::to_string(options.generic_bits)}};
+  const rigcook::Status status =
+      rigcook::Convert(registry, options.input, options.output, {}, writer_options, reporter);
+  if (!status.ok()) return Fail(status);
+  return EXIT_SUCCESS;
+}
+
+int RunInspect(const GlobalOptions& global, const std::string& path) {
+  rigcook::PluginRegistry registry = Discover(global);
+  rigcook::Reporter reporter = MakeReporter(global);
+  rigcook::StatusOr<rigcook::Scene> scene = rigcook::ReadScene(registry, path, {}, reporter);
+  if (!scene.ok()) return Fail(scene.status());
+  std::fputs(rigcook::cli::DescribeScene(*scene).c_str(), stdout);
+  return EXIT_SUCCESS;
+}
+
+int RunPlugins(const GlobalOptions& global) {
+  rigcook::PluginRegistry registry = Discover(global);
+  if (registry.plugins().empty()) {
+    std::printf("no plugins found; searched:\n");
+    for (const std::string& folder : rigcook::DefaultPluginFolders(global.plugin_folders)) {
+      std::printf("  %s\n", folder.c_str());
+    }
+    return EXIT_SUCCESS;
+  }
+  for (const rigcook::PluginManifest& plugin : registry.plugins()) {
+    std::string kinds;
+    if (plugin.kinds & RC_KIND_READER) kinds += "reader ";
+    if (plugin.kinds & RC_KIND_PROCESSOR) kinds += "processor ";
+    if (plugin.kinds & RC_KIND_WRITER) kinds += "writer ";
+    std::string extensions;
+    for (const std::string& extension : plugin.extensions) extensions += extension + " ";
+    std::printf("%-18s %-8s %-20s %-12s %s\n", plugin.name.c_str(), plugin.version.c_str(),
+                kinds.c_str(), extensions.c_str(), plugin.manifest_path.c_str());
+  }
+  return EXIT_SUCCESS;
+}
+
+struct CloneOptions {
+  std::string reference, target, reference_landmarks, target_landmarks, out, report;
+};
+
+int RunClone(const GlobalOptions& global, const CloneOptions& options) {
+  rigcook::PluginRegistry registry = Discover(global);
+  const std::string why = registry.Processor("rig_clone").ok()
+                              ? "the clone pipeline is not available yet"
+                              : "this build has no rig_clone processor plugin yet";
+  return Fail(rigcook::Unsupported(options.target, "clone",
+                                   "cannot clone the rig of '" + options.reference +
+                                       "' onto this mesh: " + why));
+}
+
+int RunCook(const std::string& manifest) {
+  return Fail(rigcook::Unsupported(manifest, "", "manifest cooking is not available yet"));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rigcook: clones a reference character's rig (skeleton, skin weights and every "
+               "animation clip) onto static meshes and cooks Draco-compressed skinned glTF."};
+  app.set_version_flag("--version", std::string("rigcook ") + RIGCOOK_VERSION);
+  app.require_subcommand(1);
+  GlobalOptions global;
+  app.add_option("--plugin-dir", global.plugin_folders,
+                 "Also search this folder for plugins (repeatable; searched before "
+                 "RIGCOOK_PLUGIN_PATH and the folder beside the executable)");
+  app.add_flag("-q,--quiet", global.quiet, "Print errors only");
+
+  ConvertOptions convert;
+  CLI::App* convert_command = app.add_subcommand("convert", "Re-encode any supported input as Draco GLB");
+  convert_command->add_option("IN", convert.input, "Input file (.gltf, .glb, .obj)")->required();
+  convert_command->add_option("OUT", convert.output, "Output .glb")->required();
+  convert_command->add_option("--position-bits", convert.position_bits, "Draco position quantization")
+      ->check(CLI::Range(1, 30))->capture_default_str();
+  convert_command->add_option("--normal-bits", convert.normal_bits, "Draco normal quantization")
+      ->check(CLI::Range(1, 30))->capture_default_str();
+  convert_command->add_option("--texcoord-bits", convert.texcoord_bits, "Draco texcoord quantization")
+      ->check(CLI::Range(1, 30))->capture_default_str();
+  convert_command->add_option("--generic-bits", convert.generic_bits, "Draco quantization of skin weights")
+      ->check(CLI::Range(2, 30))->capture_default_str();
+
+  std::string inspect_path;
+  CLI::App* inspect_command = app.add_subcommand("inspect", "One-screen summary of a file");
+  inspect_command->add_option("FILE", inspect_path, "File to inspect")->required();
+
+  CLI::App* plugins_command = app.add_subcommand("plugins", "List the plugins found on the search path");
+
+  CloneOptions clone;
+  CLI::App* clone_command = app.add_subcommand("clone", "Clone the reference's rig onto a static target mesh");
+  clone_command->add_option("--reference", clone.reference, "Rigged, animated reference (.glb/.gltf)")->required();
+  clone_command->add_option("--target", clone.target, "Static target mesh (.obj/.glb/.gltf)")->required();
+  clone_command->add_option("--reference-landmarks", clone.reference_landmarks, "Reference landmarks JSON");
+  clone_command->add_option("--target-landmarks", clone.target_landmarks, "Target landmarks JSON");
+  clone_command->add_option("--out", clone.out, "Output .glb")->required();
+  clone_command->add_option("--report", clone.report, "Write a JSON report here");
+
+  std::string manifest;
+  int jobs = 0;
+  bool force = false;
+  CLI::App* cook_command = app.add_subcommand("cook", "Cook every variant of a manifest");
+  cook_command->add_option("MANIFEST", manifest, "Cook manifest JSON")->required();
+  cook_command->add_option("--jobs", jobs, "Parallel jobs (default: all cores)");
+  cook_command->add_flag("--force", force, "Cook even unchanged variants");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? EXIT_SUCCESS : kExitUsage;
+  }
+  if (*convert_command) return RunConvert(global, convert);
+  if (*inspect_command) return RunInspect(global, inspect_path);
+  if (*plugins_command) return RunPlugins(global);
+  if (*clone_command) return RunClone(global, clone);
+  if (*cook_command) return RunCook(manifest);
+  return kExitUsage;
+}

@@ -1,0 +1,329 @@
+#include "write_glb.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "draco_encode.h"
+#include "rigcook/file_io.h"
+#include "rigcook/glb_container.h"
+
+namespace rigcook::glb {
+namespace {
+
+using Json = nlohmann::json;
+
+constexpr const char* kDracoExtension = "KHR_draco_mesh_compression";
+constexpr int kFloat = 5126;
+constexpr int kUnsignedShort = 5123;
+constexpr int kUnsignedInt = 5125;
+
+Json FloatArray(const float* values, size_t count) {
+  Json array = Json::array();
+  for (size_t i = 0; i < count; ++i) array.push_back(static_cast<double>(values[i]));
+  return array;
+}
+
+// Collects the names under every "extensions" object, at any depth.
+void CollectExtensionNames(const Json& json, std::set<std::string>* names) {
+  if (json.is_object()) {
+    for (const auto& [key, value] : json.items()) {
+      if (key == "extensions" && value.is_object()) {
+        for (const auto& extension : value.items()) names->insert(extension.key());
+      }
+      CollectExtensionNames(value, names);
+    }
+  } else if (json.is_array()) {
+    for (const Json& value : json) CollectExtensionNames(value, names);
+  }
+}
+
+// The BIN chunk and the bufferViews into it, each 4-byte aligned.
+class BinaryBuilder {
+ public:
+  int AddView(const void* data, size_t size) {
+    while (bin_.size() % 4 != 0) bin_.push_back(0);
+    Json view = {{"buffer", 0}, {"byteOffset", bin_.size()}, {"byteLength", size}};
+    const auto* bytes = static_cast<const uint8_t*>(data);
+    bin_.insert(bin_.end(), bytes, bytes + size);
+    views_.push_back(std::move(view));
+    return static_cast<int>(views_.size() - 1);
+  }
+
+  std::vector<uint8_t>& bin() { return bin_; }
+  Json& views() { return views_; }
+
+ private:
+  std::vector<uint8_t> bin_;
+  Json views_ = Json::array();
+};
+
+class GlbBuilder {
+ public:
+  GlbBuilder(const Scene& scene, const QuantizationBits& bits, plugin::Host& host)
+      : scene_(scene), bits_(bits), host_(host) {}
+
+  StatusOr<std::vector<uint8_t>> Build() {
+    root_["asset"] = {{"version", "2.0"}, {"generator", std::string("rigcook ") + RIGCOOK_VERSION}};
+    WriteNodes();
+    RIGCOOK_RETURN_IF_ERROR(WriteMeshes());
+    WriteSkins();
+    WriteAnimations();
+    RIGCOOK_RETURN_IF_ERROR(WriteMaterials());
+    WriteImages();
+    std::set<std::string> used = extensions_used_;
+    used.insert(kDracoExtension);
+    root_["extensionsUsed"] = Json(std::vector<std::string>(used.begin(), used.end()));
+    root_["extensionsRequired"] = Json::array({kDracoExtension});
+    if (!accessors_.empty()) root_["accessors"] = accessors_;
+    if (!binary_.views().empty()) root_["bufferViews"] = binary_.views();
+    if (!binary_.bin().empty()) root_["buffers"] = Json::array({{{"byteLength", binary_.bin().size()}}});
+    return AssembleGlb(root_.dump(), binary_.bin());
+  }
+
+ private:
+  int AddAccessor(Json accessor) {
+    accessors_.push_back(std::move(accessor));
+    return static_cast<int>(accessors_.size() - 1);
+  }
+
+  // A float accessor over data stored in the BIN chunk.
+  int AddFloatAccessor(const float* values, size_t count, int components, const char* type,
+                       bool with_bounds) {
+    Json accessor = {{"bufferView", binary_.AddView(values, count * components * sizeof(float))},
+                     {"componentType", kFloat},
+                     {"count", count},
+                     {"type", type}};
+    if (with_bounds) {
+      std::vector<float> minimum(components, std::numeric_limits<float>::max());
+      std::vector<float> maximum(components, -std::numeric_limits<float>::max());
+      for (size_t i = 0; i < count; ++i) {
+        for (int c = 0; c < components; ++c) {
+          minimum[c] = std::min(minimum[c], values[i * components + c]);
+          maximum[c] = std::max(maximum[c], values[i * components + c]);
+        }
+      }
+      accessor["min"] = FloatArray(minimum.data(), components);
+      accessor["max"] = FloatArray(maximum.data(), components);
+    }
+    return AddAccessor(std::move(accessor));
+  }
+
+  void WriteNodes() {
+    Json nodes = Json::array();
+    for (size_t i = 0; i < scene_.nodes.size(); ++i) {
+      const Node& node = scene_.nodes[i];
+      Json out = Json::object();
+      if (!node.name.empty()) out["name"] = node.name;
+      Json children = Json::array();
+      for (size_t c = 0; c < scene_.nodes.size(); ++c) {
+        if (scene_.nodes[c].parent == static_cast<int32_t>(i)) children.push_back(c);
+      }
+      if (!children.empty()) out["children"] = children;
+      if (node.matrix) {
+        if (*node.matrix != kIdentityMatrix) out["matrix"] = FloatArray(node.matrix->data(), 16);
+      } else {
+        if (node.translation != Float3{0, 0, 0}) out["translation"] = FloatArray(node.translation.data(), 3);
+        if (node.rotation != Float4{0, 0, 0, 1}) out["rotation"] = FloatArray(node.rotation.data(), 4);
+        if (node.scale != Float3{1, 1, 1}) out["scale"] = FloatArray(node.scale.data(), 3);
+      }
+      if (node.mesh >= 0) out["mesh"] = node.mesh;
+      if (node.skin >= 0) out["skin"] = node.skin;
+      nodes.push_back(std::move(out));
+    }
+    if (!nodes.empty()) root_["nodes"] = std::move(nodes);
+    Json roots = Json(scene_.roots);
+    if (scene_.roots.empty()) {
+      for (size_t i = 0; i < scene_.nodes.size(); ++i) {
+        if (scene_.nodes[i].parent == -1) roots.push_back(i);
+      }
+    }
+    root_["scenes"] = Json::array({{{"nodes", roots}}});
+    root_["scene"] = 0;
+  }
+
+  // Joints of the skin each mesh is drawn with (65536 when none binds it).
+  std::vector<size_t> JointCountPerMesh() const {
+    std::vector<size_t> counts(scene_.meshes.size(), 65536);
+    for (const Node& node : scene_.nodes) {
+      if (node.mesh >= 0 && node.skin >= 0) {
+        counts[node.mesh] = std::min(counts[node.mesh], scene_.skins[node.skin].joints.size());
+      }
+    }
+    return counts;
+  }
+
+  Status WriteMeshes() {
+    const std::vector<size_t> joint_counts = JointCountPerMesh();
+    Json meshes = Json::array();
+    for (size_t m = 0; m < scene_.meshes.size(); ++m) {
+      const Mesh& mesh = scene_.meshes[m];
+      Json primitives = Json::array();
+      for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+        const std::string object = "mesh " + std::to_string(m) + " primitive " + std::to_string(p);
+        RIGCOOK_ASSIGN_OR_RETURN(
+            EncodedPrimitive encoded,
+            EncodePrimitive(mesh.primitives[p], joint_counts[m], bits_, object));
+        primitives.push_back(PrimitiveJson(mesh.primitives[p], encoded));
+      }
+      Json out = {{"primitives", std::move(primitives)}};
+      if (!mesh.name.empty()) out["name"] = mesh.name;
+      meshes.push_back(std::move(out));
+    }
+    if (!meshes.empty()) root_["meshes"] = std::move(meshes);
+    return Status::Ok();
+  }
+
+  Json PrimitiveJson(const Primitive& primitive, const EncodedPrimitive& encoded) {
+    const size_t count = encoded.point_count;
+    auto attribute = [&](int component_type, const char* type) {
+      return AddAccessor({{"componentType", component_type}, {"count", count}, {"type", type}});
+    };
+    Json attributes = Json::object();
+    attributes["POSITION"] = AddAccessor({{"componentType", kFloat},
+                                          {"count", count},
+                                          {"type", "VEC3"},
+                                          {"min", FloatArray(encoded.position_min.data(), 3)},
+                                          {"max", FloatArray(encoded.position_max.data(), 3)}});
+    if (!primitive.normals.empty()) attributes["NORMAL"] = attribute(kFloat, "VEC3");
+    if (!primitive.texcoords.empty()) attributes["TEXCOORD_0"] = attribute(kFloat, "VEC2");
+    if (primitive.skinned()) {
+      attributes["JOINTS_0"] = attribute(kUnsignedShort, "VEC4");
+      attributes["WEIGHTS_0"] = attribute(kFloat, "VEC4");
+    }
+    const int indices = AddAccessor({{"componentType", count <= 65535 ? kUnsignedShort : kUnsignedInt},
+                                     {"count", encoded.index_count},
+                                     {"type", "SCALAR"}});
+    Json draco_attributes = Json::object();
+    for (const auto& [semantic, id] : encoded.attribute_ids) draco_attributes[semantic] = id;
+    Json out = {{"attributes", std::move(attributes)},
+                {"indices", indices},
+                {"mode", 4},
+                {"extensions",
+                 {{kDracoExtension,
+                   {{"bufferView", binary_.AddView(encoded.bytes.data(), encoded.bytes.size())},
+                    {"attributes", std::move(draco_attributes)}}}}}};
+    if (primitive.material >= 0) out["material"] = primitive.material;
+    return out;
+  }
+
+  void WriteSkins() {
+    Json skins = Json::array();
+    for (const Skin& skin : scene_.skins) {
+      Json out = {{"joints", skin.joints},
+                  {"inverseBindMatrices",
+                   AddFloatAccessor(skin.inverse_bind_matrices.front().data(),
+                                    skin.inverse_bind_matrices.size(), 16, "MAT4", false)}};
+      if (!skin.name.empty()) out["name"] = skin.name;
+      if (skin.skeleton >= 0) out["skeleton"] = skin.skeleton;
+      skins.push_back(std::move(out));
+    }
+    if (!skins.empty()) root_["skins"] = std::move(skins);
+  }
+
+  void WriteAnimations() {
+    // Channels often share key times; identical time arrays share one accessor.
+    std::map<std::vector<float>, int> time_accessors;
+    Json animations = Json::array();
+    for (const Animation& animation : scene_.animations) {
+      Json samplers = Json::array();
+      Json channels = Json::array();
+      for (const Channel& channel : animation.channels) {
+        auto found = time_accessors.find(channel.times);
+        int input = 0;
+        if (found != time_accessors.end()) {
+          input = found->second;
+        } else {
+          input = AddFloatAccessor(channel.times.data(), channel.times.size(), 1, "SCALAR", true);
+          time_accessors.emplace(channel.times, input);
+        }
+        const int components = ComponentCount(channel.path);
+        const int output = AddFloatAccessor(channel.values.data(), channel.values.size() / components,
+                                            components, components == 4 ? "VEC4" : "VEC3", false);
+        samplers.push_back({{"input", input},
+                            {"output", output},
+                            {"interpolation", InterpolationName(channel.interpolation)}});
+        channels.push_back({{"sampler", samplers.size() - 1},
+                            {"target", {{"node", channel.node}, {"path", AnimationPathName(channel.path)}}}});
+      }
+      if (channels.empty()) {
+        host_.Warn(scene_.source.path, "animation '" + animation.name + "'",
+                   "has no channels; not written");
+        continue;
+      }
+      Json out = {{"samplers", std::move(samplers)}, {"channels", std::move(channels)}};
+      if (!animation.name.empty()) out["name"] = animation.name;
+      animations.push_back(std::move(out));
+    }
+    if (!animations.empty()) root_["animations"] = std::move(animations);
+  }
+
+  Status WriteMaterials() {
+    auto copy = [&](const char* key, const auto& items, auto&& json_of) -> Status {
+      Json array = Json::array();
+      for (size_t i = 0; i < items.size(); ++i) {
+        Json value = Json::parse(json_of(items[i]), nullptr, false);
+        if (value.is_discarded() || !value.is_object()) {
+          return InvalidInput(scene_.source.path, std::string(key) + " " + std::to_string(i),
+                              "JSON is not an object");
+        }
+        CollectExtensionNames(value, &extensions_used_);
+        array.push_back(std::move(value));
+      }
+      if (!array.empty()) root_[key] = std::move(array);
+      return Status::Ok();
+    };
+    RIGCOOK_RETURN_IF_ERROR(copy("materials", scene_.materials, [](const Material& m) { return m.json; }));
+    RIGCOOK_RETURN_IF_ERROR(copy("textures", scene_.textures, [](const Texture& t) { return t.json; }));
+    return copy("samplers", scene_.samplers, [](const Sampler& s) { return s.json; });
+  }
+
+  void WriteImages() {
+    Json images = Json::array();
+    for (const Image& image : scene_.images) {
+      Json out = {{"bufferView", binary_.AddView(image.bytes.data(), image.bytes.size())},
+                  {"mimeType", image.mime_type.empty() ? "image/png" : image.mime_type}};
+      if (!image.name.empty()) out["name"] = image.name;
+      images.push_back(std::move(out));
+    }
+    if (!images.empty()) root_["images"] = std::move(images);
+  }
+
+  const Scene& scene_;
+  const QuantizationBits bits_;
+  plugin::Host& host_;
+  Json root_ = Json::object();
+  Json accessors_ = Json::array();
+  BinaryBuilder binary_;
+  std::set<std::string> extensions_used_;
+};
+
+StatusOr<QuantizationBits> ParseBits(const plugin::Options& options) {
+  QuantizationBits bits;
+  RIGCOOK_ASSIGN_OR_RETURN(bits.position, plugin::IntegerOption(options, "draco.position_bits", 14, 1, 30));
+  RIGCOOK_ASSIGN_OR_RETURN(bits.normal, plugin::IntegerOption(options, "draco.normal_bits", 10, 1, 30));
+  RIGCOOK_ASSIGN_OR_RETURN(bits.texcoord, plugin::IntegerOption(options, "draco.texcoord_bits", 12, 1, 30));
+  RIGCOOK_ASSIGN_OR_RETURN(bits.generic, plugin::IntegerOption(options, "draco.generic_bits", 12, 2, 30));
+  return bits;
+}
+
+}  // namespace
+
+StatusOr<std::vector<uint8_t>> EncodeGlb(const Scene& scene, const plugin::Options& options,
+                                         plugin::Host& host) {
+  RIGCOOK_RETURN_IF_ERROR(scene.Validate());
+  RIGCOOK_ASSIGN_OR_RETURN(QuantizationBits bits, ParseBits(options));
+  return GlbBuilder(scene, bits, host).Build();
+}
+
+Status WriteGlb(const Scene& scene, const std::string& path, const plugin::Options& options,
+                plugin::Host& host) {
+  RIGCOOK_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, EncodeGlb(scene, options, host));
+  return WriteFileBytes(path, bytes.data(), bytes.size());
+}
+
+}  // namespace rigcook::glb

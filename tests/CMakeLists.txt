@@ -1,0 +1,31 @@
+# Tests mirror the sources. Every test binary gets, through its environment:
+#   RIGCOOK_SHARED_DIR       ../shared beside the repository (may be absent)
+#   RIGCOOK_TEST_OUTPUT_DIR  where to write files; scripts/test.sh validates every .glb here
+#   RIGCOOK_PLUGIN_DIR       the built plugins
+#   RIGCOOK_CLI              the built rigcook executable
+include(GoogleTest)
+
+set(RIGCOOK_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/test-output")
+get_filename_component(RIGCOOK_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
+
+add_library(rigcook_test_support STATIC support/test_support.cpp)
+target_include_directories(rigcook_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(rigcook_test_support PUBLIC rigcook_scene GTest::gtest)
+rigcook_set_warnings(rigcook_test_support)
+
+# rigcook_add_test(NAME name SOURCES ... [LIBRARIES ...])
+function(rigcook_add_test)
+  cmake_parse_arguments(TEST "" "NAME" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${TEST_NAME} ${TEST_SOURCES})
+  target_link_libraries(${TEST_NAME} PRIVATE rigcook_test_support GTest::gtest_main ${TEST_LIBRARIES})
+  rigcook_set_warnings(${TEST_NAME})
+  get_property(plugin_targets GLOBAL PROPERTY RIGCOOK_PLUGIN_TARGETS)
+  add_dependencies(${TEST_NAME} rigcook ${plugin_targets})
+  gtest_discover_tests(${TEST_NAME}
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT
+      "RIGCOOK_SHARED_DIR=${RIGCOOK_SHARED_DIR};RIGCOOK_TEST_OUTPUT_DIR=${RIGCOOK_TEST_OUTPUT_DIR}/${TEST_NAME};RIGCOOK_PLUGIN_DIR=${RIGCOOK_PLUGIN_OUTPUT_DIR};RIGCOOK_CLI=$<TARGET_FILE:rigcook>")
+endfunction()
+
+add_subdirectory(importer)
+add_subdirectory(plugins)
