@@ -23,7 +23,8 @@ function(rigcook_add_plugin)
   target_compile_definitions(${target} PRIVATE
     RIGCOOK_PLUGIN_NAME="${PLUGIN_NAME}" RIGCOOK_VERSION="${PROJECT_VERSION}")
   target_link_libraries(${target} PRIVATE rigcook_plugin_sdk ${PLUGIN_LIBRARIES})
-  target_link_options(${target} PRIVATE -Wl,--no-undefined)
+  # Static libraries linked in keep their symbols to themselves.
+  target_link_options(${target} PRIVATE -Wl,--no-undefined -Wl,--exclude-libs,ALL)
   rigcook_set_warnings(${target})
 
   set(kinds_json "")

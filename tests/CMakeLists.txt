@@ -1,16 +1,22 @@
-# Tests mirror the sources. Every test binary gets, through its environment:
+# Tests mirror the sources. The test support library knows where things are
+# (each may be overridden by an environment variable of the same name):
 #   RIGCOOK_SHARED_DIR       ../shared beside the repository (may be absent)
-#   RIGCOOK_TEST_OUTPUT_DIR  where to write files; scripts/test.sh validates every .glb here
 #   RIGCOOK_PLUGIN_DIR       the built plugins
 #   RIGCOOK_CLI              the built rigcook executable
+# and ctest gives each test binary RIGCOOK_TEST_OUTPUT_DIR, where it writes its
+# files; scripts/test.sh validates every .glb there.
 include(GoogleTest)
 
 set(RIGCOOK_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/test-output")
 get_filename_component(RIGCOOK_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
 
-add_library(rigcook_test_support STATIC support/test_support.cpp)
+add_library(rigcook_test_support STATIC support/test_support.cpp support/gltf_builder.cpp)
 target_include_directories(rigcook_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(rigcook_test_support PUBLIC rigcook_scene GTest::gtest)
+target_link_libraries(rigcook_test_support PUBLIC rigcook_scene GTest::gtest nlohmann_json::nlohmann_json)
+target_compile_definitions(rigcook_test_support PRIVATE
+  RIGCOOK_DEFAULT_SHARED_DIR="${RIGCOOK_SHARED_DIR}"
+  RIGCOOK_DEFAULT_PLUGIN_DIR="${RIGCOOK_PLUGIN_OUTPUT_DIR}"
+  RIGCOOK_DEFAULT_CLI="${RIGCOOK_OUTPUT_DIR}/rigcook")
 rigcook_set_warnings(rigcook_test_support)
 
 # rigcook_add_test(NAME name SOURCES ... [LIBRARIES ...])
@@ -23,8 +29,7 @@ function(rigcook_add_test)
   add_dependencies(${TEST_NAME} rigcook ${plugin_targets})
   gtest_discover_tests(${TEST_NAME}
     DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT
-      "RIGCOOK_SHARED_DIR=${RIGCOOK_SHARED_DIR};RIGCOOK_TEST_OUTPUT_DIR=${RIGCOOK_TEST_OUTPUT_DIR}/${TEST_NAME};RIGCOOK_PLUGIN_DIR=${RIGCOOK_PLUGIN_OUTPUT_DIR};RIGCOOK_CLI=$<TARGET_FILE:rigcook>")
+    PROPERTIES ENVIRONMENT "RIGCOOK_TEST_OUTPUT_DIR=${RIGCOOK_TEST_OUTPUT_DIR}/${TEST_NAME}")
 endfunction()
 
 add_subdirectory(importer)

@@ -109,8 +109,8 @@ int RunClone(const GlobalOptions& global, const CloneOptions& options) {
                               ? "the clone pipeline is not available yet"
                               : "this build has no rig_clone processor plugin yet";
   return Fail(rigcook::Unsupported(options.target, "clone",
-                                   "cannot clone the rig of '" + options.reference +
-                                       "' onto this mesh: " + why));
+                                   "rig cloning is not available yet (" + why +
+                                       "); nothing was written to " + options.out));
 }
 
 int RunCook(const std::string& manifest) {

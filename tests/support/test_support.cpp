@@ -13,9 +13,9 @@
 namespace rigcook::testing {
 namespace {
 
-std::string Environment(const char* name) {
+std::string Environment(const char* name, const char* fallback = "") {
   const char* value = std::getenv(name);
-  return value ? std::string(value) : std::string();
+  return value ? std::string(value) : std::string(fallback);
 }
 
 std::string CurrentTestName() {
@@ -44,7 +44,7 @@ std::string ReadAll(FILE* file) {
 }  // namespace
 
 std::optional<std::string> SharedAsset(const std::string& relative_path) {
-  std::string shared = Environment("RIGCOOK_SHARED_DIR");
+  std::string shared = Environment("RIGCOOK_SHARED_DIR", RIGCOOK_DEFAULT_SHARED_DIR);
   if (shared.empty()) return std::nullopt;
   std::filesystem::path path = std::filesystem::path(shared) / "assets" / relative_path;
   if (!std::filesystem::exists(path)) return std::nullopt;
@@ -63,8 +63,8 @@ std::string ScratchPath(const std::string& file_name) {
   return PathIn((std::filesystem::path(root) / "scratch" / CurrentTestName()).string(), file_name);
 }
 
-std::string PluginDirectory() { return Environment("RIGCOOK_PLUGIN_DIR"); }
-std::string CliPath() { return Environment("RIGCOOK_CLI"); }
+std::string PluginDirectory() { return Environment("RIGCOOK_PLUGIN_DIR", RIGCOOK_DEFAULT_PLUGIN_DIR); }
+std::string CliPath() { return Environment("RIGCOOK_CLI", RIGCOOK_DEFAULT_CLI); }
 
 std::string ShellQuote(const std::string& text) {
   std::string quoted = "'";

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# Installs what building, testing and the demo need on Debian 12: the Debian
+# packages below and the Khronos glTF validator (npm, pinned) in tools/.
+# Idempotent: when everything is present it only checks, in about a second.
+set -euo pipefail
+
+repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+
+apt_packages=(
+  build-essential cmake pkg-config git nodejs npm
+  libtinygltf-dev libdraco-dev libeigen3-dev libopenmesh-dev nlohmann-json3-dev
+  libstb-dev libtinyobjloader-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libnanoflann-dev libtbb-dev libmeshoptimizer-dev libembree-dev
+  libglfw3-dev libepoxy-dev libpng-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
+)
+
+validator_package="gltf-validator"
+validator_version="2.0.0-dev.3.10"
+validator_prefix="${repo_root}/tools/gltf-validator"
+
+log() { printf 'setup: %s\n' "$*"; }
+die() { printf 'setup: error: %s\n' "$*" >&2; exit 1; }
+
+# Runs a command as root: directly when we are root, through sudo otherwise.
+as_root() {
+  if [[ "$(id -u)" -eq 0 ]]; then
+    "$@"
+  elif command -v sudo >/dev/null 2>&1; then
+    sudo "$@"
+  else
+    die "need root to run '$*' (not root, and sudo is not installed)"
+  fi
+}
+
+# A package counts as present when dpkg has it installed. Node.js and npm also
+# count as present when their commands are on PATH: a Node.js build from outside
+# Debian ships npm inside its nodejs package and conflicts with Debian's npm.
+package_present() {
+  local package="$1"
+  case "${package}" in
+    nodejs) command -v node >/dev/null 2>&1 && return 0 ;;
+    npm) command -v npm >/dev/null 2>&1 && return 0 ;;
+  esac
+  [[ "$(dpkg-query -W -f='${Status}' "${package}" 2>/dev/null || true)" == "install ok installed" ]]
+}
+
+# True when apt knows an installable version of the package.
+package_available() {
+  local candidate
+  candidate="$(apt-cache policy "$1" 2>/dev/null | awk '/Candidate:/ { print $2 }')"
+  [[ -n "${candidate}" && "${candidate}" != "(none)" ]]
+}
+
+install_apt_packages() {
+  local missing=() package
+  for package in "${apt_packages[@]}"; do
+    package_present "${package}" || missing+=("${package}")
+  done
+  if [[ ${#missing[@]} -eq 0 ]]; then
+    log "all dependencies present"
+    return
+  fi
+
+  log "installing ${#missing[@]} apt packages: ${missing[*]}"
+  as_root apt-get update
+  local installable=()
+  for package in "${missing[@]}"; do
+    if package_available "${package}"; then
+      installable+=("${package}")
+    else
+      log "warning: apt has no package named ${package}; skipping it"
+    fi
+  done
+  if [[ ${#installable[@]} -gt 0 ]]; then
+    as_root env DEBIAN_FRONTEND=noninteractive \
+      apt-get install -y --no-install-recommends "${installable[@]}"
+  fi
+}
+
+installed_validator_version() {
+  local manifest="${validator_prefix}/node_modules/${validator_package}/package.json"
+  [[ -f "${manifest}" ]] || return 0
+  node -e 'process.stdout.write(String(require(process.argv[1]).version))' "${manifest}" 2>/dev/null || true
+}
+
+install_validator() {
+  command -v node >/dev/null 2>&1 || die "node is not on PATH after installing nodejs"
+  command -v npm >/dev/null 2>&1 || die "npm is not on PATH after installing npm"
+  if [[ "$(installed_validator_version)" == "${validator_version}" ]]; then
+    log "${validator_package}@${validator_version} present in tools/gltf-validator"
+    return
+  fi
+  log "installing ${validator_package}@${validator_version} into tools/gltf-validator"
+  mkdir -p "${validator_prefix}"
+  npm install --prefix "${validator_prefix}" --no-audit --no-fund \
+    "${validator_package}@${validator_version}"
+  [[ "$(installed_validator_version)" == "${validator_version}" ]] ||
+    die "npm finished but ${validator_package}@${validator_version} is not in ${validator_prefix}/node_modules"
+}
+
+install_apt_packages
+install_validator

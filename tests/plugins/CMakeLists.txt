@@ -1,0 +1,3 @@
+add_subdirectory(obj_reader)
+add_subdirectory(gltf_reader)
+add_subdirectory(glb_writer)
