@@ -10,7 +10,7 @@ include(GoogleTest)
 set(RIGCOOK_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/test-output")
 get_filename_component(RIGCOOK_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
 
-add_library(rigcook_test_support STATIC support/test_support.cpp support/gltf_builder.cpp)
+add_library(rigcook_test_support STATIC support/test_support.cpp support/gltf_builder.cpp support/scene_compare.cpp)
 target_include_directories(rigcook_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(rigcook_test_support PUBLIC rigcook_scene GTest::gtest nlohmann_json::nlohmann_json)
 target_compile_definitions(rigcook_test_support PRIVATE
@@ -34,3 +34,5 @@ endfunction()
 
 add_subdirectory(importer)
 add_subdirectory(plugins)
+add_subdirectory(sample_project)
+add_subdirectory(roundtrip)

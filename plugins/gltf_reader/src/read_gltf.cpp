@@ -239,10 +239,12 @@ class Converter {
         for (double r : in.rotation) length += r * r;
         length = std::sqrt(length);
         if (!(length > 0.0) || !std::isfinite(length)) return Error(object, "rotation is not a valid quaternion");
-        if (std::fabs(length - 1.0) > 1e-3) {
-          host_.Warn(file_, object, "rotation quaternion is not unit length; normalized");
+        // Values are kept exactly unless they are visibly off unit length.
+        const bool renormalize = std::fabs(length - 1.0) > 1e-3;
+        if (renormalize) host_.Warn(file_, object, "rotation quaternion is not unit length; normalized");
+        for (int k = 0; k < 4; ++k) {
+          node.rotation[k] = static_cast<float>(renormalize ? in.rotation[k] / length : in.rotation[k]);
         }
-        for (int k = 0; k < 4; ++k) node.rotation[k] = static_cast<float>(in.rotation[k] / length);
       }
       if (!in.scale.empty()) {
         if (in.scale.size() != 3) return Error(object, "scale does not have 3 numbers");

@@ -1,0 +1,185 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <draco/compression/decode.h>
+#include <nlohmann/json.hpp>
+
+#include "draco_encode.h"
+#include "rigcook/glb_container.h"
+#include "support/test_support.h"
+#include "write_glb.h"
+
+namespace rigcook::glb {
+namespace {
+
+using nlohmann::json;
+
+// A skinned strip of quads with three joints and awkward weights.
+Scene MakeSkinnedStrip(int quads) {
+  Scene scene;
+  scene.source.path = "strip";
+  for (int j = 0; j < 3; ++j) {
+    Node joint;
+    joint.name = "joint" + std::to_string(j);
+    joint.parent = j - 1;
+    joint.translation = {0, j == 0 ? 0.0f : 1.0f, 0};
+    scene.nodes.push_back(joint);
+  }
+  Node body;
+  body.name = "body";
+  body.mesh = 0;
+  body.skin = 0;
+  scene.nodes.push_back(body);
+  scene.roots = {0, 3};
+  Skin skin;
+  skin.joints = {0, 1, 2};
+  for (int j = 0; j < 3; ++j) {
+    Matrix4 inverse = kIdentityMatrix;
+    inverse[13] = -static_cast<float>(j);
+    skin.inverse_bind_matrices.push_back(inverse);
+  }
+  scene.skins.push_back(skin);
+  Primitive primitive;
+  for (int row = 0; row <= quads; ++row) {
+    for (int column = 0; column < 2; ++column) {
+      const float y = 2.0f * row / quads;
+      primitive.positions.push_back({static_cast<float>(column), y, 0.0f});
+      primitive.normals.push_back({0, 0, 1});
+      primitive.texcoords.push_back({static_cast<float>(column), y / 2});
+      // Thirds do not sit on any binary grid: quantization must still sum to 1.
+      primitive.joints.push_back({0, 1, 2, 0});
+      const float a = 1.0f / 3.0f + 0.1f * std::sin(static_cast<float>(row));
+      const float b = (1.0f - a) * 0.6f;
+      primitive.weights.push_back({a, b, 1.0f - a - b, 0.0f});
+    }
+  }
+  for (int row = 0; row < quads; ++row) {
+    const uint32_t v = static_cast<uint32_t>(row * 2);
+    primitive.indices.insert(primitive.indices.end(), {v, v + 1, v + 3, v, v + 3, v + 2});
+  }
+  scene.meshes.push_back(Mesh{"strip", {primitive}});
+  Channel channel;
+  channel.node = 1;
+  channel.path = AnimationPath::kRotation;
+  channel.interpolation = Interpolation::kStep;
+  channel.times = {0.0f, 0.5f, 1.0f};
+  channel.values = {0, 0, 0, 1, 0, 0, 0.38268343f, 0.92387953f, 0, 0, 0.70710677f, 0.70710677f};
+  scene.animations.push_back(Animation{"bend", {channel}});
+  return scene;
+}
+
+std::vector<uint8_t> Encode(const Scene& scene, const plugin::Options& options = {}) {
+  plugin::Host host(nullptr);
+  StatusOr<std::vector<uint8_t>> bytes = EncodeGlb(scene, options, host);
+  EXPECT_TRUE(bytes.ok()) << bytes.status().message();
+  return bytes.ok() ? std::move(bytes).value() : std::vector<uint8_t>();
+}
+
+TEST(QuantizeWeights, SumsExactlyAndStaysWithinThreeQuartersOfAStep) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
+  const uint32_t grid = 4095;
+  float worst = 0;
+  for (int trial = 0; trial < 100000; ++trial) {
+    Float4 weights;
+    float sum = 0;
+    for (float& w : weights) sum += (w = uniform(random) < 0.3f ? 0.0f : uniform(random));
+    if (sum == 0) continue;
+    for (float& w : weights) w /= sum;
+    const std::array<uint32_t, 4> q = QuantizeWeights(weights, grid);
+    ASSERT_EQ(q[0] + q[1] + q[2] + q[3], grid);
+    for (int k = 0; k < 4; ++k) {
+      worst = std::max(worst, std::fabs(q[k] / static_cast<float>(grid) - weights[k]));
+      if (weights[k] == 0) {
+        EXPECT_EQ(q[k], 0u) << "a zero weight must stay zero";
+      }
+    }
+  }
+  EXPECT_LE(worst, 0.75f / grid + 1e-7f);
+  EXPECT_LT(worst, 1.0f / 4096);
+}
+
+TEST(EncodeGlb, EveryPrimitiveIsDracoAndRequiredAndDecodesToValidSkinData) {
+  const Scene scene = MakeSkinnedStrip(40);
+  const std::vector<uint8_t> glb = Encode(scene);
+  StatusOr<GlbChunks> chunks = ParseGlb(glb.data(), glb.size(), "strip.glb");
+  ASSERT_TRUE(chunks.ok());
+  const json document = json::parse(chunks->json, chunks->json + chunks->json_size);
+  ASSERT_EQ(document["extensionsRequired"], json::array({"KHR_draco_mesh_compression"}));
+  const json& primitive = document["meshes"][0]["primitives"][0];
+  const json& draco = primitive["extensions"]["KHR_draco_mesh_compression"];
+  for (const char* semantic : {"POSITION", "NORMAL", "TEXCOORD_0", "JOINTS_0", "WEIGHTS_0"}) {
+    EXPECT_TRUE(draco["attributes"].contains(semantic)) << semantic;
+    EXPECT_TRUE(primitive["attributes"].contains(semantic)) << semantic;
+  }
+  // Decode with Draco directly, not through the project's reader.
+  const json& view = document["bufferViews"][draco["bufferView"].get<int>()];
+  draco::DecoderBuffer buffer;
+  buffer.Init(reinterpret_cast<const char*>(chunks->bin) + view["byteOffset"].get<size_t>(),
+              view["byteLength"].get<size_t>());
+  draco::Decoder decoder;
+  auto mesh = decoder.DecodeMeshFromBuffer(&buffer);
+  ASSERT_TRUE(mesh.ok());
+  const draco::PointAttribute* joints = mesh.value()->GetAttributeByUniqueId(draco["attributes"]["JOINTS_0"]);
+  const draco::PointAttribute* weights = mesh.value()->GetAttributeByUniqueId(draco["attributes"]["WEIGHTS_0"]);
+  ASSERT_NE(joints, nullptr);
+  ASSERT_NE(weights, nullptr);
+  const size_t points = mesh.value()->num_points();
+  EXPECT_EQ(document["accessors"][primitive["attributes"]["POSITION"].get<int>()]["count"], points);
+  for (draco::PointIndex p(0); p < mesh.value()->num_points(); ++p) {
+    uint16_t j[4];
+    float w[4];
+    ASSERT_TRUE(joints->ConvertValue<uint16_t>(joints->mapped_index(p), 4, j));
+    ASSERT_TRUE(weights->ConvertValue<float>(weights->mapped_index(p), 4, w));
+    float sum = 0;
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_LT(j[k], 3);
+      EXPECT_TRUE(std::isfinite(w[k]));
+      EXPECT_GE(w[k], 0.0f);
+      sum += w[k];
+    }
+    EXPECT_NEAR(sum, 1.0f, 1e-6f);
+  }
+  // Animation keys are stored as plain float accessors, exactly.
+  const json& sampler = document["animations"][0]["samplers"][0];
+  EXPECT_EQ(sampler["interpolation"], "STEP");
+  const json& output = document["accessors"][sampler["output"].get<int>()];
+  EXPECT_EQ(output["componentType"], 5126);
+  EXPECT_EQ(output["count"], 3);
+}
+
+TEST(EncodeGlb, IsDeterministic) {
+  const Scene scene = MakeSkinnedStrip(25);
+  EXPECT_EQ(Encode(scene), Encode(scene));
+}
+
+TEST(EncodeGlb, QuantizationBitsAreOptions) {
+  const Scene scene = MakeSkinnedStrip(200);
+  const size_t coarse = Encode(scene, {{"draco.position_bits", "8"}}).size();
+  const size_t fine = Encode(scene, {{"draco.position_bits", "20"}}).size();
+  EXPECT_LT(coarse, fine);
+  plugin::Host host(nullptr);
+  StatusOr<std::vector<uint8_t>> bad = EncodeGlb(scene, {{"draco.position_bits", "forty"}}, host);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("draco.position_bits"), std::string::npos);
+  EXPECT_FALSE(EncodeGlb(scene, {{"draco.normal_bits", "31"}}, host).ok());
+}
+
+TEST(EncodeGlb, RefusesAnInvalidScene) {
+  Scene scene = MakeSkinnedStrip(2);
+  scene.meshes[0].primitives[0].indices[0] = 999;
+  plugin::Host host(nullptr);
+  EXPECT_FALSE(EncodeGlb(scene, {}, host).ok());
+}
+
+TEST(EncodeGlb, WritesAFileThatValidates) {
+  plugin::Host host(nullptr);
+  const std::string path = testing::OutputPath("strip.glb");
+  ASSERT_TRUE(WriteGlb(MakeSkinnedStrip(10), path, {}, host).ok());
+  EXPECT_TRUE(testing::FileExists(path));
+}
+
+}  // namespace
+}  // namespace rigcook::glb

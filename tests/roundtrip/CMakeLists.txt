@@ -1,0 +1,1 @@
+rigcook_add_test(NAME roundtrip_test SOURCES roundtrip_test.cpp LIBRARIES rigcook_importer rigcook_procedural)
