@@ -1,0 +1,9 @@
+# Benchmarks print figures; they are not tests. Run them from build/bin.
+get_filename_component(RIGCOOK_BENCH_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+
+add_executable(rigcook_bench_convert convert_benchmark.cpp)
+target_link_libraries(rigcook_bench_convert PRIVATE rigcook_importer rigcook_procedural benchmark::benchmark)
+target_compile_definitions(rigcook_bench_convert PRIVATE
+  RIGCOOK_BENCH_SHARED_DIR="${RIGCOOK_BENCH_SHARED_DIR}"
+  RIGCOOK_BENCH_PLUGIN_DIR="${RIGCOOK_PLUGIN_OUTPUT_DIR}")
+rigcook_set_warnings(rigcook_bench_convert)

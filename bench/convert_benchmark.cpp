@@ -1,0 +1,78 @@
+// Read and write costs of `rigcook convert`, through the real plugins.
+//
+//   build/bin/rigcook_bench_convert [--benchmark_repetitions=5]
+//
+// Cases: CesiumMan from ../shared/assets (skipped when absent) and the
+// procedural test character at two resolutions.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <unistd.h>
+
+#include "rigcook/pipeline.h"
+#include "rigcook/procedural/test_character.h"
+
+namespace {
+
+std::string Scratch(const std::string& name) {
+  const auto folder = std::filesystem::temp_directory_path() / ("rigcook-bench-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  return (folder / name).string();
+}
+
+rigcook::PluginRegistry& Registry() {
+  static rigcook::PluginRegistry registry = rigcook::PluginRegistry::Discover({RIGCOOK_BENCH_PLUGIN_DIR});
+  return registry;
+}
+
+std::string CesiumMan() { return std::string(RIGCOOK_BENCH_SHARED_DIR) + "/assets/khronos/cesium_man.gltf"; }
+
+std::string Character(int segments) {
+  const std::string path = Scratch("character_" + std::to_string(segments) + ".gltf");
+  if (!std::filesystem::exists(path)) {
+    rigcook::procedural::TestCharacterOptions options;
+    options.ring_segments = segments;
+    std::string error;
+    rigcook::procedural::WriteTestCharacter(options, path, &error);
+  }
+  return path;
+}
+
+void Convert(benchmark::State& state, const std::string& input) {
+  if (!std::filesystem::exists(input)) {
+    state.SkipWithError(("missing input " + input).c_str());
+    return;
+  }
+  rigcook::Reporter reporter;
+  const std::string output = Scratch("out.glb");
+  for (auto _ : state) {
+    const rigcook::Status status = rigcook::Convert(Registry(), input, output, {}, {}, reporter);
+    if (!status.ok()) {
+      state.SkipWithError(status.message().c_str());
+      return;
+    }
+  }
+  state.counters["input_bytes"] = static_cast<double>(std::filesystem::file_size(input));
+  state.counters["output_bytes"] = static_cast<double>(std::filesystem::file_size(output));
+}
+
+void Read(benchmark::State& state, const std::string& input) {
+  if (!std::filesystem::exists(input)) {
+    state.SkipWithError(("missing input " + input).c_str());
+    return;
+  }
+  rigcook::Reporter reporter;
+  for (auto _ : state) {
+    auto scene = rigcook::ReadScene(Registry(), input, {}, reporter);
+    benchmark::DoNotOptimize(scene);
+  }
+}
+
+BENCHMARK_CAPTURE(Convert, cesium_man, CesiumMan())->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Read, cesium_man, CesiumMan())->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Convert, character_12_segments, Character(12))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Convert, character_96_segments, Character(96))->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
