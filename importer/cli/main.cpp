@@ -105,12 +105,17 @@ struct CloneOptions {
 
 int RunClone(const GlobalOptions& global, const CloneOptions& options) {
   rigcook::PluginRegistry registry = Discover(global);
-  const std::string why = registry.Processor("rig_clone").ok()
-                              ? "the clone pipeline is not available yet"
-                              : "this build has no rig_clone processor plugin yet";
-  return Fail(rigcook::Unsupported(options.target, "clone",
-                                   "rig cloning is not available yet (" + why +
-                                       "); nothing was written to " + options.out));
+  rigcook::Reporter reporter = MakeReporter(global);
+  rigcook::CloneRequest request;
+  request.reference = options.reference;
+  request.target = options.target;
+  request.reference_landmarks = options.reference_landmarks;
+  request.target_landmarks = options.target_landmarks;
+  request.output = options.out;
+  request.report = options.report;
+  const rigcook::Status status = rigcook::Clone(registry, request, reporter);
+  if (!status.ok()) return Fail(status);
+  return EXIT_SUCCESS;
 }
 
 int RunCook(const std::string& manifest) {

@@ -5,8 +5,11 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <tuple>
 
 #include "rigcook/file_io.h"
+
+#include <nlohmann/json.hpp>
 
 namespace rigcook {
 namespace {
@@ -65,6 +68,60 @@ Status Convert(PluginRegistry& registry, const std::string& input, const std::st
   RIGCOOK_RETURN_IF_ERROR(registry.WriterFor(output).status());
   RIGCOOK_ASSIGN_OR_RETURN(Scene scene, ReadScene(registry, input, reader_options, reporter));
   return WriteSceneAtomically(registry, scene, output, writer_options, reporter);
+}
+
+std::string DefaultLandmarksPath(const std::string& asset) {
+  return (std::filesystem::path(asset).replace_extension(".landmarks.json")).string();
+}
+
+Status Clone(PluginRegistry& registry, const CloneRequest& request, Reporter& reporter) {
+  CloneRequest resolved = request;
+  for (auto [landmarks, asset, flag] :
+       {std::tuple{&resolved.reference_landmarks, &request.reference, "--reference-landmarks"},
+        std::tuple{&resolved.target_landmarks, &request.target, "--target-landmarks"}}) {
+    if (!landmarks->empty()) continue;
+    *landmarks = DefaultLandmarksPath(*asset);
+    std::error_code error;
+    if (!std::filesystem::exists(*landmarks, error)) {
+      return NotFound(*asset, std::string("no landmarks: pass ") + flag + " or put " + *landmarks +
+                                  " beside the asset");
+    }
+  }
+  const std::vector<std::string> inputs = {request.reference, request.target, resolved.reference_landmarks,
+                                           resolved.target_landmarks};
+  RIGCOOK_RETURN_IF_ERROR(CheckOutputPath(request.output, inputs));
+  if (!request.report.empty()) RIGCOOK_RETURN_IF_ERROR(CheckOutputPath(request.report, inputs));
+  RIGCOOK_RETURN_IF_ERROR(registry.WriterFor(request.output).status());
+  RIGCOOK_ASSIGN_OR_RETURN(LoadedPlugin * processor, registry.Processor("rig_clone"));
+  RIGCOOK_ASSIGN_OR_RETURN(Scene reference, ReadScene(registry, request.reference, {}, reporter));
+  RIGCOOK_ASSIGN_OR_RETURN(Scene target, ReadScene(registry, request.target, {}, reporter));
+
+  Options options = {{"reference_landmarks", resolved.reference_landmarks},
+                     {"target_landmarks", resolved.target_landmarks}};
+  const std::string report_draft = request.report.empty() ? std::string() : TemporaryPathFor(request.report);
+  if (!report_draft.empty()) options["report"] = report_draft;
+  StatusOr<Scene> cloned = CallProcess(*processor, {&reference, &target}, options, reporter);
+  Status status = cloned.status();
+  if (status.ok()) status = cloned->Validate();
+  if (status.ok()) status = WriteSceneAtomically(registry, *cloned, request.output, request.writer_options, reporter);
+  if (status.ok() && !report_draft.empty()) {
+    // The plugin wrote its findings; add every warning of the whole run.
+    StatusOr<std::vector<uint8_t>> bytes = ReadFileBytes(report_draft);
+    status = bytes.status();
+    if (status.ok()) {
+      nlohmann::json report = nlohmann::json::parse(bytes->begin(), bytes->end(), nullptr, false);
+      if (!report.is_object()) report = nlohmann::json::object();
+      report["warnings"] = reporter.warnings();
+      report["output"] = request.output;
+      const std::string text = report.dump(2) + "\n";
+      status = WriteFileBytes(report_draft, text.data(), text.size());
+      if (status.ok() && std::rename(report_draft.c_str(), request.report.c_str()) != 0) {
+        status = IoError(request.report, "cannot rename the finished report into place");
+      }
+    }
+  }
+  if (!report_draft.empty()) std::remove(report_draft.c_str());
+  return status;
 }
 
 }  // namespace rigcook

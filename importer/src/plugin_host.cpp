@@ -104,7 +104,7 @@ void Reporter::Report(Severity severity, const std::string& file, const std::str
     last_error_ = FormatMessage(file, object, message);
     return;
   }
-  if (severity == Severity::kWarning) ++warning_count_;
+  if (severity == Severity::kWarning) warnings_.push_back(FormatMessage(file, object, message));
   if (sink_) sink_(severity, file, object, message);
 }
 

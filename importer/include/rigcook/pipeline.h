@@ -29,4 +29,19 @@ Status WriteSceneAtomically(PluginRegistry& registry, const Scene& scene, const 
 Status Convert(PluginRegistry& registry, const std::string& input, const std::string& output,
                const Options& reader_options, const Options& writer_options, Reporter& reporter);
 
+// clone: rig the target with the reference's skeleton, weights and clips.
+struct CloneRequest {
+  std::string reference, target;
+  // Default: the asset's path with its extension replaced by .landmarks.json.
+  std::string reference_landmarks, target_landmarks;
+  std::string output;
+  std::string report;  // optional JSON report
+  Options writer_options;
+};
+
+// The landmarks file that goes with an asset when none is named.
+std::string DefaultLandmarksPath(const std::string& asset);
+
+Status Clone(PluginRegistry& registry, const CloneRequest& request, Reporter& reporter);
+
 }  // namespace rigcook

@@ -36,13 +36,15 @@ class Reporter {
 
   void Report(Severity severity, const std::string& file, const std::string& object,
               const std::string& message);
-  size_t warning_count() const { return warning_count_; }
+  size_t warning_count() const { return warnings_.size(); }
+  // Every warning so far, as "file: object: message".
+  const std::vector<std::string>& warnings() const { return warnings_; }
   const std::string& last_error() const { return last_error_; }
   void clear_last_error() { last_error_.clear(); }
 
  private:
   Sink sink_;
-  size_t warning_count_ = 0;
+  std::vector<std::string> warnings_;
   std::string last_error_;
 };
 

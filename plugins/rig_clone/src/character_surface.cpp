@@ -1,0 +1,149 @@
+#include "character_surface.h"
+
+#include <algorithm>
+
+#include "geometry/mesh_connectivity.h"
+#include "geometry/surface_topology.h"
+
+namespace rigcook::clone {
+namespace {
+
+// Welding merges positions closer than this fraction of the bounding-box diagonal.
+constexpr double kWeldFraction = 1e-6;
+
+// Appends a primitive's triangles and vertices (through `transform`).
+void Append(const Primitive& primitive, const Matrix4& transform, int node, int mesh, int index,
+            std::vector<Eigen::Vector3d>* positions, std::vector<Eigen::Vector3i>* triangles,
+            std::vector<PrimitiveSpan>* spans) {
+  PrimitiveSpan span{node, mesh, index, static_cast<int>(positions->size()),
+                     static_cast<int>(primitive.vertex_count())};
+  for (const Float3& p : primitive.positions) {
+    const Float3 q = TransformPoint(transform, p);
+    positions->emplace_back(q[0], q[1], q[2]);
+  }
+  for (size_t t = 0; t < primitive.triangle_count(); ++t) {
+    triangles->emplace_back(span.first_vertex + static_cast<int>(primitive.indices[3 * t]),
+                            span.first_vertex + static_cast<int>(primitive.indices[3 * t + 1]),
+                            span.first_vertex + static_cast<int>(primitive.indices[3 * t + 2]));
+  }
+  spans->push_back(span);
+}
+
+// Welds, finds the main part and closes its holes.
+Status Finish(const std::vector<Eigen::Vector3d>& positions,
+              const std::vector<Eigen::Vector3i>& triangles, const std::string& file,
+              plugin::Host& host, CharacterSurface* surface) {
+  if (triangles.empty()) return InvalidInput(file, "mesh", "has no faces");
+  surface->input_V.resize(static_cast<Eigen::Index>(positions.size()), 3);
+  for (size_t v = 0; v < positions.size(); ++v) surface->input_V.row(static_cast<Eigen::Index>(v)) = positions[v];
+  Eigen::MatrixXi F(static_cast<Eigen::Index>(triangles.size()), 3);
+  for (size_t t = 0; t < triangles.size(); ++t) F.row(static_cast<Eigen::Index>(t)) = triangles[t];
+  const Eigen::Vector3d low = surface->input_V.colwise().minCoeff();
+  const Eigen::Vector3d high = surface->input_V.colwise().maxCoeff();
+  surface->diagonal = (high - low).norm();
+  if (!(surface->diagonal > 0)) return InvalidInput(file, "mesh", "has zero extent");
+  surface->welded = WeldVertices(surface->input_V, F, kWeldFraction * surface->diagonal);
+  const WeldedSurface& welded = surface->welded;
+  if (welded.collapsed_triangles + welded.duplicate_triangles > 0) {
+    host.Warn(file, "mesh", std::to_string(welded.collapsed_triangles) + " degenerate and " +
+                                std::to_string(welded.duplicate_triangles) +
+                                " duplicate triangles ignored for cloning");
+  }
+  const int welded_count = static_cast<int>(welded.V.rows());
+  const MeshConnectivity connectivity(welded_count, welded.F);
+  if (connectivity.non_manifold_edge_count() > 0) {
+    return InvalidInput(file, "mesh", std::to_string(connectivity.non_manifold_edge_count()) +
+                                          " non-manifold edges (an edge shared by 3 or more faces)");
+  }
+  std::vector<int> part = FaceComponents(connectivity, welded.F, &surface->part_count);
+  std::vector<int> faces_per_part(surface->part_count, 0);
+  for (int p : part) ++faces_per_part[p];
+  const int main_part = static_cast<int>(std::max_element(faces_per_part.begin(), faces_per_part.end()) -
+                                         faces_per_part.begin());
+  if (surface->part_count > 1) {
+    host.Warn(file, "mesh", std::to_string(surface->part_count - 1) +
+                                " separate parts besides the main body; they take their weights "
+                                "from the nearest point of the body");
+  }
+  std::vector<Eigen::Vector3i> main_faces;
+  surface->on_main_body.assign(welded_count, 0);
+  for (int f = 0; f < welded.F.rows(); ++f) {
+    if (part[f] != main_part) continue;
+    main_faces.push_back(welded.F.row(f));
+    for (int k = 0; k < 3; ++k) surface->on_main_body[welded.F(f, k)] = 1;
+  }
+  Eigen::MatrixXi main_F(static_cast<Eigen::Index>(main_faces.size()), 3);
+  for (size_t f = 0; f < main_faces.size(); ++f) main_F.row(static_cast<Eigen::Index>(f)) = main_faces[f];
+  const MeshConnectivity main_connectivity(welded_count, main_F);
+  bool pinched = false;
+  const std::vector<std::vector<int>> holes = BoundaryLoops(main_connectivity, main_F, &pinched);
+  if (pinched) return InvalidInput(file, "mesh", "the main body has a pinched boundary vertex");
+  // Fill each hole with a fan around its centroid, wound against the hole's
+  // boundary direction so the closed surface stays consistently oriented.
+  surface->filled_holes = static_cast<int>(holes.size());
+  surface->V.resize(welded_count + surface->filled_holes, 3);
+  surface->V.topRows(welded_count) = welded.V;
+  std::vector<Eigen::Vector3i> fill;
+  for (size_t h = 0; h < holes.size(); ++h) {
+    const int centre = welded_count + static_cast<int>(h);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int v : holes[h]) sum += welded.V.row(v).transpose();
+    surface->V.row(centre) = sum / static_cast<double>(holes[h].size());
+    for (size_t i = 0; i < holes[h].size(); ++i) {
+      const int a = holes[h][i], b = holes[h][(i + 1) % holes[h].size()];
+      fill.emplace_back(b, a, centre);
+    }
+  }
+  if (!holes.empty()) {
+    host.Info(file, "mesh", std::to_string(holes.size()) + " holes closed temporarily for cutting");
+  }
+  surface->fill_face_begin = static_cast<int>(main_faces.size());
+  surface->F.resize(static_cast<Eigen::Index>(main_faces.size() + fill.size()), 3);
+  surface->F.topRows(main_F.rows()) = main_F;
+  for (size_t f = 0; f < fill.size(); ++f) surface->F.row(main_F.rows() + static_cast<Eigen::Index>(f)) = fill[f];
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<CharacterSurface> ReferenceSurface(const Scene& scene, int skin, plugin::Host& host) {
+  CharacterSurface surface;
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<Eigen::Vector3i> triangles;
+  for (size_t n = 0; n < scene.nodes.size(); ++n) {
+    const Node& node = scene.nodes[n];
+    if (node.mesh < 0 || node.skin != skin) continue;
+    const Mesh& mesh = scene.meshes[node.mesh];
+    for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+      if (!mesh.primitives[p].skinned()) continue;
+      Append(mesh.primitives[p], kIdentityMatrix, static_cast<int>(n), node.mesh, static_cast<int>(p),
+             &positions, &triangles, &surface.primitives);
+    }
+  }
+  if (surface.primitives.empty()) {
+    return InvalidInput(scene.source.path, "skin " + std::to_string(skin), "no skinned mesh uses it");
+  }
+  RIGCOOK_RETURN_IF_ERROR(Finish(positions, triangles, scene.source.path, host, &surface));
+  return surface;
+}
+
+StatusOr<CharacterSurface> TargetSurface(const Scene& scene, plugin::Host& host) {
+  CharacterSurface surface;
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<Eigen::Vector3i> triangles;
+  const std::vector<Matrix4> world = ComputeWorldMatrices(scene);
+  for (size_t n = 0; n < scene.nodes.size(); ++n) {
+    const Node& node = scene.nodes[n];
+    if (node.mesh < 0) continue;
+    const Mesh& mesh = scene.meshes[node.mesh];
+    for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+      Append(mesh.primitives[p], world[n], static_cast<int>(n), node.mesh, static_cast<int>(p),
+             &positions, &triangles, &surface.primitives);
+    }
+  }
+  if (surface.primitives.empty()) return InvalidInput(scene.source.path, "scene", "has no mesh to rig");
+  RIGCOOK_RETURN_IF_ERROR(Finish(positions, triangles, scene.source.path, host, &surface));
+  return surface;
+}
+
+}  // namespace rigcook::clone

@@ -1,0 +1,50 @@
+// The surface a character presents to the cloning pipeline: every primitive's
+// vertices in the character's bind space, welded into one mesh, its main body
+// (largest connected part) closed with temporary fill triangles so that the
+// cut patches can be disks, and the small separate parts (eyes, teeth) set
+// aside to take their weights from the main body afterwards.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "geometry/weld_vertices.h"
+#include "rigcook/plugin_sdk.h"
+#include "rigcook/scene.h"
+
+namespace rigcook::clone {
+
+// Where a primitive's vertices sit in the concatenated input.
+struct PrimitiveSpan {
+  int node = -1;       // the scene node that draws the mesh
+  int mesh = -1;
+  int primitive = -1;
+  int first_vertex = 0;  // into the concatenated input vertices
+  int vertex_count = 0;
+};
+
+struct CharacterSurface {
+  std::vector<PrimitiveSpan> primitives;
+  Eigen::MatrixXd input_V;  // all primitives' vertices, bind space (N by 3)
+  WeldedSurface welded;     // input_V welded: W vertices
+  // The main body, closed: V = welded.V plus one centre vertex per filled hole;
+  // F = the main part's faces, then the fill faces.
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  int filled_holes = 0;
+  int fill_face_begin = 0;                 // F rows from here on are temporary fill
+  std::vector<char> on_main_body;          // per welded vertex
+  int part_count = 0;
+  double diagonal = 0;                     // bounding-box diagonal
+};
+
+// The skinned primitives of the nodes bound to `skin`, positions as stored
+// (glTF skinned meshes live in their bind space). Fails when there are none.
+StatusOr<CharacterSurface> ReferenceSurface(const Scene& scene, int skin, plugin::Host& host);
+
+// Every primitive of every mesh node, with node transforms applied.
+StatusOr<CharacterSurface> TargetSurface(const Scene& scene, plugin::Host& host);
+
+}  // namespace rigcook::clone

@@ -1,0 +1,285 @@
+#include "clone_rig.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+
+#include "assemble_rigged_scene.h"
+#include "character_surface.h"
+#include "geometry/ray_caster.h"
+#include "rig_math.h"
+#include "transfer_joints.h"
+#include "transfer_weights.h"
+
+namespace rigcook::clone {
+namespace {
+
+using Json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// The skin the reference's skinned mesh uses.
+StatusOr<int> ChooseSkin(const Scene& scene) {
+  for (const Node& node : scene.nodes) {
+    if (node.mesh < 0 || node.skin < 0) continue;
+    for (const Primitive& primitive : scene.meshes[node.mesh].primitives) {
+      if (primitive.skinned()) return node.skin;
+    }
+  }
+  return InvalidInput(scene.source.path, "reference", "has no skinned mesh to take the rig from");
+}
+
+// Nearest main-body vertex of a surface for each landmark.
+StatusOr<std::vector<int>> Snap(const LandmarkSet& landmarks, const CharacterSurface& surface,
+                                double max_distance) {
+  std::vector<int> candidates;
+  for (int v = 0; v < static_cast<int>(surface.on_main_body.size()); ++v) {
+    if (surface.on_main_body[v]) candidates.push_back(v);
+  }
+  Eigen::MatrixXd V(static_cast<Eigen::Index>(candidates.size()), 3);
+  for (size_t i = 0; i < candidates.size(); ++i) V.row(static_cast<Eigen::Index>(i)) = surface.V.row(candidates[i]);
+  RIGCOOK_ASSIGN_OR_RETURN(std::vector<int> snapped, SnapLandmarks(landmarks, V, max_distance));
+  for (int& v : snapped) v = candidates[v];
+  return snapped;
+}
+
+// The similarity that best maps the reference landmarks onto the target's:
+// its rotation relates the two characters' frames (a Z-up reference onto a
+// Y-up target, say).
+Eigen::Matrix3d FrameRotation(const CharacterSurface& reference, const CharacterSurface& target,
+                              const Landmarks3& landmarks) {
+  const Eigen::Index count = static_cast<Eigen::Index>(landmarks.names.size());
+  Eigen::MatrixXd from(3, count), to(3, count);
+  for (Eigen::Index i = 0; i < count; ++i) {
+    from.col(i) = reference.V.row(landmarks.reference_vertices[i]).transpose();
+    to.col(i) = target.V.row(landmarks.target_vertices[i]).transpose();
+  }
+  if (count < 3) return Eigen::Matrix3d::Identity();
+  const Eigen::Matrix4d similarity = Eigen::umeyama(from, to, true);
+  return Orthonormalize(similarity.topLeftCorner<3, 3>());
+}
+
+struct ReferenceRig {
+  int skin = -1;
+  std::vector<int> joint_nodes;       // skin order
+  std::vector<int> parent_joint;      // skin index of the nearest joint ancestor, -1 for roots
+  std::vector<Eigen::Matrix4d> bind;  // inverse of each inverse bind matrix, bind space
+  Eigen::MatrixXd positions;          // J by 3
+  Eigen::MatrixXd bone_directions;    // J by 3
+  Eigen::Matrix4d bind_to_world = Eigen::Matrix4d::Identity();
+};
+
+ReferenceRig DescribeRig(const Scene& scene, int skin_index) {
+  ReferenceRig rig;
+  rig.skin = skin_index;
+  const Skin& skin = scene.skins[skin_index];
+  rig.joint_nodes = skin.joints;
+  const size_t count = skin.joints.size();
+  std::vector<int> joint_of_node(scene.nodes.size(), -1);
+  for (size_t j = 0; j < count; ++j) joint_of_node[skin.joints[j]] = static_cast<int>(j);
+  rig.parent_joint.assign(count, -1);
+  for (size_t j = 0; j < count; ++j) {
+    for (int n = scene.nodes[skin.joints[j]].parent; n >= 0; n = scene.nodes[n].parent) {
+      if (joint_of_node[n] >= 0) {
+        rig.parent_joint[j] = joint_of_node[n];
+        break;
+      }
+    }
+  }
+  rig.positions.resize(static_cast<Eigen::Index>(count), 3);
+  rig.bind.resize(count);
+  for (size_t j = 0; j < count; ++j) {
+    rig.bind[j] = ToEigen(skin.inverse_bind_matrices[j]).inverse();
+    rig.positions.row(static_cast<Eigen::Index>(j)) = rig.bind[j].block<3, 1>(0, 3).transpose();
+  }
+  // Bone directions: towards the child joint when there is exactly one, else
+  // along the bone from the parent.
+  rig.bone_directions = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(count), 3);
+  std::vector<std::vector<int>> children(count);
+  for (size_t j = 0; j < count; ++j) {
+    if (rig.parent_joint[j] >= 0) children[rig.parent_joint[j]].push_back(static_cast<int>(j));
+  }
+  for (size_t j = 0; j < count; ++j) {
+    Eigen::Vector3d direction = Eigen::Vector3d::Zero();
+    if (children[j].size() == 1) {
+      direction = rig.positions.row(children[j][0]) - rig.positions.row(static_cast<Eigen::Index>(j));
+    } else if (rig.parent_joint[j] >= 0) {
+      direction = rig.positions.row(static_cast<Eigen::Index>(j)) - rig.positions.row(rig.parent_joint[j]);
+    }
+    if (direction.norm() > 1e-9) rig.bone_directions.row(static_cast<Eigen::Index>(j)) = direction.normalized();
+  }
+  // World = bind_to_world * bind space, read off the first root joint in its
+  // rest pose (exact when the rest pose is the bind pose).
+  const std::vector<Matrix4> world = ComputeWorldMatrices(scene);
+  for (size_t j = 0; j < count; ++j) {
+    if (rig.parent_joint[j] >= 0) continue;
+    rig.bind_to_world = ToEigen(world[skin.joints[j]]) * ToEigen(skin.inverse_bind_matrices[j]);
+    break;
+  }
+  return rig;
+}
+
+// Lowest point along the world's up axis (+Y) of a surface, given the map from
+// its space to world.
+double FloorHeight(const CharacterSurface& surface, const Eigen::Matrix4d& to_world) {
+  double lowest = std::numeric_limits<double>::max();
+  for (Eigen::Index v = 0; v < surface.welded.V.rows(); ++v) {
+    const Eigen::Vector4d p = to_world * surface.welded.V.row(v).transpose().homogeneous();
+    lowest = std::min(lowest, p.y());
+  }
+  return lowest;
+}
+
+Json PatchReportJson(const PatchPairReport& report) {
+  return {{"anchors", report.anchors},
+          {"reference_triangles", report.reference_triangles},
+          {"target_triangles", report.target_triangles},
+          {"foldovers_after_conformal_map", {{"reference", report.reference_foldovers}, {"target", report.target_foldovers}}},
+          {"relaxed_vertices", report.relaxed_vertices},
+          {"relaxation_fallback", report.relaxation_fallback},
+          {"foldovers", report.remaining_foldovers},
+          {"aligned_landmarks", report.aligned_landmarks},
+          {"max_landmark_residual", report.max_landmark_residual}};
+}
+
+}  // namespace
+
+StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
+                         const LandmarkSet& reference_landmarks, const LandmarkSet& target_landmarks,
+                         const CloneOptions& options, plugin::Host& host, Json* report) {
+  Json timings = Json::object();
+  auto start = Clock::now();
+  RIGCOOK_ASSIGN_OR_RETURN(const int skin, ChooseSkin(reference));
+  RIGCOOK_ASSIGN_OR_RETURN(CharacterSurface reference_surface, ReferenceSurface(reference, skin, host));
+  RIGCOOK_ASSIGN_OR_RETURN(CharacterSurface target_surface, TargetSurface(target, host));
+  timings["prepare_surfaces"] = Since(start);
+
+  start = Clock::now();
+  RIGCOOK_ASSIGN_OR_RETURN(std::vector<std::vector<std::string>> loop_names,
+                           MatchLandmarks(reference_landmarks, target_landmarks));
+  Landmarks3 landmarks;
+  for (const Landmark& landmark : reference_landmarks.landmarks) landmarks.names.push_back(landmark.name);
+  RIGCOOK_ASSIGN_OR_RETURN(
+      landmarks.reference_vertices,
+      Snap(reference_landmarks, reference_surface, options.max_landmark_distance * reference_surface.diagonal));
+  // The target's landmarks in the reference's order.
+  LandmarkSet ordered_target = target_landmarks;
+  ordered_target.landmarks.clear();
+  for (const std::string& name : landmarks.names) {
+    ordered_target.landmarks.push_back(target_landmarks.landmarks[target_landmarks.IndexOf(name)]);
+  }
+  RIGCOOK_ASSIGN_OR_RETURN(
+      landmarks.target_vertices,
+      Snap(ordered_target, target_surface, options.max_landmark_distance * target_surface.diagonal));
+  std::vector<std::vector<int>> loops;
+  for (const auto& names : loop_names) {
+    std::vector<int> loop;
+    for (const std::string& name : names) loop.push_back(reference_landmarks.IndexOf(name));
+    loops.push_back(std::move(loop));
+  }
+  timings["landmarks"] = Since(start);
+
+  RIGCOOK_ASSIGN_OR_RETURN(std::unique_ptr<SurfaceCorrespondence> correspondence,
+                           SurfaceCorrespondence::Build(reference_surface, target_surface, landmarks, loops,
+                                                        options.correspondence, host));
+  for (const auto& [stage, seconds] : correspondence->stage_seconds()) timings[stage] = seconds;
+
+  start = Clock::now();
+  const ReferenceRig rig = DescribeRig(reference, skin);
+  const RayCaster reference_caster(reference_surface.V, reference_surface.F);
+  const RayCaster target_caster(target_surface.V, target_surface.F);
+  const std::vector<JointRecord> records =
+      RecordJoints(reference_surface, reference_caster, rig.positions, rig.bone_directions);
+  const std::vector<TransferredJoint> joints = TransferJoints(records, *correspondence, target_surface, target_caster);
+  timings["transfer_joints"] = Since(start);
+
+  start = Clock::now();
+  WeightTransferReport weight_report;
+  const std::vector<Influences> weights =
+      TransferWeights(ReferenceInfluences(reference, reference_surface), reference_surface, *correspondence,
+                      target_surface, &weight_report);
+  timings["transfer_weights"] = Since(start);
+
+  start = Clock::now();
+  RigPlacement placement;
+  placement.skin = skin;
+  placement.frame_rotation = FrameRotation(reference_surface, target_surface, landmarks);
+  placement.bind_to_world = rig.bind_to_world;
+  placement.joint_positions.resize(joints.size());
+  placement.joint_rotations.resize(joints.size());
+  for (size_t j = 0; j < joints.size(); ++j) {
+    placement.joint_positions[j] = joints[j].position;
+    placement.joint_rotations[j] = placement.frame_rotation * Orthonormalize(rig.bind[j].topLeftCorner<3, 3>());
+  }
+  // Hip heights above each character's floor, for the root's motion.
+  size_t root = 0;
+  while (root < rig.parent_joint.size() && rig.parent_joint[root] >= 0) ++root;
+  const Eigen::Vector4d reference_root_world = rig.bind_to_world * rig.positions.row(static_cast<Eigen::Index>(root)).transpose().homogeneous();
+  const double reference_hip = reference_root_world.y() - FloorHeight(reference_surface, rig.bind_to_world);
+  const double target_hip = joints[root].position.y() - FloorHeight(target_surface, Eigen::Matrix4d::Identity());
+  placement.root_motion_scale = reference_hip > 1e-9 && target_hip > 0 ? target_hip / reference_hip : 1.0;
+
+  // The target's meshes, skinned.
+  std::vector<TargetMeshBinding> bindings;
+  for (const PrimitiveSpan& span : target_surface.primitives) {
+    TargetMeshBinding binding;
+    binding.node = span.node;
+    binding.mesh = span.mesh;
+    binding.primitive = span.primitive;
+    binding.positions = target_surface.input_V.middleRows(span.first_vertex, span.vertex_count);
+    binding.influences.resize(static_cast<size_t>(span.vertex_count));
+    for (int v = 0; v < span.vertex_count; ++v) {
+      binding.influences[v] = weights[target_surface.welded.welded_of_input[span.first_vertex + v]];
+    }
+    bindings.push_back(std::move(binding));
+  }
+  RIGCOOK_ASSIGN_OR_RETURN(Scene output, AssembleRiggedScene(reference, target, placement, bindings, host));
+  timings["retarget_and_assemble"] = Since(start);
+
+  if (report != nullptr) {
+    Json patches = Json::array();
+    int foldovers = 0;
+    double residual = 0;
+    for (const PatchPairReport& patch : correspondence->reports()) {
+      patches.push_back(PatchReportJson(patch));
+      foldovers += patch.remaining_foldovers;
+      residual = std::max(residual, patch.max_landmark_residual);
+    }
+    Json outside = Json::array();
+    Json joint_list = Json::array();
+    const Skin& reference_skin = reference.skins[skin];
+    for (size_t j = 0; j < joints.size(); ++j) {
+      const std::string& name = reference.nodes[reference_skin.joints[j]].name;
+      joint_list.push_back({{"name", name},
+                            {"position", {joints[j].position.x(), joints[j].position.y(), joints[j].position.z()}},
+                            {"chords", joints[j].chords_used},
+                            {"inside_reference", records[j].inside},
+                            {"inside_target", joints[j].inside_target}});
+      if (!joints[j].inside_target && records[j].inside) outside.push_back(name);
+    }
+    if (!outside.empty()) {
+      host.Warn(target.source.path, "skeleton", std::to_string(outside.size()) +
+                                                    " cloned joints lie outside the target mesh");
+    }
+    (*report)["seconds"] = timings;
+    (*report)["patches"] = patches;
+    (*report)["foldovers"] = foldovers;
+    (*report)["max_landmark_residual"] = residual;
+    (*report)["joints"] = joint_list;
+    (*report)["joints_outside_target"] = outside;
+    (*report)["weights"] = {{"interpolated_vertices", weight_report.interpolated_vertices},
+                            {"nearest_vertices", weight_report.nearest_vertices}};
+    (*report)["root_motion_scale"] = placement.root_motion_scale;
+    (*report)["target_parts"] = target_surface.part_count;
+    (*report)["target_filled_holes"] = target_surface.filled_holes;
+  }
+  return output;
+}
+
+}  // namespace rigcook::clone

@@ -1,0 +1,36 @@
+// Clones a reference character's rig onto a static target mesh: the whole
+// pipeline of Luo, Huang, Chen and Liu, "Cloning Skeleton-driven Animation to
+// Other Models", made robust for real assets.
+//
+//   landmarks -> cut loops -> conformal maps -> fold-over relaxation ->
+//   feature alignment -> overlay (correspondence) -> joints -> weights -> clips
+//
+// The output scene keeps the target's own primitives, materials and UVs (its
+// positions baked into its bind-pose scene space), and carries the reference's
+// skeleton (names, hierarchy, rest orientations) placed inside the target, one
+// skin with fresh inverse bind matrices, the transferred weights and every clip
+// of the reference retargeted to the target's proportions.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "correspondence.h"
+#include "landmarks.h"
+#include "rigcook/plugin_sdk.h"
+#include "rigcook/scene.h"
+
+namespace rigcook::clone {
+
+struct CloneOptions {
+  CorrespondenceOptions correspondence;
+  double max_landmark_distance = 0.05;  // landmark snap limit, fraction of the bounding-box diagonal
+};
+
+// report gets the JSON report: per-stage timings, patches, fold-over counts,
+// landmark residuals, joints found outside the target, warnings are added by
+// the caller.
+StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
+                         const LandmarkSet& reference_landmarks, const LandmarkSet& target_landmarks,
+                         const CloneOptions& options, plugin::Host& host, nlohmann::json* report);
+
+}  // namespace rigcook::clone

@@ -1,0 +1,310 @@
+#include "correspondence.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+
+#include <Eigen/SVD>
+
+#include "geometry/align_features.h"
+#include "geometry/cut_along_loops.h"
+#include "geometry/locate_points.h"
+#include "geometry/mesh_connectivity.h"
+#include "geometry/shortest_paths.h"
+
+namespace rigcook::clone {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// The normal of the plane that best fits the points: for the silhouette loop's
+// anchors, the body's front (or back) direction.
+Eigen::Vector3d PlaneNormal(const std::vector<Eigen::Vector3d>& points) {
+  if (points.size() < 3) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& p : points) centre += p;
+  centre /= static_cast<double>(points.size());
+  Eigen::MatrixXd centred(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i) centred.row(static_cast<Eigen::Index>(i)) = points[i] - centre;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeFullV);
+  const Eigen::Vector3d singular = svd.singularValues();
+  if (!(singular(1) > 1e-9 * std::max(1.0, singular(0)))) return Eigen::Vector3d::Zero();
+  return svd.matrixV().col(2);
+}
+
+// A patch's anchor sequence, rotated to start at its smallest landmark index:
+// corresponding patches of the two surfaces have the same sequence.
+std::vector<int> AnchorKey(const Patch& patch, const std::vector<int>& marker_landmark) {
+  std::vector<int> key;
+  for (int marker : patch.boundary_markers) key.push_back(marker_landmark[marker]);
+  if (!key.empty()) std::rotate(key.begin(), std::min_element(key.begin(), key.end()), key.end());
+  return key;
+}
+
+// Arc-length fractions of the anchors along the boundary, starting at the
+// anchor whose landmark is smallest; slots gets the matching boundary slots.
+std::vector<double> AnchorFractions(const Patch& patch, const std::vector<int>& marker_landmark,
+                                    std::vector<int>* slots) {
+  const int count = static_cast<int>(patch.boundary_markers.size());
+  int first = 0;
+  for (int k = 1; k < count; ++k) {
+    if (marker_landmark[patch.boundary_markers[k]] < marker_landmark[patch.boundary_markers[first]]) first = k;
+  }
+  const Eigen::Index boundary = patch.boundary.size();
+  std::vector<double> cumulative(static_cast<size_t>(boundary) + 1, 0.0);
+  const int start = patch.boundary_marker_slots[first];
+  for (Eigen::Index i = 0; i < boundary; ++i) {
+    const int a = patch.boundary[(start + i) % boundary];
+    const int b = patch.boundary[(start + i + 1) % boundary];
+    cumulative[i + 1] = cumulative[i] + (patch.V.row(a) - patch.V.row(b)).norm();
+  }
+  std::vector<double> fractions;
+  slots->clear();
+  for (int k = 0; k < count; ++k) {
+    const int slot = patch.boundary_marker_slots[(first + k) % count];
+    slots->push_back(slot);
+    const Eigen::Index offset = (slot - start + boundary) % boundary;
+    fractions.push_back(cumulative[offset] / cumulative[boundary]);
+  }
+  return fractions;
+}
+
+std::vector<bool> BoundaryFlags(const Patch& patch) {
+  std::vector<bool> fixed(static_cast<size_t>(patch.V.rows()), false);
+  for (Eigen::Index i = 0; i < patch.boundary.size(); ++i) fixed[patch.boundary[i]] = true;
+  return fixed;
+}
+
+struct TracedSurface {
+  std::vector<std::vector<int>> loops;
+  std::vector<Patch> patches;
+};
+
+Status TraceAndCut(const CharacterSurface& surface, const std::vector<int>& landmark_vertices,
+                   const std::vector<std::string>& names, const std::vector<std::vector<int>>& loops,
+                   double floor, const std::string& file, TracedSurface* traced) {
+  const MeshConnectivity connectivity(static_cast<int>(surface.V.rows()), surface.F);
+  std::vector<Eigen::Vector3d> first_loop_points;
+  for (int landmark : loops.front()) first_loop_points.push_back(surface.V.row(landmark_vertices[landmark]));
+  const std::vector<double> costs =
+      SilhouetteEdgeCosts(connectivity, surface.V, surface.F, PlaneNormal(first_loop_points), floor);
+  std::vector<char> used(static_cast<size_t>(surface.V.rows()), 0);
+  for (int v : landmark_vertices) used[v] = 1;
+  for (size_t l = 0; l < loops.size(); ++l) {
+    std::vector<int> anchors;
+    std::vector<std::string> anchor_names;
+    for (int landmark : loops[l]) {
+      anchors.push_back(landmark_vertices[landmark]);
+      anchor_names.push_back(names[landmark]);
+    }
+    std::vector<int> loop, slots;
+    Status traced_loop = TraceLoop(connectivity, costs, anchors, anchor_names, used, &loop, &slots);
+    if (!traced_loop.ok()) {
+      return InvalidInput(file, "cut loop " + std::to_string(l), traced_loop.message());
+    }
+    for (int v : loop) used[v] = 1;
+    traced->loops.push_back(std::move(loop));
+  }
+  StatusOr<std::vector<Patch>> patches =
+      CutAlongLoops(surface.V, surface.F, connectivity, traced->loops, landmark_vertices);
+  if (!patches.ok()) return InvalidInput(file, "", patches.status().message());
+  traced->patches = std::move(patches).value();
+  return Status::Ok();
+}
+
+}  // namespace
+
+Eigen::Vector3d PositionOf(const CharacterSurface& surface, const SurfacePoint& point) {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) p += point.barycentric[k] * surface.V.row(surface.F(point.face, k)).transpose();
+  return p;
+}
+
+struct SurfaceCorrespondence::Impl {
+  struct Pair {
+    Patch reference, target;
+    Eigen::MatrixXd reference_uv, target_uv;
+    std::unique_ptr<PointLocator> reference_locator, target_locator;
+  };
+  std::vector<Pair> pairs;
+  std::vector<std::pair<int, int>> reference_face_home;  // reference face -> (pair, local face)
+  std::vector<SurfacePoint> target_on_reference;
+  std::vector<PatchPairReport> reports;
+  std::vector<std::pair<std::string, double>> stage_seconds;
+};
+
+SurfaceCorrespondence::SurfaceCorrespondence() : impl_(new Impl) {}
+SurfaceCorrespondence::~SurfaceCorrespondence() = default;
+
+StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
+    const CharacterSurface& reference, const CharacterSurface& target, const Landmarks3& landmarks,
+    const std::vector<std::vector<int>>& loops, const CorrespondenceOptions& options,
+    plugin::Host& host) {
+  std::unique_ptr<SurfaceCorrespondence> result(new SurfaceCorrespondence);
+  Impl& impl = *result->impl_;
+  double cut_seconds = 0, map_seconds = 0, relax_seconds = 0, align_seconds = 0, overlay_seconds = 0;
+  auto start = Clock::now();
+  TracedSurface reference_cut, target_cut;
+  RIGCOOK_RETURN_IF_ERROR(TraceAndCut(reference, landmarks.reference_vertices, landmarks.names, loops,
+                                      options.silhouette_floor, "reference", &reference_cut));
+  RIGCOOK_RETURN_IF_ERROR(TraceAndCut(target, landmarks.target_vertices, landmarks.names, loops,
+                                      options.silhouette_floor, "target", &target_cut));
+  cut_seconds += Since(start);
+
+  // Markers are landmark indices here: CutAlongLoops was given all landmarks.
+  std::vector<int> marker_landmark(landmarks.names.size());
+  for (size_t i = 0; i < marker_landmark.size(); ++i) marker_landmark[i] = static_cast<int>(i);
+  std::map<std::vector<int>, int> target_by_key;
+  for (size_t p = 0; p < target_cut.patches.size(); ++p) {
+    target_by_key[AnchorKey(target_cut.patches[p], marker_landmark)] = static_cast<int>(p);
+  }
+  if (reference_cut.patches.size() != target_cut.patches.size() ||
+      target_by_key.size() != target_cut.patches.size()) {
+    return InvalidInput("", "patches", "the cut loops split the reference into " +
+                                           std::to_string(reference_cut.patches.size()) +
+                                           " patches and the target into " +
+                                           std::to_string(target_cut.patches.size()) +
+                                           " that cannot be told apart by their anchors");
+  }
+  impl.reference_face_home.assign(static_cast<size_t>(reference.F.rows()), {-1, -1});
+  impl.target_on_reference.assign(static_cast<size_t>(target.V.rows()), SurfacePoint{});
+
+  for (Patch& reference_patch : reference_cut.patches) {
+    const std::vector<int> key = AnchorKey(reference_patch, marker_landmark);
+    const auto found = target_by_key.find(key);
+    if (found == target_by_key.end()) {
+      return InvalidInput("", "patches", "a reference patch has no target patch with the same anchors");
+    }
+    Impl::Pair pair;
+    pair.reference = std::move(reference_patch);
+    pair.target = std::move(target_cut.patches[found->second]);
+    PatchPairReport report;
+    for (int landmark : key) report.anchors.push_back(landmarks.names[landmark]);
+    report.reference_triangles = static_cast<int>(pair.reference.F.rows());
+    report.target_triangles = static_cast<int>(pair.target.F.rows());
+
+    // Same anchor angles on both sides: the mean of the two arc-length fractions.
+    start = Clock::now();
+    std::vector<int> reference_slots, target_slots;
+    const std::vector<double> reference_fractions = AnchorFractions(pair.reference, marker_landmark, &reference_slots);
+    const std::vector<double> target_fractions = AnchorFractions(pair.target, marker_landmark, &target_slots);
+    std::vector<double> angles;
+    for (size_t k = 0; k < reference_fractions.size(); ++k) {
+      angles.push_back(M_PI * (reference_fractions[k] + target_fractions[k]));
+    }
+    const Eigen::MatrixXd reference_boundary =
+        PlaceBoundaryOnCircle(pair.reference.V, pair.reference.boundary, reference_slots, angles);
+    const Eigen::MatrixXd target_boundary =
+        PlaceBoundaryOnCircle(pair.target.V, pair.target.boundary, target_slots, angles);
+    RIGCOOK_ASSIGN_OR_RETURN(auto reference_solver,
+                             ConformalMapSolver::Create(pair.reference.V, pair.reference.F,
+                                                        pair.reference.boundary, options.conformal));
+    RIGCOOK_ASSIGN_OR_RETURN(auto target_solver, ConformalMapSolver::Create(pair.target.V, pair.target.F,
+                                                                            pair.target.boundary, options.conformal));
+    RIGCOOK_RETURN_IF_ERROR(reference_solver->Solve(reference_boundary, &pair.reference_uv));
+    RIGCOOK_RETURN_IF_ERROR(target_solver->Solve(target_boundary, &pair.target_uv));
+    map_seconds += Since(start);
+
+    start = Clock::now();
+    report.reference_foldovers = CountFoldovers(pair.reference_uv, pair.reference.F);
+    report.target_foldovers = CountFoldovers(pair.target_uv, pair.target.F);
+    const std::vector<bool> reference_fixed = BoundaryFlags(pair.reference);
+    const std::vector<bool> target_fixed = BoundaryFlags(pair.target);
+    const RelaxationResult reference_relaxed =
+        RelaxFoldovers(pair.reference.V, pair.reference.F, reference_fixed, options.relaxation, &pair.reference_uv);
+    const RelaxationResult target_relaxed =
+        RelaxFoldovers(pair.target.V, pair.target.F, target_fixed, options.relaxation, &pair.target_uv);
+    report.relaxed_vertices = reference_relaxed.relaxed_vertices + target_relaxed.relaxed_vertices;
+    report.relaxation_fallback = reference_relaxed.used_fallback || target_relaxed.used_fallback;
+    relax_seconds += Since(start);
+
+    // Interior landmarks present in both patches pull the target's embedding
+    // onto the reference's.
+    start = Clock::now();
+    std::map<int, int> reference_local, target_local;
+    for (size_t v = 0; v < pair.reference.mesh_vertex.size(); ++v) reference_local[pair.reference.mesh_vertex[v]] = static_cast<int>(v);
+    for (size_t v = 0; v < pair.target.mesh_vertex.size(); ++v) target_local[pair.target.mesh_vertex[v]] = static_cast<int>(v);
+    std::vector<int> features;
+    std::vector<Eigen::Vector2d> targets;
+    for (size_t i = 0; i < landmarks.names.size(); ++i) {
+      const auto in_reference = reference_local.find(landmarks.reference_vertices[i]);
+      const auto in_target = target_local.find(landmarks.target_vertices[i]);
+      const bool reference_inside = in_reference != reference_local.end() && !reference_fixed[in_reference->second];
+      const bool target_inside = in_target != target_local.end() && !target_fixed[in_target->second];
+      if (reference_inside && target_inside) {
+        features.push_back(in_target->second);
+        targets.push_back(pair.reference_uv.row(in_reference->second).transpose());
+        report.aligned_landmarks.push_back(landmarks.names[i]);
+      } else if (reference_inside != target_inside &&
+                 (in_reference != reference_local.end() || in_target != target_local.end())) {
+        host.Warn("", "landmark '" + landmarks.names[i] + "'",
+                  "lies in corresponding patches on one character only; not used for alignment");
+      }
+    }
+    if (!features.empty()) {
+      Eigen::MatrixXd target_positions(static_cast<Eigen::Index>(targets.size()), 2);
+      for (size_t i = 0; i < targets.size(); ++i) target_positions.row(static_cast<Eigen::Index>(i)) = targets[i].transpose();
+      RIGCOOK_ASSIGN_OR_RETURN(AlignmentResult aligned,
+                               AlignFeatures(pair.target.F, target_fixed, features, target_positions,
+                                             AlignmentOptions{}, &pair.target_uv));
+      report.max_landmark_residual = aligned.max_residual;
+    }
+    report.remaining_foldovers = CountFoldovers(pair.reference_uv, pair.reference.F) +
+                                 CountFoldovers(pair.target_uv, pair.target.F);
+    align_seconds += Since(start);
+
+    start = Clock::now();
+    pair.reference_locator = std::make_unique<PointLocator>(pair.reference_uv, pair.reference.F);
+    pair.target_locator = std::make_unique<PointLocator>(pair.target_uv, pair.target.F);
+    const int pair_index = static_cast<int>(impl.pairs.size());
+    for (size_t f = 0; f < pair.reference.mesh_face.size(); ++f) {
+      impl.reference_face_home[pair.reference.mesh_face[f]] = {pair_index, static_cast<int>(f)};
+    }
+    for (size_t v = 0; v < pair.target.mesh_vertex.size(); ++v) {
+      SurfacePoint& out = impl.target_on_reference[pair.target.mesh_vertex[v]];
+      if (out.face >= 0) continue;  // a cut vertex, already placed from its first patch
+      const PointLocation location = pair.reference_locator->Locate(pair.target_uv.row(static_cast<Eigen::Index>(v)).transpose());
+      if (location.triangle < 0) continue;
+      out.face = pair.reference.mesh_face[location.triangle];
+      out.barycentric = location.barycentric;
+    }
+    overlay_seconds += Since(start);
+    impl.reports.push_back(std::move(report));
+    impl.pairs.push_back(std::move(pair));
+  }
+  impl.stage_seconds = {{"cut", cut_seconds},
+                        {"conformal_map", map_seconds},
+                        {"relax_foldovers", relax_seconds},
+                        {"align_features", align_seconds},
+                        {"overlay", overlay_seconds}};
+  return result;
+}
+
+const SurfacePoint& SurfaceCorrespondence::TargetVertexOnReference(int target_vertex) const {
+  return impl_->target_on_reference[target_vertex];
+}
+
+SurfacePoint SurfaceCorrespondence::ReferencePointOnTarget(const SurfacePoint& point) const {
+  const auto [pair_index, local_face] = impl_->reference_face_home[point.face];
+  if (pair_index < 0) return SurfacePoint{};
+  const Impl::Pair& pair = impl_->pairs[pair_index];
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    uv += point.barycentric[k] * pair.reference_uv.row(pair.reference.F(local_face, k)).transpose();
+  }
+  const PointLocation location = pair.target_locator->Locate(uv);
+  if (location.triangle < 0) return SurfacePoint{};
+  return SurfacePoint{pair.target.mesh_face[location.triangle], location.barycentric};
+}
+
+const std::vector<PatchPairReport>& SurfaceCorrespondence::reports() const { return impl_->reports; }
+
+const std::vector<std::pair<std::string, double>>& SurfaceCorrespondence::stage_seconds() const {
+  return impl_->stage_seconds;
+}
+
+}  // namespace rigcook::clone

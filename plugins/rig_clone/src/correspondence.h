@@ -1,0 +1,78 @@
+// The consistent parameterization of two characters (paper section 4): cut
+// both along the same loops, map each pair of corresponding patches onto the
+// unit disk with matching boundaries, relax fold-overs, align the interior
+// landmarks, then overlay the embeddings to relate every point of one surface
+// to a point of the other.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "character_surface.h"
+#include "geometry/conformal_map.h"
+#include "geometry/relax_foldovers.h"
+#include "rigcook/plugin_sdk.h"
+
+namespace rigcook::clone {
+
+// A point on a CharacterSurface: a face of its F and barycentric weights.
+struct SurfacePoint {
+  int face = -1;
+  Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();
+};
+
+Eigen::Vector3d PositionOf(const CharacterSurface& surface, const SurfacePoint& point);
+
+struct CorrespondenceOptions {
+  ConformalMapOptions conformal;
+  RelaxationOptions relaxation;
+  double silhouette_floor = 0.05;  // cut path cost: length * (floor + |n . front|)
+};
+
+// What happened to one pair of patches, for the report.
+struct PatchPairReport {
+  std::vector<std::string> anchors;  // boundary anchors in order
+  int reference_triangles = 0, target_triangles = 0;
+  int reference_foldovers = 0, target_foldovers = 0;  // after the conformal map
+  int relaxed_vertices = 0;
+  bool relaxation_fallback = false;
+  int remaining_foldovers = 0;  // after relaxation and alignment (must be 0)
+  std::vector<std::string> aligned_landmarks;
+  double max_landmark_residual = 0;  // relative to the domain diameter
+};
+
+struct Landmarks3 {
+  std::vector<std::string> names;
+  std::vector<int> reference_vertices;  // into the reference surface's V
+  std::vector<int> target_vertices;     // into the target surface's V
+};
+
+class SurfaceCorrespondence {
+ public:
+  // loops: landmark indices (into landmarks) of each closed cut loop.
+  static StatusOr<std::unique_ptr<SurfaceCorrespondence>> Build(
+      const CharacterSurface& reference, const CharacterSurface& target,
+      const Landmarks3& landmarks, const std::vector<std::vector<int>>& loops,
+      const CorrespondenceOptions& options, plugin::Host& host);
+  ~SurfaceCorrespondence();
+
+  // Where a target surface vertex (a row of target.V on the main body) lies on
+  // the reference surface. face is -1 for vertices off the main body.
+  const SurfacePoint& TargetVertexOnReference(int target_vertex) const;
+  // Where a point of the reference surface lies on the target surface.
+  SurfacePoint ReferencePointOnTarget(const SurfacePoint& point) const;
+
+  const std::vector<PatchPairReport>& reports() const;
+  // Seconds spent per stage: cut, conformal_map, relax_foldovers, align_features, overlay.
+  const std::vector<std::pair<std::string, double>>& stage_seconds() const;
+
+ private:
+  SurfaceCorrespondence();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rigcook::clone

@@ -1,0 +1,101 @@
+#include "transfer_weights.h"
+
+#include <map>
+
+#include <nanoflann.hpp>
+
+#include "rigcook/mesh_repair.h"
+
+namespace rigcook::clone {
+namespace {
+
+// Sums weighted influences into at most 4, renormalized.
+class InfluenceBlend {
+ public:
+  void Add(const Influences& influences, double weight) {
+    for (int k = 0; k < kMaxInfluences; ++k) {
+      if (influences.weights[k] <= 0 || weight <= 0) continue;
+      int slot = 0;
+      while (slot < count_ && joints_[slot] != influences.joints[k]) ++slot;
+      if (slot == count_) {
+        if (count_ == kCapacity) continue;
+        joints_[count_] = influences.joints[k];
+        weights_[count_++] = 0;
+      }
+      weights_[slot] += static_cast<float>(weight * influences.weights[k]);
+    }
+  }
+  Influences Result() const {
+    Influences out;
+    ReduceInfluences(joints_, weights_, static_cast<size_t>(count_), 0, &out.joints, &out.weights);
+    return out;
+  }
+
+ private:
+  static constexpr int kCapacity = 16;
+  uint32_t joints_[kCapacity] = {};
+  float weights_[kCapacity] = {};
+  int count_ = 0;
+};
+
+}  // namespace
+
+std::vector<Influences> ReferenceInfluences(const Scene& scene, const CharacterSurface& reference) {
+  std::vector<Influences> influences(static_cast<size_t>(reference.V.rows()));
+  std::vector<char> assigned(influences.size(), 0);
+  for (const PrimitiveSpan& span : reference.primitives) {
+    const Primitive& primitive = scene.meshes[span.mesh].primitives[span.primitive];
+    for (int v = 0; v < span.vertex_count; ++v) {
+      const int welded = reference.welded.welded_of_input[span.first_vertex + v];
+      if (assigned[welded]) continue;
+      assigned[welded] = 1;
+      influences[welded] = {primitive.joints[v], primitive.weights[v]};
+    }
+  }
+  // Fill centres: every fill face is (rim, rim, centre).
+  std::map<int, InfluenceBlend> centres;
+  for (Eigen::Index f = reference.fill_face_begin; f < reference.F.rows(); ++f) {
+    centres[reference.F(f, 2)].Add(influences[reference.F(f, 0)], 1.0);
+  }
+  for (const auto& [centre, blend] : centres) influences[centre] = blend.Result();
+  return influences;
+}
+
+std::vector<Influences> TransferWeights(const std::vector<Influences>& reference_influences,
+                                        const CharacterSurface& reference,
+                                        const SurfaceCorrespondence& correspondence,
+                                        const CharacterSurface& target,
+                                        WeightTransferReport* report) {
+  const int welded = static_cast<int>(target.welded.V.rows());
+  std::vector<Influences> result(static_cast<size_t>(welded));
+  std::vector<char> done(static_cast<size_t>(welded), 0);
+  std::vector<int> placed;
+  for (int v = 0; v < welded; ++v) {
+    if (!target.on_main_body[v]) continue;
+    const SurfacePoint& point = correspondence.TargetVertexOnReference(v);
+    if (point.face < 0) continue;
+    InfluenceBlend blend;
+    for (int k = 0; k < 3; ++k) blend.Add(reference_influences[reference.F(point.face, k)], point.barycentric[k]);
+    result[v] = blend.Result();
+    done[v] = 1;
+    placed.push_back(v);
+    ++report->interpolated_vertices;
+  }
+  if (placed.empty()) return result;
+  Eigen::MatrixXd points(static_cast<Eigen::Index>(placed.size()), 3);
+  for (size_t i = 0; i < placed.size(); ++i) points.row(static_cast<Eigen::Index>(i)) = target.welded.V.row(placed[i]);
+  using Tree = nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>;
+  const Tree tree(3, std::cref(points), 10);
+  for (int v = 0; v < welded; ++v) {
+    if (done[v]) continue;
+    const Eigen::Vector3d query = target.welded.V.row(v).transpose();
+    Eigen::Index nearest = 0;
+    double distance_squared = 0;
+    tree.query(query.data(), 1, &nearest, &distance_squared);
+    result[v] = result[placed[static_cast<size_t>(nearest)]];
+    ++report->nearest_vertices;
+  }
+  return result;
+}
+
+}  // namespace rigcook::clone

@@ -1,0 +1,38 @@
+// Binding weights transfer (paper section 5.2): a target vertex takes the
+// barycentric blend of the weights of the reference triangle it corresponds
+// to, cut to the four largest influences and renormalized. Vertices off the
+// target's main body (eyes, teeth, buttons) take the weights of the nearest
+// main-body vertex, so no vertex is left unweighted.
+#pragma once
+
+#include <vector>
+
+#include "character_surface.h"
+#include "correspondence.h"
+#include "rigcook/scene.h"
+
+namespace rigcook::clone {
+
+struct Influences {
+  Joints4 joints = {0, 0, 0, 0};  // into the skin's joint list
+  Float4 weights = {1, 0, 0, 0};
+};
+
+// Influences of every reference surface vertex (rows of reference.V): a welded
+// vertex takes those of its first input vertex; a hole's fill centre the blend
+// of the hole's rim.
+std::vector<Influences> ReferenceInfluences(const Scene& scene, const CharacterSurface& reference);
+
+struct WeightTransferReport {
+  int interpolated_vertices = 0;  // from the correspondence
+  int nearest_vertices = 0;       // from the nearest main-body vertex
+};
+
+// Influences per target welded vertex (rows of target.welded.V).
+std::vector<Influences> TransferWeights(const std::vector<Influences>& reference_influences,
+                                        const CharacterSurface& reference,
+                                        const SurfaceCorrespondence& correspondence,
+                                        const CharacterSurface& target,
+                                        WeightTransferReport* report);
+
+}  // namespace rigcook::clone

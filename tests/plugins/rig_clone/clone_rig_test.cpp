@@ -1,0 +1,125 @@
+// The whole cloning pipeline on CesiumMan cloned onto itself: joints and
+// weights must come back as they were.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "clone_rig.h"
+#include "rigcook/pipeline.h"
+#include "support/test_support.h"
+
+namespace rigcook::clone {
+namespace {
+
+using nlohmann::json;
+
+struct Loaded {
+  PluginRegistry registry = PluginRegistry::Discover({testing::PluginDirectory()});
+  Reporter reporter;
+  Scene Read(const std::string& path) {
+    StatusOr<Scene> scene = ReadScene(registry, path, {}, reporter);
+    EXPECT_TRUE(scene.ok()) << scene.status().message();
+    return scene.ok() ? std::move(scene).value() : Scene();
+  }
+};
+
+Eigen::Vector3d At(const Primitive& p, size_t v) {
+  return Eigen::Vector3d(p.positions[v][0], p.positions[v][1], p.positions[v][2]);
+}
+
+// Silhouette landmarks of CesiumMan in its bind space (Z up, facing +X, its
+// left on +Y), found from the geometry so that no asset data is copied.
+LandmarkSet CesiumLandmarks(const Primitive& body) {
+  auto extreme = [&](auto score) {
+    size_t best = 0;
+    for (size_t v = 1; v < body.vertex_count(); ++v) {
+      if (score(At(body, v)) > score(At(body, best))) best = v;
+    }
+    return At(body, best);
+  };
+  LandmarkSet set;
+  set.file = "cesium.landmarks.json";
+  auto add = [&](const std::string& name, const Eigen::Vector3d& p) { set.landmarks.push_back({name, p}); };
+  add("head_top", extreme([](const Eigen::Vector3d& p) { return p.z(); }));
+  add("l_hand_tip", extreme([](const Eigen::Vector3d& p) { return p.y(); }));
+  add("r_hand_tip", extreme([](const Eigen::Vector3d& p) { return -p.y(); }));
+  add("l_toe", extreme([](const Eigen::Vector3d& p) { return p.y() > 0 && p.z() < 0.1 ? p.x() : -1e9; }));
+  add("r_toe", extreme([](const Eigen::Vector3d& p) { return p.y() < 0 && p.z() < 0.1 ? p.x() : -1e9; }));
+  // The crotch: the lowest point of the body on the mid-plane, above the feet.
+  add("crotch", extreme([](const Eigen::Vector3d& p) {
+        return std::fabs(p.y()) < 0.02 && p.z() > 0.2 && p.z() < 0.9 ? -p.z() : -1e9;
+      }));
+  return set;
+}
+
+LandmarkSet Transformed(const LandmarkSet& set, const Matrix4& m) {
+  LandmarkSet out = set;
+  for (Landmark& landmark : out.landmarks) {
+    const Float3 p = TransformPoint(m, {static_cast<float>(landmark.position.x()), static_cast<float>(landmark.position.y()),
+                                        static_cast<float>(landmark.position.z())});
+    landmark.position = Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+  return out;
+}
+
+TEST(CloneRig, CesiumManOntoItselfReproducesJointsAndWeights) {
+  RIGCOOK_REQUIRE_SHARED_ASSET(path, "khronos/cesium_man.gltf");
+  Loaded loaded;
+  const Scene reference = loaded.Read(path);
+  const Scene target = loaded.Read(path);
+  const Primitive& body = reference.meshes[0].primitives[0];
+  const LandmarkSet reference_landmarks = CesiumLandmarks(body);
+  const std::vector<Matrix4> world = ComputeWorldMatrices(reference);
+  const Matrix4 body_to_world = world[1];  // the mesh node, under the Z-up root
+  const LandmarkSet target_landmarks = Transformed(reference_landmarks, body_to_world);
+
+  plugin::Host host(nullptr);
+  json report;
+  StatusOr<Scene> cloned = CloneRig(reference, target, reference_landmarks, target_landmarks, CloneOptions{}, host, &report);
+  ASSERT_TRUE(cloned.ok()) << cloned.status().message();
+  EXPECT_EQ(report["foldovers"], 0) << report.dump(2);
+  std::printf("%s\n", report["seconds"].dump().c_str());
+
+  // Joints: the reference's bind positions carried to the target's (world) space.
+  const double height = 1.5066;
+  const Skin& reference_skin = reference.skins[0];
+  const Skin& skin = cloned->skins[0];
+  ASSERT_EQ(skin.joints.size(), reference_skin.joints.size());
+  const std::vector<Matrix4> cloned_world = ComputeWorldMatrices(*cloned);
+  double worst_joint = 0;
+  for (size_t j = 0; j < skin.joints.size(); ++j) {
+    const Matrix4 bind = cloned_world[skin.joints[j]];
+    const Float3 expected = TransformPoint(world[reference_skin.joints[j]], {0, 0, 0});
+    const double error = std::sqrt(std::pow(bind[12] - expected[0], 2) + std::pow(bind[13] - expected[1], 2) +
+                                   std::pow(bind[14] - expected[2], 2));
+    worst_joint = std::max(worst_joint, error);
+    EXPECT_EQ(cloned->nodes[skin.joints[j]].name, reference.nodes[reference_skin.joints[j]].name);
+  }
+  EXPECT_LT(worst_joint, 1e-5 * height);
+
+  // Weights, vertex by vertex (the target keeps its own vertex order).
+  const Primitive& cloned_body = cloned->meshes[0].primitives[0];
+  ASSERT_EQ(cloned_body.vertex_count(), body.vertex_count());
+  double worst_weight = 0;
+  for (size_t v = 0; v < body.vertex_count(); ++v) {
+    std::map<int, double> difference;
+    for (int k = 0; k < 4; ++k) {
+      difference[body.joints[v][k]] += body.weights[v][k];
+      difference[cloned_body.joints[v][k]] -= cloned_body.weights[v][k];
+    }
+    double l1 = 0;
+    for (const auto& entry : difference) l1 += std::fabs(entry.second);
+    worst_weight = std::max(worst_weight, 0.5 * l1);
+  }
+  EXPECT_LT(worst_weight, 1e-5);
+  std::printf("self-clone: worst joint error %.3g m (%.3g%% of height), worst weight error %.3g\n", worst_joint,
+              100 * worst_joint / height, worst_weight);
+  EXPECT_EQ(cloned->animations.size(), reference.animations.size());
+  EXPECT_TRUE(cloned->Validate().ok());
+}
+
+}  // namespace
+}  // namespace rigcook::clone
