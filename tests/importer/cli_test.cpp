@@ -60,11 +60,18 @@ TEST(Cli, VersionHelpAndUsage) {
   EXPECT_EQ(RunCli("no-such-command").exit_code, 2);
 }
 
-TEST(Cli, CloneParsesItsArgumentsAndSaysItIsNotAvailable) {
+TEST(Cli, CloneRefusesMissingInputsAndLandmarks) {
   const std::string output = ScratchPath("clone.glb");
-  const CommandResult result = RunCli("clone --reference ref.glb --target body.obj --out " + ShellQuote(output));
-  EXPECT_EQ(result.exit_code, 1);
-  EXPECT_NE(result.standard_error.find("not available"), std::string::npos) << result.standard_error;
+  const std::string reference = WriteGltf("ref.gltf", SingleTriangleGltf());
+  const CommandResult no_landmarks =
+      RunCli("clone --reference " + ShellQuote(reference) + " --target " + ShellQuote(reference) + " --out " + ShellQuote(output));
+  EXPECT_EQ(no_landmarks.exit_code, 1);
+  EXPECT_NE(no_landmarks.standard_error.find("no landmarks"), std::string::npos) << no_landmarks.standard_error;
+  EXPECT_NE(no_landmarks.standard_error.find("ref.landmarks.json"), std::string::npos) << no_landmarks.standard_error;
+  EXPECT_FALSE(FileExists(output));
+  const CommandResult missing = RunCli("clone --reference absent.glb --target absent.obj --reference-landmarks a.json "
+                                       "--target-landmarks b.json --out " + ShellQuote(output));
+  EXPECT_EQ(missing.exit_code, 1);
   EXPECT_FALSE(FileExists(output));
   EXPECT_EQ(RunCli("clone --target body.obj --out x.glb").exit_code, 2) << "--reference is required";
 }

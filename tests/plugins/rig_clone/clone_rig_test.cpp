@@ -123,3 +123,60 @@ TEST(CloneRig, CesiumManOntoItselfReproducesJointsAndWeights) {
 
 }  // namespace
 }  // namespace rigcook::clone
+
+namespace rigcook::clone {
+namespace {
+
+std::string WriteLandmarks(const LandmarkSet& set, const std::string& path) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Landmark& landmark : set.landmarks) {
+    list.push_back({{"name", landmark.name}, {"position", {landmark.position.x(), landmark.position.y(), landmark.position.z()}}});
+  }
+  testing::WriteFileBytes(path, nlohmann::json{{"landmarks", list}}.dump());
+  return path;
+}
+
+TEST(CloneCli, WritesAValidCookedFileAndAReport) {
+  RIGCOOK_REQUIRE_SHARED_ASSET(path, "khronos/cesium_man.gltf");
+  Loaded loaded;
+  const Scene reference = loaded.Read(path);
+  const LandmarkSet landmarks = CesiumLandmarks(reference.meshes[0].primitives[0]);
+  const std::string reference_landmarks = WriteLandmarks(landmarks, testing::ScratchPath("ref.landmarks.json"));
+  const std::string target_landmarks =
+      WriteLandmarks(Transformed(landmarks, ComputeWorldMatrices(reference)[1]), testing::ScratchPath("target.landmarks.json"));
+  const std::string output = testing::OutputPath("cesium_on_cesium.glb");
+  const std::string report_path = testing::ScratchPath("report.json");
+  const testing::CommandResult result = testing::RunCli(
+      "-q clone --reference " + testing::ShellQuote(path) + " --target " + testing::ShellQuote(path) +
+      " --reference-landmarks " + testing::ShellQuote(reference_landmarks) + " --target-landmarks " +
+      testing::ShellQuote(target_landmarks) + " --out " + testing::ShellQuote(output) + " --report " +
+      testing::ShellQuote(report_path));
+  ASSERT_EQ(result.exit_code, 0) << result.standard_error;
+  const Scene cooked = loaded.Read(output);
+  EXPECT_TRUE(cooked.source.draco_compressed);
+  ASSERT_EQ(cooked.skins.size(), 1u);
+  EXPECT_EQ(cooked.skins[0].joints.size(), 19u);
+  EXPECT_EQ(cooked.animations.size(), 1u);
+  const nlohmann::json report = nlohmann::json::parse(testing::ReadFileBytes(report_path));
+  EXPECT_EQ(report["foldovers"], 0);
+  EXPECT_TRUE(report.contains("warnings"));
+  EXPECT_TRUE(report["seconds"].contains("conformal_map"));
+  EXPECT_LT(report["max_landmark_residual"].get<double>(), 1e-6);
+}
+
+TEST(CloneCli, BadLandmarksLeaveNoOutput) {
+  RIGCOOK_REQUIRE_SHARED_ASSET(path, "khronos/cesium_man.gltf");
+  const std::string landmarks = testing::ScratchPath("bad.landmarks.json");
+  testing::WriteFileBytes(landmarks, R"({"landmarks": [{"name": "head_top", "position": [0, 0, 99]}]})");
+  const std::string output = testing::ScratchPath("never.glb");
+  const testing::CommandResult result = testing::RunCli(
+      "clone --reference " + testing::ShellQuote(path) + " --target " + testing::ShellQuote(path) +
+      " --reference-landmarks " + testing::ShellQuote(landmarks) + " --target-landmarks " +
+      testing::ShellQuote(landmarks) + " --out " + testing::ShellQuote(output));
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_FALSE(testing::FileExists(output));
+  EXPECT_NE(result.standard_error.find("bad.landmarks.json"), std::string::npos) << result.standard_error;
+}
+
+}  // namespace
+}  // namespace rigcook::clone

@@ -30,13 +30,16 @@ Eigen::Vector2d Corner(const Mesh& mesh, int triangle, int k) {
   return mesh.UV.row(mesh.F(triangle, k)).transpose();
 }
 
-double Cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); }
+double Cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+  return u.x() * v.y() - u.y() * v.x();
+}
 
 double DoubleArea(const Mesh& mesh, int t) {
   return Cross(Corner(mesh, t, 1) - Corner(mesh, t, 0), Corner(mesh, t, 2) - Corner(mesh, t, 0));
 }
 
-double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
   const double length_squared = ab.squaredNorm();
   const double t = length_squared == 0 ? 0 : std::clamp((p - a).dot(ab) / length_squared, 0.0, 1.0);
@@ -100,7 +103,8 @@ double Slack(const Eigen::Vector2d& p, double distance = 0) {
 
 // A point inside the mesh: located in a triangle that holds it (the lowest
 // index when several hold it strictly), at distance 0, reconstructed to 1e-12.
-void ExpectInsideAgreement(const Mesh& mesh, const PointLocator& locator, const Eigen::Vector2d& p) {
+void ExpectInsideAgreement(const Mesh& mesh, const PointLocator& locator,
+                           const Eigen::Vector2d& p) {
   const PointLocation location = locator.Locate(p);
   ASSERT_GE(location.triangle, 0);
   ASSERT_LT(location.triangle, mesh.F.rows());
@@ -251,7 +255,8 @@ TEST(LocatePointsTest, InsidePointsAgreeWithBruteForceOnJitteredGrid) {
     std::mt19937 random(2);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     for (int i = 0; i < 4000; ++i) {
-      ExpectInsideAgreement(mesh, locator, Eigen::Vector2d(unit(random), unit(random)).array() + offset);
+      ExpectInsideAgreement(mesh, locator,
+                            Eigen::Vector2d(unit(random), unit(random)).array() + offset);
     }
   }
 }
@@ -372,7 +377,8 @@ TEST(LocatePointsTest, GapsBetweenTrianglesGetTheNearestTriangle) {
   Mesh mesh;
   std::vector<int> kept;
   for (int t = 0; t < grid.F.rows(); ++t) {
-    const Eigen::Vector2d centroid = (Corner(grid, t, 0) + Corner(grid, t, 1) + Corner(grid, t, 2)) / 3;
+    const Eigen::Vector2d centroid =
+        (Corner(grid, t, 0) + Corner(grid, t, 1) + Corner(grid, t, 2)) / 3;
     if ((centroid - Eigen::Vector2d(0.6, 0.4)).norm() > 0.2) kept.push_back(t);
   }
   mesh.UV.resize(3 * kept.size(), 2);
@@ -381,7 +387,8 @@ TEST(LocatePointsTest, GapsBetweenTrianglesGetTheNearestTriangle) {
     const Eigen::Vector2d centroid =
         (Corner(grid, kept[t], 0) + Corner(grid, kept[t], 1) + Corner(grid, kept[t], 2)) / 3;
     for (int k = 0; k < 3; ++k) {
-      mesh.UV.row(3 * t + k) = (centroid + 0.97 * (Corner(grid, kept[t], k) - centroid)).transpose();
+      mesh.UV.row(3 * t + k) =
+          (centroid + 0.97 * (Corner(grid, kept[t], k) - centroid)).transpose();
       mesh.F(t, k) = 3 * t + k;
     }
   }
@@ -411,11 +418,13 @@ TEST(LocatePointsTest, DegenerateTrianglesAreNeverReturned) {
   mesh.UV.row(above) << 0, 2;
   mesh.UV.row(above + 1) << 3, 3;
   const int left_bottom = 0, left_middle = 8 * side, left_top = 16 * side, center = 8 * side + 8;
-  const std::vector<Eigen::Vector3i> degenerate = {
-      {center, center, center},           {center, center, center + 1},
-      {left_bottom, left_middle, left_top}, {left_top, left_middle, left_bottom},
-      {left_middle, above, left_top},       {center, above + 1, above + 1},
-      {left_top, above + 1, above + 1}};
+  const std::vector<Eigen::Vector3i> degenerate = {{center, center, center},
+                                                   {center, center, center + 1},
+                                                   {left_bottom, left_middle, left_top},
+                                                   {left_top, left_middle, left_bottom},
+                                                   {left_middle, above, left_top},
+                                                   {center, above + 1, above + 1},
+                                                   {left_top, above + 1, above + 1}};
   // Interleave them at low indices so that they would win any tie.
   Eigen::MatrixXi F(mesh.F.rows() + static_cast<int>(degenerate.size()), 3);
   int row = 0, next_grid = 0;
@@ -434,8 +443,12 @@ TEST(LocatePointsTest, DegenerateTrianglesAreNeverReturned) {
   const PointLocator locator(mesh.UV, mesh.F);
   std::mt19937 random(17);
   std::uniform_real_distribution<double> unit(0.0, 1.0), around(-1.0, 4.0);
-  for (int i = 0; i < 2000; ++i) ExpectInsideAgreement(mesh, locator, Eigen::Vector2d(unit(random), unit(random)));
-  for (int v = 0; v < side * side; ++v) ExpectInsideAgreement(mesh, locator, mesh.UV.row(v).transpose());
+  for (int i = 0; i < 2000; ++i) {
+    ExpectInsideAgreement(mesh, locator, Eigen::Vector2d(unit(random), unit(random)));
+  }
+  for (int v = 0; v < side * side; ++v) {
+    ExpectInsideAgreement(mesh, locator, mesh.UV.row(v).transpose());
+  }
   for (int i = 0; i < 1000; ++i) {
     const Eigen::Vector2d p(around(random), around(random));
     if (BruteMinDistance(mesh, p) > 0) ExpectNearestAgreement(mesh, locator, p);

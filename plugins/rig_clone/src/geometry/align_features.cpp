@@ -56,6 +56,9 @@ constexpr double kLaggingFraction = 1.0 / 16;
 // it, so that impossible targets end the loop long before max_iterations.
 constexpr int kProgressWindow = 32;
 constexpr double kMinProgress = 0.01;
+// A feature steers round another whose path relative to it would pass closer
+// than this many of the longer of their ring edges.
+constexpr double kClearanceEdges = 3;
 // Gauss-Seidel sweeps of shape relaxation after each step taken.
 constexpr int kRelaxationSweeps = 2;
 // When a step is refused, features whose share of the displacement at a vertex
@@ -549,6 +552,19 @@ class FeatureFlow {
       const std::optional<Eigen::Vector2d> stop = fixed_set_.StopBeforeCrossing(start, target);
       if (stop) goals_.row(row) = stop->transpose();
     }
+    std::vector<int> feature_of_vertex(fixed.size(), -1);
+    for (size_t k = 0; k < features.size(); ++k) feature_of_vertex[features[k]] = static_cast<int>(k);
+    ring_edges_.assign(features.size(), 0);
+    for (Eigen::Index t = 0; t < F.rows(); ++t) {
+      for (int corner = 0; corner < 3; ++corner) {
+        const int k = feature_of_vertex[F(t, corner)];
+        if (k < 0) continue;
+        for (int other = 1; other < 3; ++other) {
+          const double length = (Row(uv, F(t, (corner + other) % 3)) - Row(uv, F(t, corner))).norm();
+          ring_edges_[k] = std::max(ring_edges_[k], length);
+        }
+      }
+    }
     UpdateAreas(uv);
     const Eigen::Index feature_count = static_cast<Eigen::Index>(features.size());
     field_.positions.resize(feature_count, 2);
@@ -561,12 +577,15 @@ class FeatureFlow {
   bool PlanStep(const Eigen::MatrixXd& uv) {
     const int feature_count = static_cast<int>(features_.size());
     const bool window_ends = ++plans_ % kProgressWindow == 0;
-    std::vector<double> fractions(features_.size(), 0);  // of the remaining way
+    for (int k = 0; k < feature_count; ++k) {
+      field_.positions.row(k) = uv.row(features_[k]);
+    }
+    std::vector<double> fractions(features_.size(), 0);  // of the way to the aim
+    aims_ = goals_;
     bool any_can_move = false;
     double common_fraction = 1;
     for (int k = 0; k < feature_count; ++k) {
-      const Eigen::Vector2d position = Row(uv, features_[k]);
-      field_.positions.row(k) = position.transpose();
+      const Eigen::Vector2d position = Row(field_.positions, k);
       field_.support_radii[k] = std::min(fixed_set_.DistanceTo(position), diameter_);
       const double remaining = (Row(goals_, k) - position).norm();
       if (window_ends) {
@@ -575,14 +594,15 @@ class FeatureFlow {
       }
       if (remaining == 0 || stuck_[k]) continue;
       any_can_move = true;
+      aims_.row(k) = AimPast(k).transpose();
       const double reach = step_scales_[k] * kStepFraction * field_.support_radii[k];
-      fractions[k] = std::min(1.0, reach / remaining);
+      fractions[k] = std::min(1.0, reach / (Row(aims_, k) - position).norm());
       if (fractions[k] >= kLaggingFraction) common_fraction = std::min(common_fraction, fractions[k]);
     }
     for (int k = 0; k < feature_count; ++k) {
       const double fraction = std::min(fractions[k], common_fraction);
       landing_[k] = fraction == 1;
-      field_.steps.row(k) = fraction * (goals_.row(k) - field_.positions.row(k));
+      field_.steps.row(k) = fraction * (aims_.row(k) - field_.positions.row(k));
     }
     return any_can_move;
   }
@@ -601,7 +621,7 @@ class FeatureFlow {
     for (size_t k = 0; k < features_.size(); ++k) {
       const Eigen::Index row = static_cast<Eigen::Index>(k);
       if (landing_[k]) {
-        trial_.row(features_[k]) = goals_.row(row);  // exactly, not p + (goal - p)
+        trial_.row(features_[k]) = aims_.row(row);  // exactly, not p + (aim - p)
       } else {
         trial_.row(features_[k]) += field_.steps.row(row);
       }
@@ -623,6 +643,37 @@ class FeatureFlow {
   }
 
  private:
+  // Where feature k heads in this step: its goal, unless its path relative to
+  // another feature (the difference of their remaining ways) runs within the
+  // clearance of that feature; then a point beside the first such feature, on
+  // the side the path already leans to (the left when dead on). A feature
+  // driven through a still one would crush the triangles between them.
+  Eigen::Vector2d AimPast(int k) const {
+    const Eigen::Vector2d position = Row(field_.positions, k);
+    const Eigen::Vector2d way = Row(goals_, k) - position;
+    double nearest_ahead = std::numeric_limits<double>::infinity();
+    Eigen::Vector2d aim = Row(goals_, k);
+    for (int j = 0; j < static_cast<int>(features_.size()); ++j) {
+      if (j == k) continue;
+      const Eigen::Vector2d relative_way = way - (Row(goals_, j) - Row(field_.positions, j));
+      const double relative_length = relative_way.norm();
+      if (relative_length == 0) continue;
+      const Eigen::Vector2d direction = relative_way / relative_length;
+      const Eigen::Vector2d offset = Row(field_.positions, j) - position;
+      const double ahead = offset.dot(direction);
+      if (ahead <= 0 || ahead >= relative_length || ahead >= nearest_ahead) continue;
+      const Eigen::Vector2d lateral = offset - ahead * direction;
+      const double clearance = kClearanceEdges * std::max(ring_edges_[k], ring_edges_[j]);
+      const double lateral_length = lateral.norm();
+      if (lateral_length >= clearance) continue;
+      const Eigen::Vector2d side = lateral_length > 0 ? Eigen::Vector2d(-lateral / lateral_length)
+                                                      : Eigen::Vector2d(-direction.y(), direction.x());
+      nearest_ahead = ahead;
+      aim = Row(field_.positions, j) + clearance * side;
+    }
+    return aim;
+  }
+
   void UpdateAreas(const Eigen::MatrixXd& uv) {
     areas_.resize(F_.rows());
     for (Eigen::Index triangle = 0; triangle < F_.rows(); ++triangle) {
@@ -650,6 +701,8 @@ class FeatureFlow {
   ShapeRelaxer relaxer_;
   const double diameter_;
   Eigen::MatrixXd goals_;            // K by 2: the targets, or where a path meets the fixed set
+  Eigen::MatrixXd aims_;             // K by 2: where each feature heads in this step
+  std::vector<double> ring_edges_;   // K: the longest edge from each feature, in the input
   std::vector<int> free_vertices_;   // neither fixed nor a feature
   std::vector<double> areas_;        // twice the signed area of each triangle now
   std::vector<double> step_scales_;  // K, in (0, 1]: the adaptive share of the full reach

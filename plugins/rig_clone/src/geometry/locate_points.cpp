@@ -14,9 +14,10 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // as on the triangle: about 45 units in the last place, well above the round-off
 // of one orientation test and well below any offset a caller means.
 constexpr double kRelativeTolerance = 1e-14;
-// Cell arithmetic (origin + column * cell size against a floor of the quotient)
-// disagrees by a few units in the last place; cells are padded by this fraction
-// of the grid's coordinate magnitude so that no triangle is missed.
+// The two ways of placing cell boundaries (origin + column * cell size, and the
+// truncated product with the inverse size) disagree by a few units in the last
+// place; cells are padded by this fraction of the grid's coordinate magnitude
+// so that no triangle is missed.
 constexpr double kRelativeGridSlack = 1e-12;
 // Grid budgets, per listed triangle: cells (about one at the start) and entries
 // (an even mesh needs about four; 32 leave room for slivers and fans).
@@ -75,13 +76,14 @@ double SquaredDistanceToEdges(const Eigen::Vector2d* corners, const Eigen::Vecto
 // other two from the position along it. Unlike ratios of sub-areas, this
 // reconstructs p to round-off even in slivers, where the coordinates
 // themselves are ill-conditioned.
-Eigen::Vector3d SolveBarycentric(const Eigen::Vector2d* corners, int apex, const Eigen::Vector2d& p) {
+Eigen::Vector3d SolveBarycentric(const Eigen::Vector2d* corners, int apex,
+                                 const Eigen::Vector2d& p) {
   const int first = (apex + 1) % 3, second = (apex + 2) % 3;
   const Eigen::Vector2d edge = corners[second] - corners[first];
   const Eigen::Vector2d side = corners[apex] - corners[first];
   const Eigen::Vector2d offset = p - corners[first];
-  const double apex_weight = (edge.x() * offset.y() - edge.y() * offset.x()) /
-                             (edge.x() * side.y() - edge.y() * side.x());
+  const double apex_weight =
+      (edge.x() * offset.y() - edge.y() * offset.x()) / (edge.x() * side.y() - edge.y() * side.x());
   const double along = (offset - apex_weight * side).dot(edge) / edge.squaredNorm();
   Eigen::Vector3d barycentric;
   barycentric[apex] = apex_weight;
@@ -146,8 +148,8 @@ void PointLocator::BuildGrid(const std::vector<int>& listed) {
   const Eigen::Vector2d extent = box_max - box_min;
   const double count = static_cast<double>(listed.size());
   const double max_cells = std::min(kMaxCellsPerTriangle * count + kMinCellBudget, INT_MAX - 1.0);
-  const double max_entries = std::min(kMaxEntriesPerTriangle * count + kMinEntryBudget,
-                                      static_cast<double>(INT_MAX));
+  const double max_entries =
+      std::min(kMaxEntriesPerTriangle * count + kMinEntryBudget, static_cast<double>(INT_MAX));
   if (!extent.allFinite()) {
     // Coordinates so far apart that their difference overflows: one cell.
     SetGrid(std::numeric_limits<double>::max(), 1, 1);
@@ -405,8 +407,7 @@ double PointLocator::RingDistanceBound(const Eigen::Vector2d& point, int column,
   if (column + ring < columns_) across = std::min(across, gap_x(column + ring));
   if (row - ring >= 0) along = gap_y(row - ring);
   if (row + ring < rows_) along = std::min(along, gap_y(row + ring));
-  const double bound =
-      std::min(std::hypot(across, gap_y(row)), std::hypot(along, gap_x(column)));
+  const double bound = std::min(std::hypot(across, gap_y(row)), std::hypot(along, gap_x(column)));
   return std::max(0.0, bound - grid_slack_);
 }
 

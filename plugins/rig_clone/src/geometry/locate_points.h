@@ -4,14 +4,15 @@
 // A uniform grid over the triangulation's bounding box lists, per cell, the
 // triangles that overlap the cell; a query tests only the triangles of its own
 // cell: about O(1) per point for meshes of even density (100k triangles answer
-// 100k random points in a few milliseconds). The grid holds about one cell per
+// 100k random points in about 20 ms, built in about 20 ms). The grid holds about one cell per
 // triangle and at most 32 cell entries per triangle, coarsened when a few giant
 // triangles would need more. Points on edges or vertices (within about 1e-14 of
 // the coordinates' magnitude) get the lowest-index incident triangle; points a
 // hair outside the triangulation (round-off on a boundary) or in a gap get the
 // nearest triangle with barycentric coordinates clamped onto it, and their
 // distance is reported; ties go to the lower index. A non-finite point gets an
-// arbitrary triangle at infinite distance.
+// arbitrary triangle at infinite distance. Locate keeps no state: any number of
+// threads may share one locator.
 #pragma once
 
 #include <vector>
@@ -37,15 +38,14 @@ class PointLocator {
   PointLocation Locate(const Eigen::Vector2d& point) const;
 
  private:
-  // One row of F with its corners copied out of UV and its own cache line, so
-  // that a query touches one line per candidate instead of four scattered
-  // matrix entries.
+  // One row of F with its corners copied out of UV, one cache line each: a
+  // query reads one line per candidate instead of F and UV at scattered places.
   struct alignas(64) Triangle {
     Eigen::Vector2d corners[3];
     double tolerance = 0;         // UV units: points this close to the triangle count as on it
     signed char orientation = 1;  // +1 counter-clockwise, -1 clockwise
     signed char apex = 2;         // the corner opposite the longest edge
-    bool degenerate = true;  // thinner than its tolerance (or an invalid row): never contains
+    bool degenerate = true;       // thinner than its tolerance, or an invalid row
   };
   struct Candidate {
     int triangle = -1;
@@ -53,6 +53,7 @@ class PointLocator {
     Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();
   };
 
+  // Sizes the grid for the listed triangles (ascending ids) and fills it.
   void BuildGrid(const std::vector<int>& listed);
   void SetGrid(double cell_size, int columns, int rows);
   // The cell entries the listed triangles need at the current cell size; once
@@ -62,7 +63,7 @@ class PointLocator {
   // triangle, grown by its tolerance, overlaps.
   template <typename Visit>
   void ForEachCoveredSpan(const Triangle& triangle, Visit visit) const;
-  int ColumnOf(double x) const;
+  int ColumnOf(double x) const;  // clamped into the grid
   int RowOf(double y) const;
   // The lowest-index triangle listed in the cell that holds `point` within its
   // tolerance, or triangle -1.
@@ -73,11 +74,11 @@ class PointLocator {
   // cells away (Chebyshev) from (column, row).
   double RingDistanceBound(const Eigen::Vector2d& point, int column, int row, int ring) const;
 
-  std::vector<Triangle> triangles_;  // one per row of F
-  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();   // the listed corners' minimum
-  Eigen::Vector2d box_max_ = Eigen::Vector2d::Zero();  // and maximum
-  double cell_size_ = 1;   // UV units
-  double inverse_cell_size_ = 1;
+  std::vector<Triangle> triangles_;                    // one per row of F
+  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();   // UV units: the listed corners' minimum
+  Eigen::Vector2d box_max_ = Eigen::Vector2d::Zero();  // UV units: and their maximum
+  double cell_size_ = 1;                               // UV units; cells are square
+  double inverse_cell_size_ = 1;                       // per UV unit
   double grid_slack_ = 0;  // UV units: round-off allowance of the cell arithmetic
   int columns_ = 0, rows_ = 0;
   std::vector<int> cell_start_;      // columns * rows + 1 offsets into cell_triangles_
