@@ -1,6 +1,7 @@
 # glTF 2.0 reader: tinygltf for the document, Draco for compressed primitives.
 add_library(rigcook_gltf_reader_core STATIC
   src/accessor_reader.cpp
+  src/bundle_resources.cpp
   src/draco_primitive.cpp
   src/read_gltf.cpp
   src/uri_policy.cpp)

@@ -12,6 +12,7 @@
 #include <tiny_gltf.h>
 
 #include "accessor_reader.h"
+#include "bundle_resources.h"
 #include "draco_primitive.h"
 #include "rigcook/file_io.h"
 #include "rigcook/glb_container.h"
@@ -36,38 +37,15 @@ bool IsSupportedRequiredExtension(const std::string& name) {
   return supported.count(name) != 0;
 }
 
-// ---- tinygltf callbacks: files only inside the asset's folder, images kept as bytes.
+// ---- tinygltf callbacks: no file access at all (BundleResources has already
+// gathered every byte), images kept as bytes.
 
-struct LoadContext {
-  std::string asset_folder;
-  uint64_t max_bytes = 0;
-};
-
-bool FileExistsInFolder(const std::string& path, void* user) {
-  const auto* context = static_cast<const LoadContext*>(user);
-  std::error_code error;
-  return IsInsideFolder(path, context->asset_folder) &&
-         std::filesystem::is_regular_file(path, error);
-}
-
+bool NoFile(const std::string&, void*) { return false; }
 std::string ExpandNothing(const std::string& path, void*) { return path; }
-
-bool ReadFileInFolder(std::vector<unsigned char>* out, std::string* error, const std::string& path,
-                      void* user) {
-  const auto* context = static_cast<const LoadContext*>(user);
-  if (!IsInsideFolder(path, context->asset_folder)) {
-    *error = path + ": outside the asset's folder, refused";
-    return false;
-  }
-  StatusOr<std::vector<uint8_t>> bytes = ReadFileBytes(path, context->max_bytes);
-  if (!bytes.ok()) {
-    *error = bytes.status().message();
-    return false;
-  }
-  *out = std::move(bytes).value();
-  return true;
+bool RefuseRead(std::vector<unsigned char>*, std::string* error, const std::string& path, void*) {
+  *error = path + ": the reader opens no files through tinygltf";
+  return false;
 }
-
 bool RefuseWrite(std::string* error, const std::string&, const std::vector<unsigned char>&, void*) {
   *error = "the reader never writes files";
   return false;
@@ -109,7 +87,7 @@ StatusOr<Json> ParseJson(const uint8_t* data, size_t size, const std::string& fi
   }
 }
 
-Status Preflight(const Json& json, const std::string& file, const std::string& asset_folder) {
+Status Preflight(const Json& json, const std::string& file) {
   const auto asset = json.find("asset");
   if (asset == json.end() || !asset->is_object() || !asset->contains("version") ||
       !(*asset)["version"].is_string()) {
@@ -127,24 +105,6 @@ Status Preflight(const Json& json, const std::string& file, const std::string& a
         return Unsupported(file, "extensionsRequired",
                            "extension " + name.get<std::string>() + " is required but not supported");
       }
-    }
-  }
-  for (const char* kind : {"buffers", "images"}) {
-    const auto list = json.find(kind);
-    if (list == json.end()) continue;
-    if (!list->is_array()) return InvalidInput(file, kind, "is not an array");
-    for (size_t i = 0; i < list->size(); ++i) {
-      const Json& entry = (*list)[i];
-      const std::string object = std::string(kind).substr(0, std::strlen(kind) - 1) + " " +
-                                 std::to_string(i);
-      if (!entry.is_object()) return InvalidInput(file, object, "is not an object");
-      const auto uri = entry.find("uri");
-      if (uri == entry.end()) continue;
-      if (!uri->is_string()) return InvalidInput(file, object, "uri is not a string");
-      const std::string text = uri->get<std::string>();
-      if (IsDataUri(text)) continue;
-      StatusOr<std::string> resolved = ResolveExternalUri(text, asset_folder, file, object);
-      if (!resolved.ok()) return resolved.status();
     }
   }
   return Status::Ok();
@@ -766,37 +726,23 @@ StatusOr<Scene> ReadGltf(const std::string& path, const plugin::Options& options
     return InvalidInput(path, "GLB header", "bad magic (not a GLB file)");
   }
   RIGCOOK_ASSIGN_OR_RETURN(Json json, ParseJson(json_data, json_size, path));
-  RIGCOOK_RETURN_IF_ERROR(Preflight(json, path, folder));
+  RIGCOOK_RETURN_IF_ERROR(Preflight(json, path));
 
-  // What tinygltf parses: the file itself, or a copy without Draco indices.
-  Json for_tinygltf = json;
-  std::string loader_json;
-  std::vector<uint8_t> loader_glb;
-  if (StripDracoIndices(&for_tinygltf)) {
-    loader_json = for_tinygltf.dump();
-    if (binary) {
-      loader_glb = AssembleGlb(loader_json, std::vector<uint8_t>(chunks.bin, chunks.bin + chunks.bin_size));
-    }
-  } else if (binary) {
-    loader_glb.assign(bytes.begin(), bytes.end());
-  } else {
-    loader_json.assign(reinterpret_cast<const char*>(json_data), json_size);
-  }
+  // tinygltf parses a self-contained GLB: every buffer and image gathered into
+  // its BIN chunk, and no Draco indices (see StripDracoIndices).
+  RIGCOOK_ASSIGN_OR_RETURN(std::vector<uint8_t> bin,
+                           BundleResources(&json, binary ? &chunks : nullptr, folder, path, max_bytes));
+  StripDracoIndices(&json);
+  const std::vector<uint8_t> loader_glb = AssembleGlb(json.dump(), bin);
+  bin = {};
 
-  LoadContext context{folder, max_bytes};
   tinygltf::TinyGLTF loader;
-  loader.SetFsCallbacks({FileExistsInFolder, ExpandNothing, ReadFileInFolder, RefuseWrite, &context});
+  loader.SetFsCallbacks({NoFile, ExpandNothing, RefuseRead, RefuseWrite, nullptr});
   loader.SetImageLoader(KeepImageBytes, nullptr);
   tinygltf::Model model;
   std::string error, warning;
-  bool loaded = false;
-  if (binary) {
-    loaded = loader.LoadBinaryFromMemory(&model, &error, &warning, loader_glb.data(),
-                                         static_cast<unsigned int>(loader_glb.size()), folder);
-  } else {
-    loaded = loader.LoadASCIIFromString(&model, &error, &warning, loader_json.data(),
-                                        static_cast<unsigned int>(loader_json.size()), folder);
-  }
+  const bool loaded = loader.LoadBinaryFromMemory(&model, &error, &warning, loader_glb.data(),
+                                                  static_cast<unsigned int>(loader_glb.size()), folder);
   if (!loaded) {
     while (!error.empty() && (error.back() == '\n' || error.back() == ' ')) error.pop_back();
     for (char& c : error) {
