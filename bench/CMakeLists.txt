@@ -7,3 +7,10 @@ target_compile_definitions(rigcook_bench_convert PRIVATE
   RIGCOOK_BENCH_SHARED_DIR="${RIGCOOK_BENCH_SHARED_DIR}"
   RIGCOOK_BENCH_PLUGIN_DIR="${RIGCOOK_PLUGIN_OUTPUT_DIR}")
 rigcook_set_warnings(rigcook_bench_convert)
+
+add_executable(rigcook_bench_clone clone_benchmark.cpp)
+target_link_libraries(rigcook_bench_clone PRIVATE rigcook_importer rigcook_rig_clone_core benchmark::benchmark)
+target_compile_definitions(rigcook_bench_clone PRIVATE
+  RIGCOOK_BENCH_SHARED_DIR="${RIGCOOK_BENCH_SHARED_DIR}"
+  RIGCOOK_BENCH_PLUGIN_DIR="${RIGCOOK_PLUGIN_OUTPUT_DIR}")
+rigcook_set_warnings(rigcook_bench_clone)

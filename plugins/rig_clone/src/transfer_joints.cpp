@@ -41,6 +41,10 @@ std::vector<JointRecord> RecordJoints(const CharacterSurface& reference, const R
                                       const Eigen::MatrixXd& bone_directions) {
   std::vector<JointRecord> records(static_cast<size_t>(joints.rows()));
   const int welded = static_cast<int>(reference.welded.V.rows());
+  std::vector<int> face_of_vertex(static_cast<size_t>(reference.V.rows()), -1);
+  for (Eigen::Index f = reference.F.rows() - 1; f >= 0; --f) {
+    for (int k = 0; k < 3; ++k) face_of_vertex[reference.F(f, k)] = static_cast<int>(f);
+  }
   for (Eigen::Index j = 0; j < joints.rows(); ++j) {
     const Eigen::Vector3d joint = joints.row(j).transpose();
     JointRecord& record = records[j];
@@ -59,12 +63,11 @@ std::vector<JointRecord> RecordJoints(const CharacterSurface& reference, const R
     }
     if (nearest >= 0) {
       // Any face at the vertex serves as its surface point.
-      for (Eigen::Index f = 0; f < reference.F.rows() && record.nearest.face < 0; ++f) {
+      record.nearest.face = face_of_vertex[nearest];
+      if (record.nearest.face >= 0) {
+        record.nearest.barycentric = Eigen::Vector3d::Zero();
         for (int k = 0; k < 3; ++k) {
-          if (reference.F(f, k) != nearest) continue;
-          record.nearest.face = static_cast<int>(f);
-          record.nearest.barycentric = Eigen::Vector3d::Zero();
-          record.nearest.barycentric[k] = 1.0;
+          if (reference.F(record.nearest.face, k) == nearest) record.nearest.barycentric[k] = 1.0;
         }
       }
       const Eigen::Vector3d a = reference.V.row(nearest).transpose();

@@ -42,8 +42,7 @@ RayCaster::RayCaster(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) : impl_
   rtcCommitGeometry(geometry);
   rtcAttachGeometry(impl_->scene, geometry);
   rtcReleaseGeometry(geometry);
-  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
-  rtcCommitScene(impl_->scene);
+    rtcCommitScene(impl_->scene);
 }
 
 RayCaster::~RayCaster() = default;

@@ -5,8 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <set>
-#include <unordered_map>
 
 namespace rigcook::clone {
 namespace {
@@ -33,20 +31,22 @@ WeldedSurface WeldVertices(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, d
   std::vector<int> parent(count);
   std::iota(parent.begin(), parent.end(), 0);
   if (tolerance > 0) {
-    const double cell = tolerance;
-    std::unordered_map<uint64_t, std::vector<int>> grid;
-    grid.reserve(static_cast<size_t>(count));
-    auto cell_of = [&](int v, int axis) { return static_cast<int64_t>(std::floor(V(v, axis) / cell)); };
-    for (int v = 0; v < count; ++v) grid[CellKey(cell_of(v, 0), cell_of(v, 1), cell_of(v, 2))].push_back(v);
+    // Vertices sorted by grid cell; neighbours are found by binary search over
+    // the 27 cells around each vertex. No per-cell allocation.
+    auto cell_of = [&](int v, int axis) { return static_cast<int64_t>(std::floor(V(v, axis) / tolerance)); };
+    std::vector<std::pair<uint64_t, int>> sorted(count);
+    for (int v = 0; v < count; ++v) sorted[v] = {CellKey(cell_of(v, 0), cell_of(v, 1), cell_of(v, 2)), v};
+    std::sort(sorted.begin(), sorted.end());
     const double tolerance_squared = tolerance * tolerance;
     for (int v = 0; v < count; ++v) {
       const int64_t cx = cell_of(v, 0), cy = cell_of(v, 1), cz = cell_of(v, 2);
       for (int64_t dx = -1; dx <= 1; ++dx) {
         for (int64_t dy = -1; dy <= 1; ++dy) {
           for (int64_t dz = -1; dz <= 1; ++dz) {
-            const auto it = grid.find(CellKey(cx + dx, cy + dy, cz + dz));
-            if (it == grid.end()) continue;
-            for (int other : it->second) {
+            const uint64_t key = CellKey(cx + dx, cy + dy, cz + dz);
+            auto it = std::lower_bound(sorted.begin(), sorted.end(), std::make_pair(key, -1));
+            for (; it != sorted.end() && it->first == key; ++it) {
+              const int other = it->second;
               if (other <= v || (V.row(v) - V.row(other)).squaredNorm() > tolerance_squared) continue;
               const int a = Find(parent, v), b = Find(parent, other);
               if (a != b) parent[std::max(a, b)] = std::min(a, b);
@@ -68,22 +68,32 @@ WeldedSurface WeldVertices(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, d
   result.V.resize(welded, 3);
   for (int v = count - 1; v >= 0; --v) result.V.row(result.welded_of_input[v]) = V.row(v);
 
-  std::vector<std::array<int, 3>> faces;
-  std::set<std::array<int, 3>> seen;
+  // Faces with their sorted corners as keys; repeats are found by sorting.
+  std::vector<std::pair<std::array<int, 3>, int>> keyed;
+  keyed.reserve(static_cast<size_t>(F.rows()));
   for (int f = 0; f < F.rows(); ++f) {
-    const std::array<int, 3> face = {result.welded_of_input[F(f, 0)], result.welded_of_input[F(f, 1)],
-                                     result.welded_of_input[F(f, 2)]};
-    if (face[0] == face[1] || face[1] == face[2] || face[0] == face[2]) {
+    std::array<int, 3> key = {result.welded_of_input[F(f, 0)], result.welded_of_input[F(f, 1)],
+                              result.welded_of_input[F(f, 2)]};
+    if (key[0] == key[1] || key[1] == key[2] || key[0] == key[2]) {
       ++result.collapsed_triangles;
       continue;
     }
-    std::array<int, 3> key = face;
     std::sort(key.begin(), key.end());
-    if (!seen.insert(key).second) {
-      ++result.duplicate_triangles;
+    keyed.push_back({key, f});
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<char> keep(static_cast<size_t>(F.rows()), 0);
+  for (size_t i = 0; i < keyed.size(); ++i) {
+    if (i > 0 && keyed[i].first == keyed[i - 1].first) {
+      ++result.duplicate_triangles;  // the first (lowest index) copy is kept
       continue;
     }
-    faces.push_back(face);
+    keep[keyed[i].second] = 1;
+  }
+  std::vector<std::array<int, 3>> faces;
+  for (int f = 0; f < F.rows(); ++f) {
+    if (!keep[f]) continue;
+    faces.push_back({result.welded_of_input[F(f, 0)], result.welded_of_input[F(f, 1)], result.welded_of_input[F(f, 2)]});
     result.input_face.push_back(f);
   }
   result.F.resize(static_cast<Eigen::Index>(faces.size()), 3);

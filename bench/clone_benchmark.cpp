@@ -1,0 +1,96 @@
+// End-to-end cost of `rigcook clone` (read both files, clone, Draco-write) and
+// of the cloning alone, on CesiumMan cloned onto itself.
+//
+//   build/bin/rigcook_bench_clone [--benchmark_repetitions=5]
+//
+// Per-stage seconds of the last run are printed as counters (from the report).
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "clone_rig.h"
+#include "rigcook/file_io.h"
+#include "rigcook/pipeline.h"
+
+namespace {
+
+std::string Scratch(const std::string& name) {
+  const auto folder = std::filesystem::temp_directory_path() / ("rigcook-bench-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  return (folder / name).string();
+}
+
+rigcook::PluginRegistry& Registry() {
+  static rigcook::PluginRegistry registry = rigcook::PluginRegistry::Discover({RIGCOOK_BENCH_PLUGIN_DIR});
+  return registry;
+}
+
+std::string CesiumMan() { return std::string(RIGCOOK_BENCH_SHARED_DIR) + "/assets/khronos/cesium_man.gltf"; }
+
+// Silhouette landmarks found from CesiumMan's geometry (Z up, facing +X).
+rigcook::clone::LandmarkSet Landmarks(const rigcook::Primitive& body, const rigcook::Matrix4& transform) {
+  auto extreme = [&](auto score) {
+    size_t best = 0;
+    for (size_t v = 1; v < body.vertex_count(); ++v) {
+      if (score(body.positions[v]) > score(body.positions[best])) best = v;
+    }
+    const rigcook::Float3 p = rigcook::TransformPoint(transform, body.positions[best]);
+    return Eigen::Vector3d(p[0], p[1], p[2]);
+  };
+  using P = rigcook::Float3;
+  rigcook::clone::LandmarkSet set;
+  set.file = "cesium.landmarks.json";
+  set.landmarks = {
+      {"head_top", extreme([](const P& p) { return p[2]; })},
+      {"l_hand_tip", extreme([](const P& p) { return p[1]; })},
+      {"r_hand_tip", extreme([](const P& p) { return -p[1]; })},
+      {"l_toe", extreme([](const P& p) { return p[1] > 0 && p[2] < 0.1f ? p[0] : -1e9f; })},
+      {"r_toe", extreme([](const P& p) { return p[1] < 0 && p[2] < 0.1f ? p[0] : -1e9f; })},
+      {"crotch", extreme([](const P& p) { return std::fabs(p[1]) < 0.02f && p[2] > 0.2f && p[2] < 0.9f ? -p[2] : -1e9f; })}};
+  return set;
+}
+
+std::string WriteLandmarks(const rigcook::clone::LandmarkSet& set, const std::string& path) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& landmark : set.landmarks) {
+    list.push_back({{"name", landmark.name}, {"position", {landmark.position.x(), landmark.position.y(), landmark.position.z()}}});
+  }
+  const std::string text = nlohmann::json{{"landmarks", list}}.dump();
+  (void)rigcook::WriteFileBytes(path, text.data(), text.size());
+  return path;
+}
+
+void CloneEndToEnd(benchmark::State& state) {
+  if (!std::filesystem::exists(CesiumMan())) {
+    state.SkipWithError("../shared/assets/khronos/cesium_man.gltf is absent");
+    return;
+  }
+  rigcook::Reporter reporter;
+  rigcook::StatusOr<rigcook::Scene> scene = rigcook::ReadScene(Registry(), CesiumMan(), {}, reporter);
+  const rigcook::Primitive& body = scene->meshes[0].primitives[0];
+  rigcook::CloneRequest request;
+  request.reference = request.target = CesiumMan();
+  request.reference_landmarks = WriteLandmarks(Landmarks(body, rigcook::kIdentityMatrix), Scratch("ref.landmarks.json"));
+  request.target_landmarks = WriteLandmarks(Landmarks(body, rigcook::ComputeWorldMatrices(*scene)[1]), Scratch("target.landmarks.json"));
+  request.output = Scratch("clone.glb");
+  request.report = Scratch("clone.report.json");
+  for (auto _ : state) {
+    const rigcook::Status status = rigcook::Clone(Registry(), request, reporter);
+    if (!status.ok()) {
+      state.SkipWithError(status.message().c_str());
+      return;
+    }
+  }
+  std::vector<uint8_t> bytes = *rigcook::ReadFileBytes(request.report);
+  const nlohmann::json report = nlohmann::json::parse(bytes.begin(), bytes.end());
+  for (const auto& [stage, seconds] : report["seconds"].items()) state.counters[stage + "_ms"] = seconds.get<double>() * 1e3;
+}
+
+BENCHMARK(CloneEndToEnd)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
