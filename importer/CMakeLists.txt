@@ -8,7 +8,8 @@ add_library(rigcook_scene STATIC
   src/scene_abi.cpp
   src/file_io.cpp
   src/glb_container.cpp
-  src/mesh_repair.cpp)
+  src/mesh_repair.cpp
+  src/scene_evaluation.cpp)
 target_include_directories(rigcook_scene PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 rigcook_set_warnings(rigcook_scene)
 

@@ -13,7 +13,7 @@ file(GENERATE OUTPUT "${RIGCOOK_TEST_PLUGIN_DIR}/old_manifest/plugin.json" CONTE
  \"library\": \"libold_manifest.so\", \"kinds\": [\"reader\"], \"extensions\": [\".oldabi\"]}\n")
 
 rigcook_add_test(NAME importer_test
-  SOURCES scene_test.cpp glb_container_test.cpp mesh_repair_test.cpp plugin_host_test.cpp
+  SOURCES scene_test.cpp scene_evaluation_test.cpp glb_container_test.cpp mesh_repair_test.cpp plugin_host_test.cpp
   LIBRARIES rigcook_importer)
 target_compile_definitions(importer_test PRIVATE RIGCOOK_TEST_PLUGIN_DIR="${RIGCOOK_TEST_PLUGIN_DIR}")
 add_dependencies(importer_test rigcook_test_wrong_abi_plugin)
