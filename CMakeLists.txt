@@ -36,6 +36,8 @@ find_package(OpenMesh REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(nanoflann REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(importer)

@@ -1,7 +1,4 @@
 # Rig cloning (Luo, Huang, Chen and Liu): one algorithm per file under src/geometry.
-find_package(embree 3 REQUIRED)
-find_package(nanoflann REQUIRED)
-
 add_library(rigcook_rig_clone_core STATIC
   src/assemble_rigged_scene.cpp
   src/character_surface.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
@@ -152,7 +153,8 @@ Json PatchReportJson(const PatchPairReport& report) {
 
 StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
                          const LandmarkSet& reference_landmarks, const LandmarkSet& target_landmarks,
-                         const CloneOptions& options, plugin::Host& host, Json* report) {
+                         const CloneOptions& options, plugin::Host& host, Json* report,
+                         CloneDiagnostics* diagnostics) {
   Json timings = Json::object();
   auto start = Clock::now();
   RIGCOOK_ASSIGN_OR_RETURN(const int skin, ChooseSkin(reference));
@@ -242,6 +244,14 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   RIGCOOK_ASSIGN_OR_RETURN(Scene output, AssembleRiggedScene(reference, target, placement, bindings, host));
   timings["retarget_and_assemble"] = Since(start);
 
+  if (diagnostics != nullptr) {
+    const Eigen::Index count = target_surface.input_V.rows();
+    diagnostics->target_vertex_on_reference.setConstant(count, 3, std::numeric_limits<double>::quiet_NaN());
+    for (Eigen::Index v = 0; v < count; ++v) {
+      const SurfacePoint& point = correspondence->TargetVertexOnReference(target_surface.welded.welded_of_input[v]);
+      if (point.face >= 0) diagnostics->target_vertex_on_reference.row(v) = PositionOf(reference_surface, point).transpose();
+    }
+  }
   if (report != nullptr) {
     Json patches = Json::array();
     int foldovers = 0;

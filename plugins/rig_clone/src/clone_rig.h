@@ -26,11 +26,19 @@ struct CloneOptions {
   double max_landmark_distance = 0.05;  // landmark snap limit, fraction of the bounding-box diagonal
 };
 
+// What a quality measurement needs beyond the report: where each target input
+// vertex landed on the reference surface (its correspondence), in the
+// reference's bind space; NaN for vertices off the main body.
+struct CloneDiagnostics {
+  Eigen::MatrixXd target_vertex_on_reference;  // target input vertices by 3
+};
+
 // report gets the JSON report: per-stage timings, patches, fold-over counts,
 // landmark residuals, joints found outside the target, warnings are added by
 // the caller.
 StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
                          const LandmarkSet& reference_landmarks, const LandmarkSet& target_landmarks,
-                         const CloneOptions& options, plugin::Host& host, nlohmann::json* report);
+                         const CloneOptions& options, plugin::Host& host, nlohmann::json* report,
+                         CloneDiagnostics* diagnostics = nullptr);
 
 }  // namespace rigcook::clone

@@ -47,8 +47,8 @@ std::vector<int> AnchorKey(const Patch& patch, const std::vector<int>& marker_la
 
 // Arc-length fractions of the anchors along the boundary, starting at the
 // anchor whose landmark is smallest; slots gets the matching boundary slots.
-std::vector<double> AnchorFractions(const Patch& patch, const std::vector<int>& marker_landmark,
-                                    std::vector<int>* slots) {
+std::vector<double> AnchorFractions(const Patch& patch, const Eigen::MatrixXd& smoothed,
+                                    const std::vector<int>& marker_landmark, std::vector<int>* slots) {
   const int count = static_cast<int>(patch.boundary_markers.size());
   int first = 0;
   for (int k = 1; k < count; ++k) {
@@ -60,7 +60,7 @@ std::vector<double> AnchorFractions(const Patch& patch, const std::vector<int>& 
   for (Eigen::Index i = 0; i < boundary; ++i) {
     const int a = patch.boundary[(start + i) % boundary];
     const int b = patch.boundary[(start + i + 1) % boundary];
-    cumulative[i + 1] = cumulative[i] + (patch.V.row(a) - patch.V.row(b)).norm();
+    cumulative[i + 1] = cumulative[i] + (smoothed.row(a) - smoothed.row(b)).norm();
   }
   std::vector<double> fractions;
   slots->clear();
@@ -71,6 +71,28 @@ std::vector<double> AnchorFractions(const Patch& patch, const std::vector<int>& 
     fractions.push_back(cumulative[offset] / cumulative[boundary]);
   }
   return fractions;
+}
+
+// Patch positions with the boundary loop smoothed along itself (anchors held):
+// an edge path zigzags across the curve it follows, and by different amounts
+// on different triangulations, so its raw arc length would misplace the
+// boundary correspondence; the smoothed polyline's length follows the curve.
+Eigen::MatrixXd SmoothedBoundary(const Patch& patch, int sweeps) {
+  Eigen::MatrixXd V = patch.V;
+  const Eigen::Index count = patch.boundary.size();
+  std::vector<char> anchor(static_cast<size_t>(count), 0);
+  for (int slot : patch.boundary_marker_slots) anchor[slot] = 1;
+  Eigen::MatrixXd next(count, 3);
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    for (Eigen::Index i = 0; i < count; ++i) {
+      const Eigen::RowVector3d here = V.row(patch.boundary[i]);
+      next.row(i) = anchor[i] ? here
+                              : Eigen::RowVector3d(0.25 * V.row(patch.boundary[(i + count - 1) % count]) + 0.5 * here +
+                                                   0.25 * V.row(patch.boundary[(i + 1) % count]));
+    }
+    for (Eigen::Index i = 0; i < count; ++i) V.row(patch.boundary[i]) = next.row(i);
+  }
+  return V;
 }
 
 std::vector<bool> BoundaryFlags(const Patch& patch) {
@@ -190,16 +212,19 @@ StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
     // Same anchor angles on both sides: the mean of the two arc-length fractions.
     start = Clock::now();
     std::vector<int> reference_slots, target_slots;
-    const std::vector<double> reference_fractions = AnchorFractions(pair.reference, marker_landmark, &reference_slots);
-    const std::vector<double> target_fractions = AnchorFractions(pair.target, marker_landmark, &target_slots);
+    const Eigen::MatrixXd reference_smoothed = SmoothedBoundary(pair.reference, options.boundary_smoothing_sweeps);
+    const Eigen::MatrixXd target_smoothed = SmoothedBoundary(pair.target, options.boundary_smoothing_sweeps);
+    const std::vector<double> reference_fractions =
+        AnchorFractions(pair.reference, reference_smoothed, marker_landmark, &reference_slots);
+    const std::vector<double> target_fractions = AnchorFractions(pair.target, target_smoothed, marker_landmark, &target_slots);
     std::vector<double> angles;
     for (size_t k = 0; k < reference_fractions.size(); ++k) {
       angles.push_back(M_PI * (reference_fractions[k] + target_fractions[k]));
     }
     const Eigen::MatrixXd reference_boundary =
-        PlaceBoundaryOnCircle(pair.reference.V, pair.reference.boundary, reference_slots, angles);
+        PlaceBoundaryOnCircle(reference_smoothed, pair.reference.boundary, reference_slots, angles);
     const Eigen::MatrixXd target_boundary =
-        PlaceBoundaryOnCircle(pair.target.V, pair.target.boundary, target_slots, angles);
+        PlaceBoundaryOnCircle(target_smoothed, pair.target.boundary, target_slots, angles);
     RIGCOOK_ASSIGN_OR_RETURN(auto reference_solver,
                              ConformalMapSolver::Create(pair.reference.V, pair.reference.F,
                                                         pair.reference.boundary, options.conformal));

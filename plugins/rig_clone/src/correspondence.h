@@ -30,6 +30,7 @@ struct CorrespondenceOptions {
   ConformalMapOptions conformal;
   RelaxationOptions relaxation;
   double silhouette_floor = 0.05;  // cut path cost: length * (floor + |n . front|)
+  int boundary_smoothing_sweeps = 30;  // of the cut polyline before measuring its arc length
 };
 
 // What happened to one pair of patches, for the report.

@@ -1,3 +1,8 @@
 rigcook_add_test(NAME rig_clone_test
   SOURCES landmarks_test.cpp surface_test.cpp clone_rig_test.cpp
   LIBRARIES rigcook_rig_clone_core rigcook_importer)
+
+# One target per geometry algorithm, as the sources are laid out.
+rigcook_add_test(NAME rig_clone_geometry_test
+  SOURCES conformal_map_test.cpp relax_foldovers_test.cpp locate_points_test.cpp
+  LIBRARIES rigcook_rig_clone_core)

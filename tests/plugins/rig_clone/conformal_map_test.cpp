@@ -36,10 +36,10 @@ double MaxAngleDistortion(const Eigen::MatrixXd& V, const Eigen::MatrixXd& UV,
   for (Eigen::Index t = 0; t < F.rows(); ++t) {
     for (int corner = 0; corner < 3; ++corner) {
       const int at = F(t, corner), a = F(t, (corner + 1) % 3), b = F(t, (corner + 2) % 3);
-      const double surface = CornerAngle(V.row(at).transpose(), V.row(a).transpose(),
-                                         V.row(b).transpose());
-      const double plane = CornerAngle(UV.row(at).transpose(), UV.row(a).transpose(),
-                                       UV.row(b).transpose());
+      const double surface =
+          CornerAngle(V.row(at).transpose(), V.row(a).transpose(), V.row(b).transpose());
+      const double plane =
+          CornerAngle(UV.row(at).transpose(), UV.row(a).transpose(), UV.row(b).transpose());
       worst = std::max(worst, std::abs(surface - plane));
     }
   }

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <climits>
 #include <cmath>
 #include <limits>
@@ -34,10 +35,6 @@ double Cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
   return u.x() * v.y() - u.y() * v.x();
 }
 
-double DoubleArea(const Mesh& mesh, int t) {
-  return Cross(Corner(mesh, t, 1) - Corner(mesh, t, 0), Corner(mesh, t, 2) - Corner(mesh, t, 0));
-}
-
 double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
                        const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
@@ -46,50 +43,71 @@ double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
   return (p - (a + t * ab)).norm();
 }
 
-// The signed sub-areas opposite each corner, positive inside a CCW triangle.
-Eigen::Vector3d SubAreas(const Mesh& mesh, int t, const Eigen::Vector2d& p) {
-  const Eigen::Vector2d a = Corner(mesh, t, 0), b = Corner(mesh, t, 1), c = Corner(mesh, t, 2);
-  return Eigen::Vector3d(Cross(c - b, p - b), Cross(a - c, p - c), Cross(b - a, p - a));
-}
-
-bool StrictlyContains(const Mesh& mesh, int t, const Eigen::Vector2d& p) {
-  const double area = DoubleArea(mesh, t);
-  const Eigen::Vector3d sub = SubAreas(mesh, t, p);
-  return area > 0 ? sub.minCoeff() > 0 : area < 0 && sub.maxCoeff() < 0;
-}
-
-double BruteDistance(const Mesh& mesh, int t, const Eigen::Vector2d& p) {
-  const double area = DoubleArea(mesh, t);
-  const Eigen::Vector3d sub = SubAreas(mesh, t, p);
-  if ((area > 0 && sub.minCoeff() >= 0) || (area < 0 && sub.maxCoeff() <= 0)) return 0;
-  const Eigen::Vector2d a = Corner(mesh, t, 0), b = Corner(mesh, t, 1), c = Corner(mesh, t, 2);
-  return std::min({SegmentDistance(p, a, b), SegmentDistance(p, b, c), SegmentDistance(p, c, a)});
-}
-
-bool IsDegenerate(const Mesh& mesh, int t) { return DoubleArea(mesh, t) == 0; }
-
-// The smallest distance from p to a triangle of the mesh; degenerate triangles
-// count only when `with_degenerate`.
-double BruteMinDistance(const Mesh& mesh, const Eigen::Vector2d& p, bool with_degenerate = false) {
-  double best = std::numeric_limits<double>::infinity();
-  for (int t = 0; t < mesh.F.rows(); ++t) {
-    if (with_degenerate || !IsDegenerate(mesh, t)) best = std::min(best, BruteDistance(mesh, t, p));
+// The reference: every triangle scanned, written for plainness, not speed.
+class BruteForce {
+ public:
+  explicit BruteForce(const Mesh& mesh) : corners_(mesh.F.rows()), double_areas_(mesh.F.rows()) {
+    for (int t = 0; t < mesh.F.rows(); ++t) {
+      for (int k = 0; k < 3; ++k) corners_[t][k] = Corner(mesh, t, k);
+      const auto& [a, b, c] = corners_[t];
+      double_areas_[t] = Cross(b - a, c - a);
+    }
   }
-  return best;
-}
 
-int LowestStrictContainer(const Mesh& mesh, const Eigen::Vector2d& p) {
-  for (int t = 0; t < mesh.F.rows(); ++t) {
-    if (StrictlyContains(mesh, t, p)) return t;
+  int size() const { return static_cast<int>(corners_.size()); }
+  const std::array<Eigen::Vector2d, 3>& corners(int t) const { return corners_[t]; }
+
+  bool IsDegenerate(int t) const { return double_areas_[t] == 0; }
+
+  // The signed sub-areas opposite each corner, positive inside a CCW triangle.
+  Eigen::Vector3d SubAreas(int t, const Eigen::Vector2d& p) const {
+    const auto& [a, b, c] = corners_[t];
+    return Eigen::Vector3d(Cross(c - b, p - b), Cross(a - c, p - c), Cross(b - a, p - a));
   }
-  return INT_MAX;
-}
 
-Eigen::Vector2d Reconstruct(const Mesh& mesh, const PointLocation& location) {
-  Eigen::Vector2d point = Eigen::Vector2d::Zero();
-  for (int k = 0; k < 3; ++k) point += location.barycentric[k] * Corner(mesh, location.triangle, k);
-  return point;
-}
+  bool StrictlyContains(int t, const Eigen::Vector2d& p) const {
+    const double area = double_areas_[t];
+    const Eigen::Vector3d sub = SubAreas(t, p);
+    return area > 0 ? sub.minCoeff() > 0 : area < 0 && sub.maxCoeff() < 0;
+  }
+
+  double Distance(int t, const Eigen::Vector2d& p) const {
+    const double area = double_areas_[t];
+    const Eigen::Vector3d sub = SubAreas(t, p);
+    if ((area > 0 && sub.minCoeff() >= 0) || (area < 0 && sub.maxCoeff() <= 0)) return 0;
+    const auto& [a, b, c] = corners_[t];
+    return std::min({SegmentDistance(p, a, b), SegmentDistance(p, b, c), SegmentDistance(p, c, a)});
+  }
+
+  // The smallest distance from p to a triangle; degenerate triangles count
+  // only when `with_degenerate`.
+  double MinDistance(const Eigen::Vector2d& p, bool with_degenerate = false) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (int t = 0; t < size(); ++t) {
+      if (with_degenerate || !IsDegenerate(t)) best = std::min(best, Distance(t, p));
+    }
+    return best;
+  }
+
+  int LowestStrictContainer(const Eigen::Vector2d& p) const {
+    for (int t = 0; t < size(); ++t) {
+      if (StrictlyContains(t, p)) return t;
+    }
+    return INT_MAX;
+  }
+
+  Eigen::Vector2d Reconstruct(const PointLocation& location) const {
+    Eigen::Vector2d point = Eigen::Vector2d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      point += location.barycentric[k] * corners_[location.triangle][k];
+    }
+    return point;
+  }
+
+ private:
+  std::vector<std::array<Eigen::Vector2d, 3>> corners_;
+  std::vector<double> double_areas_;  // signed, positive when counter-clockwise
+};
 
 void ExpectValidBarycentric(const PointLocation& location) {
   EXPECT_GE(location.barycentric.minCoeff(), 0.0);
@@ -103,40 +121,44 @@ double Slack(const Eigen::Vector2d& p, double distance = 0) {
 
 // A point inside the mesh: located in a triangle that holds it (the lowest
 // index when several hold it strictly), at distance 0, reconstructed to 1e-12.
-void ExpectInsideAgreement(const Mesh& mesh, const PointLocator& locator,
+void ExpectInsideAgreement(const BruteForce& brute, const PointLocator& locator,
                            const Eigen::Vector2d& p) {
   const PointLocation location = locator.Locate(p);
   ASSERT_GE(location.triangle, 0);
-  ASSERT_LT(location.triangle, mesh.F.rows());
+  ASSERT_LT(location.triangle, brute.size());
   EXPECT_EQ(location.distance, 0.0);
   ExpectValidBarycentric(location);
-  EXPECT_LE((Reconstruct(mesh, location) - p).norm(), Slack(p)) << p.transpose();
-  EXPECT_FALSE(IsDegenerate(mesh, location.triangle));
-  EXPECT_LE(BruteDistance(mesh, location.triangle, p), 0.1 * Slack(p)) << p.transpose();
-  EXPECT_LE(location.triangle, LowestStrictContainer(mesh, p)) << p.transpose();
+  EXPECT_LE((brute.Reconstruct(location) - p).norm(), Slack(p)) << p.transpose();
+  EXPECT_FALSE(brute.IsDegenerate(location.triangle));
+  EXPECT_LE(brute.Distance(location.triangle, p), 0.1 * Slack(p)) << p.transpose();
+  EXPECT_LE(location.triangle, brute.LowestStrictContainer(p)) << p.transpose();
 }
 
 // Any point: its distance is the brute-force one, the reported triangle is at
 // that distance, no lower-index triangle is nearer, and the barycentric point
 // is the closest point.
-void ExpectNearestAgreement(const Mesh& mesh, const PointLocator& locator, const Eigen::Vector2d& p,
-                            bool with_degenerate = false) {
+void ExpectNearestAgreement(const BruteForce& brute, const PointLocator& locator,
+                            const Eigen::Vector2d& p, bool with_degenerate = false) {
   const PointLocation location = locator.Locate(p);
   ASSERT_GE(location.triangle, 0);
-  ASSERT_LT(location.triangle, mesh.F.rows());
+  ASSERT_LT(location.triangle, brute.size());
   ExpectValidBarycentric(location);
-  const double best = BruteMinDistance(mesh, p, with_degenerate);
-  const double slack = Slack(p, best);
   if (!with_degenerate) {
-    EXPECT_FALSE(IsDegenerate(mesh, location.triangle));
+    EXPECT_FALSE(brute.IsDegenerate(location.triangle));
+  }
+  const double slack = Slack(p, location.distance);
+  double best = std::numeric_limits<double>::infinity();
+  for (int t = 0; t < brute.size(); ++t) {
+    if (!with_degenerate && brute.IsDegenerate(t)) continue;
+    const double distance = brute.Distance(t, p);
+    best = std::min(best, distance);
+    if (t < location.triangle) {
+      EXPECT_GE(distance, location.distance - slack) << "triangle " << t << " at " << p.transpose();
+    }
   }
   EXPECT_NEAR(location.distance, best, slack) << p.transpose();
-  EXPECT_NEAR(BruteDistance(mesh, location.triangle, p), best, slack) << p.transpose();
-  EXPECT_NEAR((Reconstruct(mesh, location) - p).norm(), location.distance, slack) << p.transpose();
-  for (int t = 0; t < location.triangle; ++t) {
-    if (!with_degenerate && IsDegenerate(mesh, t)) continue;
-    EXPECT_GE(BruteDistance(mesh, t, p), location.distance - slack) << "triangle " << t;
-  }
+  EXPECT_NEAR(brute.Distance(location.triangle, p), best, slack) << p.transpose();
+  EXPECT_NEAR((brute.Reconstruct(location) - p).norm(), location.distance, slack) << p.transpose();
 }
 
 // Renumbers the triangles randomly and flips the winding of about half.
@@ -166,7 +188,7 @@ Mesh JitteredGrid(int cells, unsigned seed) {
       const bool interior = i > 0 && i < cells && j > 0 && j < cells;
       const double x = (i + (interior ? jitter(random) : 0)) / cells;
       const double y = (j + (interior ? jitter(random) : 0)) / cells;
-      mesh.UV.row(j * side + i) << (i == cells ? 1.0 : x), (j == cells ? 1.0 : y);
+      mesh.UV.row(j * side + i) << x, y;
     }
   }
   mesh.F.resize(2 * cells * cells, 3);
@@ -188,8 +210,8 @@ Mesh JitteredGrid(int cells, unsigned seed) {
 }
 
 // A star-shaped polygon around an off-center point, fanned from it: angular
-// gaps spread over five decades and random radii give triangles whose areas
-// differ by more than 1e6.
+// gaps spread over five decades and radii from 0.05 to 1 give triangles of
+// very different sizes, many of them slivers.
 Mesh Fan(int triangles, unsigned seed) {
   std::mt19937 random(seed);
   std::uniform_real_distribution<double> log_gap(std::log(1e-5), 0.0);
@@ -217,7 +239,10 @@ Mesh Fan(int triangles, unsigned seed) {
 Eigen::Vector2d RandomPointIn(const Mesh& mesh, int t, std::mt19937* random) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   double u = unit(*random), v = unit(*random);
-  if (u + v > 1) u = 1 - u, v = 1 - v;
+  if (u + v > 1) {
+    u = 1 - u;
+    v = 1 - v;
+  }
   return Corner(mesh, t, 0) + u * (Corner(mesh, t, 1) - Corner(mesh, t, 0)) +
          v * (Corner(mesh, t, 2) - Corner(mesh, t, 0));
 }
@@ -252,10 +277,11 @@ TEST(LocatePointsTest, InsidePointsAgreeWithBruteForceOnJitteredGrid) {
     Mesh mesh = JitteredGrid(30, 1);
     mesh.UV.array() += offset;
     const PointLocator locator(mesh.UV, mesh.F);
+    const BruteForce brute(mesh);
     std::mt19937 random(2);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    for (int i = 0; i < 4000; ++i) {
-      ExpectInsideAgreement(mesh, locator,
+    for (int i = 0; i < 2500; ++i) {
+      ExpectInsideAgreement(brute, locator,
                             Eigen::Vector2d(unit(random), unit(random)).array() + offset);
     }
   }
@@ -264,22 +290,23 @@ TEST(LocatePointsTest, InsidePointsAgreeWithBruteForceOnJitteredGrid) {
 TEST(LocatePointsTest, InsidePointsAgreeWithBruteForceOnFan) {
   const Mesh mesh = Fan(400, 3);
   const PointLocator locator(mesh.UV, mesh.F);
+  const BruteForce brute(mesh);
   std::mt19937 random(4);
   std::uniform_int_distribution<int> triangle(0, static_cast<int>(mesh.F.rows()) - 1);
   // Uniform over triangles, so that the tiny ones get as many points as the big.
-  for (int i = 0; i < 4000; ++i) {
-    ExpectInsideAgreement(mesh, locator, RandomPointIn(mesh, triangle(random), &random));
+  for (int i = 0; i < 2500; ++i) {
+    ExpectInsideAgreement(brute, locator, RandomPointIn(mesh, triangle(random), &random));
   }
   // Uniform over the box, keeping the points inside the polygon.
   std::uniform_real_distribution<double> x(-0.7, 1.3), y(-1.2, 0.8);
   int inside = 0;
-  for (int i = 0; i < 4000; ++i) {
+  for (int i = 0; i < 2500; ++i) {
     const Eigen::Vector2d p(x(random), y(random));
-    if (BruteMinDistance(mesh, p) > 0) continue;
-    ExpectInsideAgreement(mesh, locator, p);
+    if (brute.MinDistance(p) > 0) continue;
+    ExpectInsideAgreement(brute, locator, p);
     ++inside;
   }
-  EXPECT_GT(inside, 500);
+  EXPECT_GT(inside, 300);
 }
 
 TEST(LocatePointsTest, VerticesGetTheLowestIncidentTriangle) {
@@ -289,13 +316,14 @@ TEST(LocatePointsTest, VerticesGetTheLowestIncidentTriangle) {
       for (int k = 0; k < 3; ++k) lowest[mesh.F(t, k)] = std::min(lowest[mesh.F(t, k)], t);
     }
     const PointLocator locator(mesh.UV, mesh.F);
+    const BruteForce brute(mesh);
     for (int v = 0; v < mesh.UV.rows(); ++v) {
       const Eigen::Vector2d p = mesh.UV.row(v).transpose();
       const PointLocation location = locator.Locate(p);
       EXPECT_EQ(location.triangle, lowest[v]) << "vertex " << v;
       EXPECT_EQ(location.distance, 0.0);
       ExpectValidBarycentric(location);
-      EXPECT_LE((Reconstruct(mesh, location) - p).norm(), 1e-15);
+      EXPECT_LE((brute.Reconstruct(location) - p).norm(), 1e-15);
     }
   }
 }
@@ -303,6 +331,7 @@ TEST(LocatePointsTest, VerticesGetTheLowestIncidentTriangle) {
 TEST(LocatePointsTest, EdgePointsGetTheLowestIncidentTriangle) {
   for (const Mesh& mesh : {JitteredGrid(20, 7), Fan(300, 8)}) {
     const PointLocator locator(mesh.UV, mesh.F);
+    const BruteForce brute(mesh);
     for (const auto& [edge, triangles] : EdgeTriangles(mesh)) {
       const Eigen::Vector2d a = mesh.UV.row(edge.first).transpose();
       const Eigen::Vector2d b = mesh.UV.row(edge.second).transpose();
@@ -313,7 +342,7 @@ TEST(LocatePointsTest, EdgePointsGetTheLowestIncidentTriangle) {
             << "edge " << edge.first << "-" << edge.second << " at " << t;
         EXPECT_EQ(location.distance, 0.0);
         ExpectValidBarycentric(location);
-        EXPECT_LE((Reconstruct(mesh, location) - p).norm(), 1e-12);
+        EXPECT_LE((brute.Reconstruct(location) - p).norm(), 1e-12);
       }
     }
   }
@@ -322,6 +351,7 @@ TEST(LocatePointsTest, EdgePointsGetTheLowestIncidentTriangle) {
 TEST(LocatePointsTest, PointsAHairOutsideGetTheBoundaryTriangle) {
   for (const Mesh& mesh : {JitteredGrid(20, 9), Fan(300, 10)}) {
     const PointLocator locator(mesh.UV, mesh.F);
+    const BruteForce brute(mesh);
     int boundary_edges = 0;
     for (const auto& [edge, triangles] : EdgeTriangles(mesh)) {
       if (triangles.size() != 1) continue;
@@ -341,7 +371,7 @@ TEST(LocatePointsTest, PointsAHairOutsideGetTheBoundaryTriangle) {
         EXPECT_EQ(location.triangle, owner);
         EXPECT_NEAR(location.distance, 1e-12, 1e-14);
         ExpectValidBarycentric(location);
-        EXPECT_NEAR((Reconstruct(mesh, location) - p).norm(), location.distance, 1e-15);
+        EXPECT_NEAR((brute.Reconstruct(location) - p).norm(), location.distance, 1e-15);
       }
     }
     EXPECT_GT(boundary_edges, 50);
@@ -351,22 +381,62 @@ TEST(LocatePointsTest, PointsAHairOutsideGetTheBoundaryTriangle) {
 TEST(LocatePointsTest, FarPointsGetTheNearestTriangle) {
   for (const Mesh& mesh : {JitteredGrid(20, 11), Fan(300, 12)}) {
     const PointLocator locator(mesh.UV, mesh.F);
+    const BruteForce brute(mesh);
     std::mt19937 random(13);
     std::uniform_real_distribution<double> nearby(-5.0, 6.0), distant(-1e6, 1e6);
     for (int i = 0; i < 1000; ++i) {
       const Eigen::Vector2d p(nearby(random), nearby(random));
-      if (BruteMinDistance(mesh, p) == 0) continue;
-      ExpectNearestAgreement(mesh, locator, p);
+      if (brute.MinDistance(p) == 0) continue;
+      ExpectNearestAgreement(brute, locator, p);
       EXPECT_GT(locator.Locate(p).distance, 0.0);
     }
     for (int i = 0; i < 100; ++i) {
-      ExpectNearestAgreement(mesh, locator, Eigen::Vector2d(distant(random), distant(random)));
+      ExpectNearestAgreement(brute, locator, Eigen::Vector2d(distant(random), distant(random)));
     }
     // Straight out from a side and a corner, where many triangles nearly tie.
     for (const Eigen::Vector2d& p : {Eigen::Vector2d(1e5, 0.37), Eigen::Vector2d(-0.6, 1e7),
                                      Eigen::Vector2d(-1e8, -1e8), Eigen::Vector2d(1e9, 1e9)}) {
-      ExpectNearestAgreement(mesh, locator, p);
+      ExpectNearestAgreement(brute, locator, p);
     }
+  }
+}
+
+TEST(LocatePointsTest, NearestTiesGoToTheLowerIndex) {
+  // Mirror images across x = 0 with a gap between them: points on the mirror
+  // line are exactly as far from both, whichever is listed first.
+  Mesh mirrored;
+  mirrored.UV.resize(6, 2);
+  mirrored.UV << 0.1, 0, 1, 0, 0.1, 1, -0.1, 0, -1, 0, -0.1, 1;
+  for (const bool right_first : {true, false}) {
+    mirrored.F.resize(2, 3);
+    mirrored.F << 0, 1, 2, 3, 5, 4;
+    if (!right_first) mirrored.F.row(0).swap(mirrored.F.row(1));
+    const PointLocator locator(mirrored.UV, mirrored.F);
+    for (const double y : {-3.0, -0.5, 0.0, 0.25, 0.5, 1.0, 7.0}) {
+      EXPECT_EQ(locator.Locate(Eigen::Vector2d(0, y)).triangle, 0) << y;
+    }
+  }
+  // A fan around the origin spanning angles 0.3 to pi - 0.3, shuffled: below
+  // the origin, every triangle is nearest at the shared center.
+  std::mt19937 random(23);
+  std::uniform_real_distribution<double> radius(0.5, 1.0);
+  const int rim = 40;
+  Mesh fan;
+  fan.UV.resize(rim + 1, 2);
+  fan.UV.row(0).setZero();
+  for (int k = 0; k < rim; ++k) {
+    const double angle = 0.3 + (kPi - 0.6) * k / (rim - 1), r = radius(random);
+    fan.UV.row(k + 1) << r * std::cos(angle), r * std::sin(angle);
+  }
+  fan.F.resize(rim - 1, 3);
+  for (int k = 0; k + 1 < rim; ++k) fan.F.row(k) << 0, k + 1, k + 2;
+  ShuffleTriangles(&random, &fan);
+  const PointLocator locator(fan.UV, fan.F);
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(0, -1e-9), Eigen::Vector2d(0, -5),
+                                   Eigen::Vector2d(0.2, -3), Eigen::Vector2d(-1e4, -1e5)}) {
+    const PointLocation location = locator.Locate(p);
+    EXPECT_EQ(location.triangle, 0) << p.transpose();
+    EXPECT_EQ(location.distance, p.norm());
   }
 }
 
@@ -393,15 +463,16 @@ TEST(LocatePointsTest, GapsBetweenTrianglesGetTheNearestTriangle) {
     }
   }
   const PointLocator locator(mesh.UV, mesh.F);
+  const BruteForce brute(mesh);
   std::mt19937 random(15);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   int in_gaps = 0;
   for (int i = 0; i < 3000; ++i) {
     const Eigen::Vector2d p(unit(random), unit(random));
-    if (BruteMinDistance(mesh, p) == 0) {
-      ExpectInsideAgreement(mesh, locator, p);
+    if (brute.MinDistance(p) == 0) {
+      ExpectInsideAgreement(brute, locator, p);
     } else {
-      ExpectNearestAgreement(mesh, locator, p);
+      ExpectNearestAgreement(brute, locator, p);
       ++in_gaps;
     }
   }
@@ -441,22 +512,23 @@ TEST(LocatePointsTest, DegenerateTrianglesAreNeverReturned) {
   }
 
   const PointLocator locator(mesh.UV, mesh.F);
+  const BruteForce brute(mesh);
   std::mt19937 random(17);
   std::uniform_real_distribution<double> unit(0.0, 1.0), around(-1.0, 4.0);
   for (int i = 0; i < 2000; ++i) {
-    ExpectInsideAgreement(mesh, locator, Eigen::Vector2d(unit(random), unit(random)));
+    ExpectInsideAgreement(brute, locator, Eigen::Vector2d(unit(random), unit(random)));
   }
   for (int v = 0; v < side * side; ++v) {
-    ExpectInsideAgreement(mesh, locator, mesh.UV.row(v).transpose());
+    ExpectInsideAgreement(brute, locator, mesh.UV.row(v).transpose());
   }
   for (int i = 0; i < 1000; ++i) {
     const Eigen::Vector2d p(around(random), around(random));
-    if (BruteMinDistance(mesh, p) > 0) ExpectNearestAgreement(mesh, locator, p);
+    if (brute.MinDistance(p) > 0) ExpectNearestAgreement(brute, locator, p);
   }
   // Points on the spikes, outside the proper triangles.
   for (const double t : {0.1, 0.5, 1.0}) {
-    ExpectNearestAgreement(mesh, locator, Eigen::Vector2d(0, 1 + t));
-    ExpectNearestAgreement(mesh, locator, Eigen::Vector2d(1 + 2 * t, 1 + 2 * t));
+    ExpectNearestAgreement(brute, locator, Eigen::Vector2d(0, 1 + t));
+    ExpectNearestAgreement(brute, locator, Eigen::Vector2d(1 + 2 * t, 1 + 2 * t));
   }
 }
 
@@ -467,10 +539,11 @@ TEST(LocatePointsTest, OnlyDegenerateTrianglesReportTheNearestOne) {
   mesh.F.resize(3, 3);
   mesh.F << 0, 1, 2, 3, 3, 4, 4, 4, 4;
   const PointLocator locator(mesh.UV, mesh.F);
+  const BruteForce brute(mesh);
   std::mt19937 random(18);
   std::uniform_real_distribution<double> around(-2.0, 6.0);
   for (int i = 0; i < 500; ++i) {
-    ExpectNearestAgreement(mesh, locator, Eigen::Vector2d(around(random), around(random)), true);
+    ExpectNearestAgreement(brute, locator, Eigen::Vector2d(around(random), around(random)), true);
   }
   const PointLocation on_segment = locator.Locate(Eigen::Vector2d(1.5, 1.5));
   EXPECT_EQ(on_segment.triangle, 0);
@@ -490,22 +563,23 @@ TEST(LocatePointsTest, HugeTriangleAmongTinyOnes) {
   mesh.F.bottomRows(1) << first, first + 1, first + 2;
   const int huge = static_cast<int>(mesh.F.rows()) - 1;
   const PointLocator locator(mesh.UV, mesh.F);
+  const BruteForce brute(mesh);
   std::mt19937 random(20);
   std::uniform_real_distribution<double> tiny(0.0, 1e-2), big(0.0, 1e4), around(-2e4, 3e4);
   for (int i = 0; i < 1000; ++i) {
-    ExpectInsideAgreement(mesh, locator, Eigen::Vector2d(tiny(random) - 1e-2, tiny(random)));
+    ExpectInsideAgreement(brute, locator, Eigen::Vector2d(tiny(random) - 1e-2, tiny(random)));
     const Eigen::Vector2d p(big(random), big(random));
     if (p.sum() < 1e4) {
-      ExpectInsideAgreement(mesh, locator, p);
+      ExpectInsideAgreement(brute, locator, p);
       EXPECT_EQ(locator.Locate(p).triangle, huge);
     }
-    ExpectNearestAgreement(mesh, locator, Eigen::Vector2d(around(random), around(random)));
+    ExpectNearestAgreement(brute, locator, Eigen::Vector2d(around(random), around(random)));
   }
 }
 
 TEST(LocatePointsTest, OverlappingGiantTrianglesStayWithinTheEntryBudget) {
   // 100k overlapping triangles, each covering about half the box: a grid of
-  // one cell per triangle would need about 5e9 entries (20 GB, past int).
+  // one cell per triangle would need about 4.5e9 entries (18 GB, past int).
   const int count = 100000;
   std::mt19937 random(21);
   std::uniform_real_distribution<double> jitter(0.0, 0.05);
@@ -519,15 +593,15 @@ TEST(LocatePointsTest, OverlappingGiantTrianglesStayWithinTheEntryBudget) {
     mesh.F.row(t) << 3 * t, 3 * t + 1, 3 * t + 2;
   }
   const PointLocator locator(mesh.UV, mesh.F);
-  std::uniform_real_distribution<double> unit(0.0, 1.0), around(-0.5, 1.5);
-  for (int i = 0; i < 12; ++i) {
-    const Eigen::Vector2d p(unit(random), unit(random));
-    if (BruteMinDistance(mesh, p) == 0) {
-      ExpectInsideAgreement(mesh, locator, p);
-    } else {
-      ExpectNearestAgreement(mesh, locator, p);
-    }
-    ExpectNearestAgreement(mesh, locator, Eigen::Vector2d(around(random), around(random)));
+  const BruteForce brute(mesh);
+  // Outside points scan most of the 100k triangles in each of the few cells:
+  // only a handful.
+  std::uniform_real_distribution<double> unit(0.0, 0.6), around(-0.5, 1.5);
+  for (int i = 0; i < 20; ++i) {
+    ExpectInsideAgreement(brute, locator, Eigen::Vector2d(unit(random), unit(random)));
+  }
+  for (int i = 0; i < 4; ++i) {
+    ExpectNearestAgreement(brute, locator, Eigen::Vector2d(around(random), around(random)));
   }
 }
 

@@ -16,7 +16,8 @@ using testing::Patch;
 
 std::vector<bool> BoundaryFlags(const Patch& patch) {
   std::vector<bool> fixed(patch.V.rows(), false);
-  for (Eigen::Index slot = 0; slot < patch.boundary.size(); ++slot) fixed[patch.boundary[slot]] = true;
+  for (Eigen::Index slot = 0; slot < patch.boundary.size(); ++slot)
+    fixed[patch.boundary[slot]] = true;
   return fixed;
 }
 
@@ -47,8 +48,8 @@ struct SeededFlips {
 SeededFlips MakeSeededFlips() {
   SeededFlips seeded{MakeDisk(20, 0.2), {}, {}};
   seeded.UV = seeded.patch.V.leftCols(2);
-  for (const Eigen::RowVector2d& target : {Eigen::RowVector2d(0.4, 0.1),
-                                          Eigen::RowVector2d(-0.3, -0.35)}) {
+  for (const Eigen::RowVector2d& target :
+       {Eigen::RowVector2d(0.4, 0.1), Eigen::RowVector2d(-0.3, -0.35)}) {
     const int vertex = NearestVertex(seeded.UV, target);
     const int neighbour = ANeighbour(seeded.patch.F, vertex);
     const Eigen::RowVector2d from = seeded.UV.row(vertex);
@@ -107,6 +108,7 @@ TEST(RelaxFoldovers, OtherSpringExponentsWorkToo) {
     options.spring_exponent = exponent;
     const RelaxationResult result =
         RelaxFoldovers(seeded.patch.V, seeded.patch.F, BoundaryFlags(seeded.patch), options, &UV);
+    EXPECT_FALSE(result.used_fallback) << exponent;
     EXPECT_EQ(result.remaining_foldovers, 0) << exponent;
     EXPECT_EQ(CountFoldovers(UV, seeded.patch.F), 0) << exponent;
     ExpectBoundaryUnmoved(seeded.patch, seeded.UV, UV);

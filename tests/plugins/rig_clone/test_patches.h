@@ -9,9 +9,9 @@
 namespace rigcook::clone::testing {
 
 struct Patch {
-  Eigen::MatrixXd V;          // V by 3
-  Eigen::MatrixXi F;          // F by 3, counter-clockwise seen from +z
-  Eigen::VectorXi boundary;   // the outer ring, counter-clockwise
+  Eigen::MatrixXd V;         // V by 3
+  Eigen::MatrixXi F;         // F by 3, counter-clockwise seen from +z
+  Eigen::VectorXi boundary;  // the outer ring, counter-clockwise
 };
 
 constexpr double kPi = 3.14159265358979323846;

@@ -1,35 +1,51 @@
-// Feature alignment by a fold-over-checked flow (see align_features.h).
+// Feature alignment as a fold-over-checked flow (see align_features.h), in the
+// spirit of Fujimura and Makarov: features move toward their targets in small
+// steps, the rest of the embedding follows, and no step that would fold a
+// triangle is ever taken.
 //
-// Each iteration proposes one small step for every feature that has not reached
-// its target (along the straight line to it), spreads the steps over the other
-// free vertices with a smooth field evaluated at the vertices' current positions,
-// and keeps the step only if every triangle stays counter-clockwise and keeps at
-// least kMinAreaRatio of its area. A refused step is retried at half the length
-// for the features that caused it. Because the field is re-evaluated on the
-// current embedding, the output is the composition of many small, smooth,
-// orientation-preserving maps rather than one large linear one, which is what
-// lets a feature travel far without its neighbourhood folding over.
+// One iteration:
+//  1. Plan: every feature that is not at its goal proposes a step along its way
+//     (the straight line, or legs round features that stay put; WayPlanner), at
+//     most kStepFraction of its support radius r_k (its distance to the fixed
+//     set); features move the same fraction of their remaining way, so that
+//     consistent displacements stay consistent on the way.
+//  2. Spread: every free vertex x moves by a smooth blend of the steps,
+//       u(x) = sum_k w_k(x) bump(|x - p_k| / r_k) step_k / sum_k w_k(x),
+//     with Shepard weights w_k(x) = |x - p_k|^-2 and Wendland's C2 bump, all
+//     evaluated at the current positions (StepField). u(p_k) = step_k exactly,
+//     with zero gradient, so a feature's neighbourhood travels with it;
+//     features moving alike carry the region between them; |u| never exceeds
+//     the largest step; u vanishes on the fixed set; a feature already at its
+//     goal has a zero step and pins its neighbourhood.
+//  3. Check: the step is taken only if every triangle stays counter-clockwise
+//     with at least kMinAreaRatio of its area; otherwise the step of the
+//     features to blame is halved and the iteration ends.
+//  4. Relax: vertices of triangles distorted (against their input shape) beyond
+//     a threshold take Newton steps on a barrier energy, each inside the kernel
+//     of its one ring (ShapeRelaxer). This is what lets a feature travel far:
+//     without it the material pushed ahead of a feature is squeezed into
+//     slivers that the next step flips.
+// A step that reaches a goal puts the feature on it exactly (no round-off).
+// Because every taken step keeps every triangle counter-clockwise and the fixed
+// vertices never move, the output is fold-over free whatever the targets.
 //
-// The field of one step, for feature k at p_k moving by step_k with support
-// radius r_k (its distance to the nearest fixed vertex or fixed edge):
-//   u(x) = sum_k w_k(x) bump(|x - p_k| / r_k) step_k / sum_k w_k(x),
-//   w_k(x) = |x - p_k|^-2,  bump(s) = (1 - s)^4 (4 s + 1) for s < 1, else 0.
-// The inverse squared distance (Shepard) weights interpolate, u(p_k) = step_k,
-// with zero gradient at the features, so a feature's neighbourhood travels with
-// it and features moving alike carry the region between them; |u| never exceeds
-// the largest step; and u vanishes outside every support disk, hence on the
-// fixed set. Features already at their target take part with a zero step, which
-// pins their neighbourhood.
+// Unreachable targets end the loop early: a straight way that leaves the domain
+// (crosses a fixed edge) is cut short just inside it, and a feature whose way
+// does not shorten by kMinProgress over kProgressWindow iterations is given up
+// (two features asked to swap places, a feature that would have to squeeze
+// between features that stay put a triangle or two apart).
 //
-// Cost per iteration: O(V K) for the field and O(F) for the check; a typical
-// alignment takes tens of iterations. Nothing is factored: the field has no
-// linear system.
+// Cost: O(V K) per iteration for the field, O(F) for the check and the
+// distortion scan, plus the relaxation of the distorted region; a typical
+// alignment takes tens of iterations. There is no linear system to factor.
 #include "geometry/align_features.h"
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
+#include <queue>
 #include <string>
 #include <utility>
 #include <vector>
@@ -56,11 +72,16 @@ constexpr double kLaggingFraction = 1.0 / 16;
 // it, so that impossible targets end the loop long before max_iterations.
 constexpr int kProgressWindow = 32;
 constexpr double kMinProgress = 0.01;
-// A feature steers round another whose path relative to it would pass closer
-// than this many of the longer of their ring edges.
-constexpr double kClearanceEdges = 3;
-// Gauss-Seidel sweeps of shape relaxation after each step taken.
+// A feature's way keeps this many of the longer of two ring edges away from the
+// way of a slower feature (see WayPlanner).
+constexpr double kClearanceEdges = 2;
+// Gauss-Seidel sweeps of shape relaxation after each step taken, and at the end.
 constexpr int kRelaxationSweeps = 2;
+constexpr int kFinalRelaxationSweeps = 10;
+// After a step is taken, each feature's next step may be this much longer (a
+// refused step halves it), so that the step length settles just below what the
+// mesh accepts instead of swinging about it.
+constexpr double kStepGrowth = 1.25;
 // When a step is refused, features whose share of the displacement at a vertex
 // of a refused triangle is at least this fraction of the largest share are
 // blamed and their step is halved.
@@ -77,8 +98,7 @@ double TwiceSignedArea(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
 }
 
 double TwiceSignedArea(const Eigen::MatrixXd& uv, const Eigen::MatrixXi& F, int triangle) {
-  return TwiceSignedArea(Row(uv, F(triangle, 0)), Row(uv, F(triangle, 1)),
-                         Row(uv, F(triangle, 2)));
+  return TwiceSignedArea(Row(uv, F(triangle, 0)), Row(uv, F(triangle, 1)), Row(uv, F(triangle, 2)));
 }
 
 Status ValidateShapes(const Eigen::MatrixXi& F, const std::vector<bool>& fixed,
@@ -100,8 +120,8 @@ Status ValidateShapes(const Eigen::MatrixXi& F, const std::vector<bool>& fixed,
                            " vertices; give one flag per UV row");
   }
   if (targets.rows() != static_cast<Eigen::Index>(features.size()) || targets.cols() != 2) {
-    return InvalidArgument("AlignFeatures: targets is " + std::to_string(targets.rows()) +
-                           " by " + std::to_string(targets.cols()) + " for " +
+    return InvalidArgument("AlignFeatures: targets is " + std::to_string(targets.rows()) + " by " +
+                           std::to_string(targets.cols()) + " for " +
                            std::to_string(features.size()) +
                            " features; it must be K by 2, one row per feature");
   }
@@ -136,8 +156,8 @@ Status ValidateFeatures(const std::vector<bool>& fixed, const std::vector<int>& 
   std::vector<int> feature_of_vertex(fixed.size(), -1);
   for (size_t k = 0; k < features.size(); ++k) {
     const int vertex = features[k];
-    const std::string name = "feature " + std::to_string(k) + " (vertex " +
-                             std::to_string(vertex) + ")";
+    const std::string name =
+        "feature " + std::to_string(k) + " (vertex " + std::to_string(vertex) + ")";
     if (vertex < 0 || vertex >= vertex_count) {
       return InvalidArgument("AlignFeatures: " + name + " is not a vertex; there are " +
                              std::to_string(vertex_count));
@@ -148,8 +168,7 @@ Status ValidateFeatures(const std::vector<bool>& fixed, const std::vector<int>& 
     }
     if (feature_of_vertex[vertex] >= 0) {
       return InvalidArgument("AlignFeatures: " + name + " repeats feature " +
-                             std::to_string(feature_of_vertex[vertex]) +
-                             "; list each vertex once");
+                             std::to_string(feature_of_vertex[vertex]) + "; list each vertex once");
     }
     feature_of_vertex[vertex] = static_cast<int>(k);
   }
@@ -298,40 +317,26 @@ class FixedSet {
   std::vector<Eigen::Vector2d> points_;
 };
 
-// The flow of one feature's step, u_k(x) = J grad phi(x) with the stream function
-// phi(x) = bump(|x - p| / r) (x - p) . n, n = -J step, J the quarter turn and
-// bump(s) = (1 - s)^4 (4 s + 1) (Wendland's C2 bump). With q = x - p, s = |q| / r:
-//   u_k(x) = bump(s) step - 20 (1 - s)^3 / r^2 (step . Jq) Jq   for s < 1, else 0.
-// u_k(p) = step with zero gradient there, u_k vanishes with its derivatives at
-// s = 1, and it is divergence free: material ahead of the feature flows round
-// it to the back instead of piling up, so triangles keep their area (to first
-// order) however far the feature travels.
-Eigen::Vector2d FeatureFlowAt(const Eigen::Vector2d& offset, const Eigen::Vector2d& step,
-                              double support_radius) {
-  const double s = offset.norm() / support_radius;
-  if (s >= 1) return Eigen::Vector2d::Zero();
+// Wendland's C2 bump: 1 with zero slope at s = 0, 0 from s = 1 on, its slope
+// at most 2.11 in magnitude in between.
+double Bump(double s) {
+  if (s >= 1) return 0;
   const double t = 1 - s;
-  const double bump = t * t * t * t * (4 * s + 1);
-  const Eigen::Vector2d turned(-offset.y(), offset.x());  // J q
-  const double swirl = 20 * t * t * t / (support_radius * support_radius) * step.dot(turned);
-  return bump * step - swirl * turned;
+  return t * t * t * t * (4 * s + 1);
 }
 
-// The displacement field of one step: the features' flows blended with
-// interpolating inverse squared distance (Shepard) weights,
-//   u(x) = sum_k w_k(x) u_k(x) / sum_k w_k(x),  w_k(x) = |x - p_k|^-2,
-// so u(p_k) = step_k, still with zero gradient at the features; a feature with a
-// zero step (already at its target) pins its neighbourhood.
+// The displacement field of one step (see the top of this file).
 struct StepField {
   Eigen::MatrixXd positions;          // K by 2: the features now
   Eigen::MatrixXd steps;              // K by 2: their displacement in this step
   std::vector<double> support_radii;  // K
 
-  // Calls visit(k, weighted_flow) for every feature k whose flow reaches point;
-  // returns the weight sum (infinity when point is at a feature, whose flow is
-  // then the only one visited, with weight 1).
+  // Calls visit(k, share) for every moving feature k whose bump covers point,
+  // share being w_k(point) bump_k(point) step_k; returns the sum of the weights
+  // w_k over all features. When point is at a feature, visits only that one
+  // (with its step, if it moves) and returns infinity.
   template <typename Visit>
-  double ForEachFlow(const Eigen::Vector2d& point, Visit visit) const {
+  double ForEachShare(const Eigen::Vector2d& point, Visit visit) const {
     double weight_sum = 0;
     for (Eigen::Index k = 0; k < positions.rows(); ++k) {
       const Eigen::Vector2d offset = point - Row(positions, static_cast<int>(k));
@@ -346,7 +351,8 @@ struct StepField {
       weight_sum += weight;
       const double radius = support_radii[k];
       if (moving && squared < radius * radius) {
-        visit(static_cast<int>(k), Eigen::Vector2d(weight * FeatureFlowAt(offset, step, radius)));
+        visit(static_cast<int>(k),
+              Eigen::Vector2d(weight * Bump(std::sqrt(squared) / radius) * step));
       }
     }
     return weight_sum;
@@ -355,7 +361,7 @@ struct StepField {
   Eigen::Vector2d DisplacementAt(const Eigen::Vector2d& point) const {
     Eigen::Vector2d numerator = Eigen::Vector2d::Zero();
     const double weight_sum =
-        ForEachFlow(point, [&](int, const Eigen::Vector2d& flow) { numerator += flow; });
+        ForEachShare(point, [&](int, const Eigen::Vector2d& share) { numerator += share; });
     if (std::isinf(weight_sum)) return numerator;  // point is at a feature
     return weight_sum > 0 ? Eigen::Vector2d(numerator / weight_sum) : Eigen::Vector2d::Zero();
   }
@@ -364,9 +370,9 @@ struct StepField {
   void Blame(const Eigen::Vector2d& point, std::vector<char>* blamed) const {
     std::vector<std::pair<int, double>> contributions;
     double largest = 0;
-    ForEachFlow(point, [&](int k, const Eigen::Vector2d& flow) {
-      contributions.emplace_back(k, flow.norm());
-      largest = std::max(largest, flow.norm());
+    ForEachShare(point, [&](int k, const Eigen::Vector2d& share) {
+      contributions.emplace_back(k, share.norm());
+      largest = std::max(largest, share.norm());
     });
     for (const auto& [k, contribution] : contributions) {
       if (contribution > 0 && contribution >= kBlameShare * largest) (*blamed)[k] = 1;
@@ -463,7 +469,7 @@ class ShapeRelaxer {
   void RelaxVertex(int vertex, Eigen::MatrixXd* uv) {
     jacobians_.clear();
     barycentric_gradients_.clear();
-    areas_.clear();
+    ring_areas_.clear();
     double energy = 0;
     Eigen::Vector2d gradient = Eigen::Vector2d::Zero();
     Eigen::Matrix2d hessian = Eigen::Matrix2d::Zero();
@@ -488,7 +494,7 @@ class ShapeRelaxer {
                              determinant_gradient * determinant_gradient.transpose());
       jacobians_.push_back(jacobian);
       barycentric_gradients_.push_back(b);
-      areas_.push_back(area);
+      ring_areas_.push_back(area);
     }
     const Eigen::Vector2d direction = -hessian.ldlt().solve(gradient);
     if (!direction.allFinite()) return;
@@ -496,14 +502,27 @@ class ShapeRelaxer {
       const Eigen::Vector2d move = length * direction;
       double trial_energy = 0;
       for (size_t i = 0; i < jacobians_.size() && trial_energy < energy; ++i) {
-        trial_energy +=
-            areas_[i] * Distortion(jacobians_[i] + move * barycentric_gradients_[i].transpose());
+        trial_energy += ring_areas_[i] *
+                        Distortion(jacobians_[i] + move * barycentric_gradients_[i].transpose());
       }
-      if (trial_energy < energy) {
-        uv->row(vertex) += move.transpose();
-        return;
+      if (trial_energy < energy && RingStaysCounterClockwise(vertex, move, uv)) return;
+    }
+  }
+
+  // Moves vertex by move if that leaves every triangle of its ring with a
+  // positive signed area as TwiceSignedArea computes it (the test the result is
+  // held to, which the Jacobians' determinants only approximate in round-off).
+  bool RingStaysCounterClockwise(int vertex, const Eigen::Vector2d& move,
+                                 Eigen::MatrixXd* uv) const {
+    const Eigen::RowVector2d old_position = uv->row(vertex);
+    uv->row(vertex) += move.transpose();
+    for (int entry = ring_start_[vertex]; entry < ring_start_[vertex + 1]; ++entry) {
+      if (!(TwiceSignedArea(*uv, F_, ring_[entry].triangle) > 0)) {
+        uv->row(vertex) = old_position;
+        return false;
       }
     }
+    return true;
   }
 
   const Eigen::MatrixXi& F_;
@@ -513,31 +532,202 @@ class ShapeRelaxer {
   std::vector<int> ring_start_;      // V + 1 offsets into ring_
   std::vector<Corner> ring_;         // the corners of each vertex, grouped by vertex
   std::vector<char> marked_;
-  std::vector<Eigen::Matrix2d> jacobians_;  // of the ring being relaxed
+  std::vector<Eigen::Matrix2d> jacobians_;  // scratch: the ring being relaxed
   std::vector<Eigen::Vector2d> barycentric_gradients_;
-  std::vector<double> areas_;
+  std::vector<double> ring_areas_;
 };
 
 // V flags: neither fixed nor a feature.
-std::vector<bool> FreeVertexFlags(const std::vector<bool>& fixed, const std::vector<int>& features) {
+std::vector<bool> FreeVertexFlags(const std::vector<bool>& fixed,
+                                  const std::vector<int>& features) {
   std::vector<bool> free = fixed;
   free.flip();
   for (int vertex : features) free[vertex] = false;
   return free;
 }
 
+double SegmentDistance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                       const Eigen::Vector2d& d) {
+  const double abc = Cross(b - a, c - a), abd = Cross(b - a, d - a);
+  const double cda = Cross(d - c, a - c), cdb = Cross(d - c, b - c);
+  if (((abc > 0 && abd < 0) || (abc < 0 && abd > 0)) &&
+      ((cda > 0 && cdb < 0) || (cda < 0 && cdb > 0))) {
+    return 0;  // they cross
+  }
+  return std::min({PointSegmentDistance(a, c, d), PointSegmentDistance(b, c, d),
+                   PointSegmentDistance(c, a, b), PointSegmentDistance(d, a, b)});
+}
+
+// Plans the way of each feature to its goal as straight legs, the last ending
+// on the goal. The way is the straight line unless that runs within the
+// clearance (kClearanceEdges of the longer ring edge) of the way of a feature
+// that moves less than half as far, which would crush the triangles between
+// them; then it is the shortest path over mesh edges whose vertices keep the
+// clearance from every such way (A*), cut to as few legs as keep it. A feature
+// that cannot keep it anywhere goes straight. Features that move alike need no
+// plan: consistent motions do not collide, and inconsistent ones (two features
+// swapping places) are not asked for.
+class WayPlanner {
+ public:
+  WayPlanner(const Eigen::MatrixXi& F, const std::vector<bool>& fixed,
+             const std::vector<int>& features, const Eigen::MatrixXd& goals,
+             const Eigen::MatrixXd& uv)
+      : fixed_(fixed),
+        features_(features),
+        goals_(goals),
+        uv_(uv),
+        ring_edges_(features.size(), 0) {
+    // Each vertex lists the other two corners of each of its triangles, so an
+    // inner edge's far end appears twice, which costs A* nothing.
+    neighbour_start_.assign(fixed.size() + 1, 0);
+    for (Eigen::Index t = 0; t < F.rows(); ++t) {
+      for (int corner = 0; corner < 3; ++corner) neighbour_start_[F(t, corner) + 1] += 2;
+    }
+    for (size_t vertex = 0; vertex < fixed.size(); ++vertex) {
+      neighbour_start_[vertex + 1] += neighbour_start_[vertex];
+    }
+    neighbours_.resize(neighbour_start_.back());
+    std::vector<int> fill(neighbour_start_.begin(), neighbour_start_.end() - 1);
+    for (Eigen::Index t = 0; t < F.rows(); ++t) {
+      for (int corner = 0; corner < 3; ++corner) {
+        const int vertex = F(t, corner);
+        neighbours_[fill[vertex]++] = F(t, (corner + 1) % 3);
+        neighbours_[fill[vertex]++] = F(t, (corner + 2) % 3);
+      }
+    }
+    for (size_t k = 0; k < features.size(); ++k) {
+      const int vertex = features[k];
+      for (int entry = neighbour_start_[vertex]; entry < neighbour_start_[vertex + 1]; ++entry) {
+        ring_edges_[k] =
+            std::max(ring_edges_[k], (Position(neighbours_[entry]) - Position(vertex)).norm());
+      }
+    }
+  }
+
+  std::vector<Eigen::Vector2d> Plan(int k) const {
+    const Eigen::Vector2d start = Position(features_[k]), goal = Row(goals_, k);
+    if (goal == start) return {goal};
+    std::vector<Obstacle> obstacles;
+    for (size_t j = 0; j < features_.size(); ++j) {
+      const Eigen::Vector2d other_start = Position(features_[j]);
+      const Eigen::Vector2d other_goal = Row(goals_, static_cast<int>(j));
+      if (static_cast<int>(j) == k ||
+          (other_goal - other_start).norm() > kSlowerFraction * (goal - start).norm()) {
+        continue;
+      }
+      const double clearance = kClearanceEdges * std::max(ring_edges_[k], ring_edges_[j]);
+      obstacles.push_back({other_start, other_goal, clearance});
+    }
+    if (Clear(start, goal, obstacles)) return {goal};
+    std::vector<Eigen::Vector2d> path = ShortestClearPath(features_[k], goal, obstacles);
+    if (path.empty()) return {goal};
+    path.push_back(goal);
+    std::vector<Eigen::Vector2d> legs;  // greedy: the farthest point still in clear sight
+    Eigen::Vector2d from = start;
+    for (size_t next = 0; next < path.size();) {
+      size_t farthest = next;
+      for (size_t candidate = next + 1; candidate < path.size(); ++candidate) {
+        if (Clear(from, path[candidate], obstacles)) farthest = candidate;
+      }
+      from = path[farthest];
+      legs.push_back(from);
+      next = farthest + 1;
+    }
+    return legs;
+  }
+
+ private:
+  struct Obstacle {
+    Eigen::Vector2d start, goal;  // the other feature's way
+    double clearance;
+  };
+
+  // A feature moves at most this fraction as far as another to be an obstacle
+  // to it.
+  static constexpr double kSlowerFraction = 0.5;
+
+  Eigen::Vector2d Position(int vertex) const { return Row(uv_, vertex); }
+
+  static bool Clear(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                    const std::vector<Obstacle>& obstacles) {
+    for (const Obstacle& obstacle : obstacles) {
+      if (SegmentDistance(a, b, obstacle.start, obstacle.goal) < obstacle.clearance) return false;
+    }
+    return true;
+  }
+
+  // Vertex positions from the feature's vertex to the clear free vertex nearest
+  // the goal (A* over edges, Euclidean lengths), without the start; empty if
+  // that vertex cannot be reached.
+  std::vector<Eigen::Vector2d> ShortestClearPath(int start, const Eigen::Vector2d& goal,
+                                                 const std::vector<Obstacle>& obstacles) const {
+    const int vertex_count = static_cast<int>(fixed_.size());
+    std::vector<char> clear(fixed_.size(), 0);
+    int end = -1;
+    double end_distance = std::numeric_limits<double>::infinity();
+    for (int vertex = 0; vertex < vertex_count; ++vertex) {
+      if (fixed_[vertex]) continue;
+      const Eigen::Vector2d position = Position(vertex);
+      clear[vertex] = vertex == start || Clear(position, position, obstacles);
+      const double distance = (position - goal).norm();
+      if (clear[vertex] && distance < end_distance) {
+        end = vertex;
+        end_distance = distance;
+      }
+    }
+    if (end < 0) return {};
+    std::vector<double> cost(fixed_.size(), std::numeric_limits<double>::infinity());
+    std::vector<int> previous(fixed_.size(), -1);
+    using Entry = std::pair<double, int>;  // estimate, vertex
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+    const Eigen::Vector2d end_position = Position(end);
+    cost[start] = 0;
+    queue.emplace((Position(start) - end_position).norm(), start);
+    while (!queue.empty() && queue.top().second != end) {
+      const auto [estimate, vertex] = queue.top();
+      queue.pop();
+      if (estimate > cost[vertex] + (Position(vertex) - end_position).norm()) continue;  // stale
+      for (int entry = neighbour_start_[vertex]; entry < neighbour_start_[vertex + 1]; ++entry) {
+        const int next = neighbours_[entry];
+        if (!clear[next]) continue;
+        const double next_cost = cost[vertex] + (Position(next) - Position(vertex)).norm();
+        if (next_cost >= cost[next]) continue;
+        cost[next] = next_cost;
+        previous[next] = vertex;
+        queue.emplace(next_cost + (Position(next) - end_position).norm(), next);
+      }
+    }
+    if (queue.empty()) return {};
+    std::vector<Eigen::Vector2d> path;
+    for (int vertex = end; vertex != start; vertex = previous[vertex]) {
+      path.push_back(Position(vertex));
+    }
+    std::reverse(path.begin(), path.end());
+    return path;
+  }
+
+  const std::vector<bool>& fixed_;
+  const std::vector<int>& features_;
+  const Eigen::MatrixXd& goals_;
+  const Eigen::MatrixXd& uv_;
+  std::vector<int> neighbour_start_;  // V + 1 offsets into neighbours_
+  std::vector<int> neighbours_;
+  std::vector<double> ring_edges_;  // K: the longest edge from each feature
+};
+
 // The iteration's state and its two halves: planning a step and trying it.
 class FeatureFlow {
  public:
   FeatureFlow(const Eigen::MatrixXi& F, const std::vector<bool>& fixed,
-              const std::vector<int>& features, const Eigen::MatrixXd& targets,
-              double diameter, const Eigen::MatrixXd& uv)
+              const std::vector<int>& features, const Eigen::MatrixXd& targets, double diameter,
+              const Eigen::MatrixXd& uv)
       : F_(F),
         features_(features),
         fixed_set_(F, fixed, uv),
         relaxer_(F, uv, FreeVertexFlags(fixed, features)),
         diameter_(diameter),
-        goals_(targets),
+        ways_(features.size()),
+        next_leg_(features.size(), 0),
         step_scales_(features.size(), 1.0),
         landing_(features.size(), 0),
         stuck_(features.size(), 0),
@@ -546,25 +736,15 @@ class FeatureFlow {
     for (size_t vertex = 0; vertex < free.size(); ++vertex) {
       if (free[vertex]) free_vertices_.push_back(static_cast<int>(vertex));
     }
+    Eigen::MatrixXd goals = targets;
     for (size_t k = 0; k < features.size(); ++k) {
       const int row = static_cast<int>(k);
-      const Eigen::Vector2d start = Row(uv, features[k]), target = Row(targets, row);
-      const std::optional<Eigen::Vector2d> stop = fixed_set_.StopBeforeCrossing(start, target);
-      if (stop) goals_.row(row) = stop->transpose();
+      const std::optional<Eigen::Vector2d> stop =
+          fixed_set_.StopBeforeCrossing(Row(uv, features[k]), Row(targets, row));
+      if (stop) goals.row(row) = stop->transpose();
     }
-    std::vector<int> feature_of_vertex(fixed.size(), -1);
-    for (size_t k = 0; k < features.size(); ++k) feature_of_vertex[features[k]] = static_cast<int>(k);
-    ring_edges_.assign(features.size(), 0);
-    for (Eigen::Index t = 0; t < F.rows(); ++t) {
-      for (int corner = 0; corner < 3; ++corner) {
-        const int k = feature_of_vertex[F(t, corner)];
-        if (k < 0) continue;
-        for (int other = 1; other < 3; ++other) {
-          const double length = (Row(uv, F(t, (corner + other) % 3)) - Row(uv, F(t, corner))).norm();
-          ring_edges_[k] = std::max(ring_edges_[k], length);
-        }
-      }
-    }
+    const WayPlanner planner(F, fixed, features, goals, uv);
+    for (size_t k = 0; k < features.size(); ++k) ways_[k] = planner.Plan(static_cast<int>(k));
     UpdateAreas(uv);
     const Eigen::Index feature_count = static_cast<Eigen::Index>(features.size());
     field_.positions.resize(feature_count, 2);
@@ -577,32 +757,35 @@ class FeatureFlow {
   bool PlanStep(const Eigen::MatrixXd& uv) {
     const int feature_count = static_cast<int>(features_.size());
     const bool window_ends = ++plans_ % kProgressWindow == 0;
-    for (int k = 0; k < feature_count; ++k) {
-      field_.positions.row(k) = uv.row(features_[k]);
-    }
-    std::vector<double> fractions(features_.size(), 0);  // of the way to the aim
-    aims_ = goals_;
+    std::vector<double> fractions(features_.size(), 0);  // of the remaining way
+    std::vector<double> remaining(features_.size(), 0);
     bool any_can_move = false;
     double common_fraction = 1;
     for (int k = 0; k < feature_count; ++k) {
-      const Eigen::Vector2d position = Row(field_.positions, k);
+      const Eigen::Vector2d position = Row(uv, features_[k]);
+      field_.positions.row(k) = position.transpose();
       field_.support_radii[k] = std::min(fixed_set_.DistanceTo(position), diameter_);
-      const double remaining = (Row(goals_, k) - position).norm();
+      remaining[k] = RemainingWay(k, position);
       if (window_ends) {
-        stuck_[k] |= remaining > (1 - kMinProgress) * window_start_remaining_[k];
-        window_start_remaining_[k] = remaining;
+        stuck_[k] |= remaining[k] > (1 - kMinProgress) * window_start_remaining_[k];
+        window_start_remaining_[k] = remaining[k];
       }
-      if (remaining == 0 || stuck_[k]) continue;
+      if (remaining[k] == 0 || stuck_[k]) continue;
       any_can_move = true;
-      aims_.row(k) = AimPast(k).transpose();
       const double reach = step_scales_[k] * kStepFraction * field_.support_radii[k];
-      fractions[k] = std::min(1.0, reach / (Row(aims_, k) - position).norm());
-      if (fractions[k] >= kLaggingFraction) common_fraction = std::min(common_fraction, fractions[k]);
+      fractions[k] = std::min(1.0, reach / remaining[k]);
+      if (fractions[k] >= kLaggingFraction) {
+        common_fraction = std::min(common_fraction, fractions[k]);
+      }
     }
     for (int k = 0; k < feature_count; ++k) {
-      const double fraction = std::min(fractions[k], common_fraction);
-      landing_[k] = fraction == 1;
-      field_.steps.row(k) = fraction * (aims_.row(k) - field_.positions.row(k));
+      const Eigen::Vector2d to_aim = Aim(k) - Row(field_.positions, k);
+      const double length = std::min(fractions[k], common_fraction) * remaining[k];
+      landing_[k] = length > 0 && length >= to_aim.norm();
+      const Eigen::Vector2d step = landing_[k]  ? to_aim
+                                   : length > 0 ? Eigen::Vector2d(to_aim * (length / to_aim.norm()))
+                                                : Eigen::Vector2d::Zero();
+      field_.steps.row(k) = step.transpose();
     }
     return any_can_move;
   }
@@ -619,59 +802,46 @@ class FeatureFlow {
       }
     }
     for (size_t k = 0; k < features_.size(); ++k) {
-      const Eigen::Index row = static_cast<Eigen::Index>(k);
-      if (landing_[k]) {
-        trial_.row(features_[k]) = aims_.row(row);  // exactly, not p + (aim - p)
+      if (landing_[k]) {  // exactly on the aim, not at p + (aim - p)
+        trial_.row(features_[k]) = Aim(static_cast<int>(k)).transpose();
       } else {
-        trial_.row(features_[k]) += field_.steps.row(row);
+        trial_.row(features_[k]) += field_.steps.row(static_cast<Eigen::Index>(k));
       }
     }
     refused_.clear();
     for (Eigen::Index triangle = 0; triangle < F_.rows(); ++triangle) {
       const double area = TwiceSignedArea(trial_, F_, static_cast<int>(triangle));
-      if (!(area >= kMinAreaRatio * areas_[triangle])) refused_.push_back(static_cast<int>(triangle));
+      if (!(area >= kMinAreaRatio * areas_[triangle])) {
+        refused_.push_back(static_cast<int>(triangle));
+      }
     }
-    if (refused_.empty()) {
-      uv->swap(trial_);
-      relaxer_.Relax(kRelaxationSweeps, uv);
-      UpdateAreas(*uv);
-      for (double& scale : step_scales_) scale = std::min(1.0, 2 * scale);
-      return true;
+    if (!refused_.empty()) {
+      HalveBlamedSteps(*uv);
+      return false;
     }
-    HalveBlamedSteps(*uv);
-    return false;
+    uv->swap(trial_);
+    relaxer_.Relax(kRelaxationSweeps, uv);
+    UpdateAreas(*uv);
+    for (size_t k = 0; k < features_.size(); ++k) {
+      step_scales_[k] = std::min(1.0, kStepGrowth * step_scales_[k]);
+      if (landing_[k] && next_leg_[k] + 1 < ways_[k].size()) ++next_leg_[k];
+    }
+    return true;
   }
 
+  // Relaxes what the steps left distorted a little further.
+  void Finish(Eigen::MatrixXd* uv) { relaxer_.Relax(kFinalRelaxationSweeps, uv); }
+
  private:
-  // Where feature k heads in this step: its goal, unless its path relative to
-  // another feature (the difference of their remaining ways) runs within the
-  // clearance of that feature; then a point beside the first such feature, on
-  // the side the path already leans to (the left when dead on). A feature
-  // driven through a still one would crush the triangles between them.
-  Eigen::Vector2d AimPast(int k) const {
-    const Eigen::Vector2d position = Row(field_.positions, k);
-    const Eigen::Vector2d way = Row(goals_, k) - position;
-    double nearest_ahead = std::numeric_limits<double>::infinity();
-    Eigen::Vector2d aim = Row(goals_, k);
-    for (int j = 0; j < static_cast<int>(features_.size()); ++j) {
-      if (j == k) continue;
-      const Eigen::Vector2d relative_way = way - (Row(goals_, j) - Row(field_.positions, j));
-      const double relative_length = relative_way.norm();
-      if (relative_length == 0) continue;
-      const Eigen::Vector2d direction = relative_way / relative_length;
-      const Eigen::Vector2d offset = Row(field_.positions, j) - position;
-      const double ahead = offset.dot(direction);
-      if (ahead <= 0 || ahead >= relative_length || ahead >= nearest_ahead) continue;
-      const Eigen::Vector2d lateral = offset - ahead * direction;
-      const double clearance = kClearanceEdges * std::max(ring_edges_[k], ring_edges_[j]);
-      const double lateral_length = lateral.norm();
-      if (lateral_length >= clearance) continue;
-      const Eigen::Vector2d side = lateral_length > 0 ? Eigen::Vector2d(-lateral / lateral_length)
-                                                      : Eigen::Vector2d(-direction.y(), direction.x());
-      nearest_ahead = ahead;
-      aim = Row(field_.positions, j) + clearance * side;
+  Eigen::Vector2d Aim(int k) const { return ways_[k][next_leg_[k]]; }
+
+  // Along the legs still ahead; 0 at the goal.
+  double RemainingWay(int k, const Eigen::Vector2d& position) const {
+    double length = (Aim(k) - position).norm();
+    for (size_t leg = next_leg_[k] + 1; leg < ways_[k].size(); ++leg) {
+      length += (ways_[k][leg] - ways_[k][leg - 1]).norm();
     }
-    return aim;
+    return length;
   }
 
   void UpdateAreas(const Eigen::MatrixXd& uv) {
@@ -684,14 +854,18 @@ class FeatureFlow {
   void HalveBlamedSteps(const Eigen::MatrixXd& uv) {
     std::vector<char> blamed(features_.size(), 0);
     for (int triangle : refused_) {
-      for (int corner = 0; corner < 3; ++corner) field_.Blame(Row(uv, F_(triangle, corner)), &blamed);
+      for (int corner = 0; corner < 3; ++corner) {
+        field_.Blame(Row(uv, F_(triangle, corner)), &blamed);
+      }
     }
     if (std::find(blamed.begin(), blamed.end(), 1) == blamed.end()) blamed.assign(blamed.size(), 1);
     for (size_t k = 0; k < features_.size(); ++k) {
       if (!blamed[k]) continue;
       const double step_length = field_.steps.row(static_cast<Eigen::Index>(k)).norm();
       const double full_reach = kStepFraction * field_.support_radii[k];
-      if (full_reach > 0) step_scales_[k] = std::min(step_scales_[k], 0.5 * step_length / full_reach);
+      if (full_reach > 0) {
+        step_scales_[k] = std::min(step_scales_[k], 0.5 * step_length / full_reach);
+      }
     }
   }
 
@@ -700,13 +874,12 @@ class FeatureFlow {
   const FixedSet fixed_set_;
   ShapeRelaxer relaxer_;
   const double diameter_;
-  Eigen::MatrixXd goals_;            // K by 2: the targets, or where a path meets the fixed set
-  Eigen::MatrixXd aims_;             // K by 2: where each feature heads in this step
-  std::vector<double> ring_edges_;   // K: the longest edge from each feature, in the input
-  std::vector<int> free_vertices_;   // neither fixed nor a feature
-  std::vector<double> areas_;        // twice the signed area of each triangle now
+  std::vector<std::vector<Eigen::Vector2d>> ways_;  // K: the legs' ends, the last the goal
+  std::vector<size_t> next_leg_;                    // K: into ways_
+  std::vector<int> free_vertices_;                  // neither fixed nor a feature
+  std::vector<double> areas_;                       // twice the signed area of each triangle now
   std::vector<double> step_scales_;  // K, in (0, 1]: the adaptive share of the full reach
-  std::vector<char> landing_;        // K: this step ends exactly on the goal
+  std::vector<char> landing_;        // K: this step ends exactly on the aim
   std::vector<char> stuck_;          // K: given up on
   std::vector<double> window_start_remaining_;  // K
   int plans_ = 0;
@@ -719,8 +892,8 @@ double MaxResidual(const std::vector<int>& features, const Eigen::MatrixXd& targ
                    const Eigen::MatrixXd& uv) {
   double residual = 0;
   for (size_t k = 0; k < features.size(); ++k) {
-    residual = std::max(residual,
-                        (Row(uv, features[k]) - Row(targets, static_cast<int>(k))).norm());
+    residual =
+        std::max(residual, (Row(uv, features[k]) - Row(targets, static_cast<int>(k))).norm());
   }
   return residual;
 }
@@ -753,6 +926,7 @@ StatusOr<AlignmentResult> AlignFeatures(const Eigen::MatrixXi& F, const std::vec
       flow.TryStep(UV);
       ++result.iterations;
     }
+    flow.Finish(UV);
   }
   result.max_residual = MaxResidual(features, targets, *UV) / diameter;
   result.foldovers = CountFoldovers(F, *UV);

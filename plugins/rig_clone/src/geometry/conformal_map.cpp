@@ -5,16 +5,20 @@
 //   A u_interior = C u_boundary,  A_ii = sum_j w_ij,  A_ij = -w_ij,  C_ib = w_ib,
 //   w_ij = dirichlet_weight * (cot alpha_ij + cot beta_ij)
 //        + chi_weight * (cot gamma_ij + cot delta_ij) / |x_i - x_j|^2,
-// the gradient of dirichlet_weight * E_A + chi_weight * E_chi with respect to
-// the interior coordinates. A is symmetric positive definite when chi_weight is
-// 0 (a P1 stiffness matrix with Dirichlet conditions) and is factored by sparse
-// LDL^T; the chi weights are not symmetric, so otherwise A gets a sparse LU.
+// the optimality condition of dirichlet_weight * E_A + chi_weight * E_chi for
+// the interior coordinates. With chi_weight 0, A is symmetric positive definite
+// (a P1 stiffness matrix with Dirichlet conditions) and gets a sparse LDL^T. The
+// chi weights are not symmetric, so otherwise A gets a sparse LU; A's pattern is
+// still symmetric, so the LU is handed A permuted symmetrically by minimum
+// degree on A + A^T, which keeps the diagonal pivots sparse (SparseLU's default
+// COLAMD column ordering filled twice as much on a 100k-vertex disk).
 // Solve() is one sparse product (C times the B by 2 boundary) and two
-// back-substitutions. Both passes are O(F) to assemble; factoring costs what
-// the fill-in of a planar-graph ordering costs, about O(I^1.5).
+// back-substitutions. Assembly is O(F); factoring is dominated by fill-in,
+// roughly O(I^1.5) for a planar mesh.
 //
-// The chi weights carry a 1 / length^2 factor the cotangent weights lack, so the
-// balance of the two energies depends on the patch's scale, as in Desbrun et al.
+// The chi weights carry a 1 / length^2 factor that the cotangent weights lack,
+// so the balance of the two energies depends on the patch's scale, as in
+// Desbrun et al.
 #include "geometry/conformal_map.h"
 
 #include <algorithm>
@@ -24,6 +28,7 @@
 #include <string>
 
 #include <Eigen/Geometry>
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
@@ -56,16 +61,16 @@ bool CornerCotangents(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1,
                       const Eigen::Vector3d& x2, double cotangents[3]) {
   const Eigen::Vector3d edge01 = x1 - x0, edge12 = x2 - x1, edge20 = x0 - x2;
   const double double_area = edge01.cross(-edge20).norm();
-  const double longest_squared = std::max(
-      {edge01.squaredNorm(), edge12.squaredNorm(), edge20.squaredNorm()});
+  const double longest_squared =
+      std::max({edge01.squaredNorm(), edge12.squaredNorm(), edge20.squaredNorm()});
   if (!(double_area > kDegenerateAreaRatio * longest_squared)) return false;
   // cot(angle between a and b) = a.b / |a x b|, and |a x b| is the doubled area
   // at every corner.
   cotangents[0] = edge01.dot(-edge20) / double_area;
   cotangents[1] = edge12.dot(-edge01) / double_area;
   cotangents[2] = edge20.dot(-edge12) / double_area;
-  const double largest = std::max(
-      {std::abs(cotangents[0]), std::abs(cotangents[1]), std::abs(cotangents[2])});
+  const double largest =
+      std::max({std::abs(cotangents[0]), std::abs(cotangents[1]), std::abs(cotangents[2])});
   if (largest > kMaxCotangent) {
     const double scale = kMaxCotangent / largest;
     for (int corner = 0; corner < 3; ++corner) cotangents[corner] *= scale;
@@ -76,39 +81,43 @@ bool CornerCotangents(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1,
 Status ValidateInputs(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                       const Eigen::VectorXi& boundary, const ConformalMapOptions& options) {
   if (V.cols() != 3) {
-    return InvalidInput("", "patch", "positions have " + std::to_string(V.cols()) +
-                                         " columns, expected 3 (V by 3)");
+    return InvalidInput(
+        "", "patch",
+        "positions have " + std::to_string(V.cols()) + " columns, expected 3 (V by 3)");
   }
   if (F.cols() != 3) {
-    return InvalidInput("", "patch", "triangles have " + std::to_string(F.cols()) +
-                                         " columns, expected 3 (F by 3)");
+    return InvalidInput(
+        "", "patch",
+        "triangles have " + std::to_string(F.cols()) + " columns, expected 3 (F by 3)");
   }
   if (!V.allFinite()) return InvalidInput("", "patch", "a vertex position is not finite");
   const int vertex_count = static_cast<int>(V.rows());
   for (Eigen::Index t = 0; t < F.rows(); ++t) {
     for (int corner = 0; corner < 3; ++corner) {
       if (F(t, corner) < 0 || F(t, corner) >= vertex_count) {
-        return InvalidInput("", "patch", "triangle " + std::to_string(t) + " references vertex " +
-                                             std::to_string(F(t, corner)) + " of " +
-                                             std::to_string(vertex_count));
+        return InvalidInput("", "patch",
+                            "triangle " + std::to_string(t) + " references vertex " +
+                                std::to_string(F(t, corner)) + " of " +
+                                std::to_string(vertex_count));
       }
     }
   }
   if (boundary.size() < 3) {
-    return InvalidInput("", "patch", "the boundary loop has " + std::to_string(boundary.size()) +
-                                         " vertices, a disk needs at least 3");
+    return InvalidInput("", "patch",
+                        "the boundary loop has " + std::to_string(boundary.size()) +
+                            " vertices, a disk needs at least 3");
   }
   std::vector<char> on_boundary(vertex_count, 0);
   for (Eigen::Index slot = 0; slot < boundary.size(); ++slot) {
     const int vertex = boundary[slot];
     if (vertex < 0 || vertex >= vertex_count) {
-      return InvalidInput("", "patch", "boundary slot " + std::to_string(slot) +
-                                           " references vertex " + std::to_string(vertex) +
-                                           " of " + std::to_string(vertex_count));
+      return InvalidInput("", "patch",
+                          "boundary slot " + std::to_string(slot) + " references vertex " +
+                              std::to_string(vertex) + " of " + std::to_string(vertex_count));
     }
     if (on_boundary[vertex]) {
-      return InvalidInput("", "patch", "vertex " + std::to_string(vertex) +
-                                           " appears twice in the boundary loop");
+      return InvalidInput(
+          "", "patch", "vertex " + std::to_string(vertex) + " appears twice in the boundary loop");
     }
     on_boundary[vertex] = 1;
   }
@@ -117,8 +126,9 @@ Status ValidateInputs(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                              options.chi_weight >= 0 &&
                              options.dirichlet_weight + options.chi_weight > 0;
   if (!weights_valid) {
-    return InvalidArgument("conformal map: dirichlet_weight and chi_weight must be finite, "
-                           "non-negative and not both 0");
+    return InvalidArgument(
+        "conformal map: dirichlet_weight and chi_weight must be finite, "
+        "non-negative and not both 0");
   }
   return Status::Ok();
 }
@@ -153,7 +163,9 @@ struct ConformalMapSolver::Impl {
   SparseMatrix boundary_coupling;          // C: I by B
   bool symmetric = true;
   Eigen::SimplicialLDLT<SparseMatrix> cholesky;  // used when symmetric
-  Eigen::SparseLU<SparseMatrix> lu;             // used otherwise
+  // Used otherwise: lu factors P^T A P with P = lu_ordering.
+  Eigen::SparseLU<SparseMatrix, Eigen::NaturalOrdering<int>> lu;
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> lu_ordering;
 };
 
 ConformalMapSolver::ConformalMapSolver() : impl_(std::make_unique<Impl>()) {}
@@ -187,8 +199,9 @@ StatusOr<std::unique_ptr<ConformalMapSolver>> ConformalMapSolver::Create(
     ++valid_triangles;
   }
   if (valid_triangles == 0) {
-    return InvalidInput("", "patch", "all " + std::to_string(triangle_count) +
-                                         " triangles are degenerate (zero area); nothing to map");
+    return InvalidInput("", "patch",
+                        "all " + std::to_string(triangle_count) +
+                            " triangles are degenerate (zero area); nothing to map");
   }
 
   auto solver = std::unique_ptr<ConformalMapSolver>(new ConformalMapSolver());
@@ -212,9 +225,10 @@ StatusOr<std::unique_ptr<ConformalMapSolver>> ConformalMapSolver::Create(
       continue;
     }
     if (!touches_boundary[connected.Find(vertex)]) {
-      return InvalidInput("", "patch", "vertex " + std::to_string(vertex) +
-                                           " is not connected to the boundary loop through "
-                                           "non-degenerate triangles");
+      return InvalidInput("", "patch",
+                          "vertex " + std::to_string(vertex) +
+                              " is not connected to the boundary loop through "
+                              "non-degenerate triangles");
     }
     unknown[vertex] = static_cast<int>(impl.interior_vertices.size());
     impl.interior_vertices.push_back(vertex);
@@ -243,8 +257,8 @@ StatusOr<std::unique_ptr<ConformalMapSolver>> ConformalMapSolver::Create(
         const int j = F(t, corner_j);
         double weight = options.dirichlet_weight * cotangents(t, corner_k);
         if (options.chi_weight != 0) {
-          weight += options.chi_weight * cotangents(t, corner_j) /
-                    (V.row(i) - V.row(j)).squaredNorm();
+          weight +=
+              options.chi_weight * cotangents(t, corner_j) / (V.row(i) - V.row(j)).squaredNorm();
         }
         diagonal[row] += weight;
         const int column = unknown[j];
@@ -268,19 +282,21 @@ StatusOr<std::unique_ptr<ConformalMapSolver>> ConformalMapSolver::Create(
   if (impl.symmetric) {
     impl.cholesky.compute(system);
     if (impl.cholesky.info() != Eigen::Success) {
-      return InvalidInput("", "patch", "the cotangent system of " +
-                                           std::to_string(interior_count) +
-                                           " interior vertices could not be factored; the "
-                                           "triangles are too degenerate");
+      return InvalidInput("", "patch",
+                          "the cotangent system of " + std::to_string(interior_count) +
+                              " interior vertices could not be factored; the "
+                              "triangles are too degenerate");
     }
   } else {
-    impl.lu.analyzePattern(system);
-    impl.lu.factorize(system);
+    Eigen::AMDOrdering<int>()(system, impl.lu_ordering);
+    const SparseMatrix permuted = impl.lu_ordering.transpose() * system * impl.lu_ordering;
+    impl.lu.analyzePattern(permuted);
+    impl.lu.factorize(permuted);
     if (impl.lu.info() != Eigen::Success) {
-      return InvalidInput("", "patch", "the conformal/authalic system of " +
-                                           std::to_string(interior_count) +
-                                           " interior vertices could not be factored (" +
-                                           impl.lu.lastErrorMessage() + ")");
+      return InvalidInput("", "patch",
+                          "the conformal/authalic system of " + std::to_string(interior_count) +
+                              " interior vertices could not be factored (" +
+                              impl.lu.lastErrorMessage() + ")");
     }
   }
   return solver;
@@ -290,10 +306,10 @@ Status ConformalMapSolver::Solve(const Eigen::MatrixXd& boundary_uv, Eigen::Matr
   const Impl& impl = *impl_;
   if (UV == nullptr) return InvalidArgument("conformal map: UV output is null");
   if (boundary_uv.rows() != impl.boundary.size() || boundary_uv.cols() != 2) {
-    return InvalidInput("", "patch", "boundary placement is " +
-                                         std::to_string(boundary_uv.rows()) + " by " +
-                                         std::to_string(boundary_uv.cols()) + ", expected " +
-                                         std::to_string(impl.boundary.size()) + " by 2");
+    return InvalidInput("", "patch",
+                        "boundary placement is " + std::to_string(boundary_uv.rows()) + " by " +
+                            std::to_string(boundary_uv.cols()) + ", expected " +
+                            std::to_string(impl.boundary.size()) + " by 2");
   }
   if (!boundary_uv.allFinite()) {
     return InvalidInput("", "patch", "a boundary placement coordinate is not finite");
@@ -302,8 +318,11 @@ Status ConformalMapSolver::Solve(const Eigen::MatrixXd& boundary_uv, Eigen::Matr
   Eigen::MatrixXd interior_uv;
   if (!impl.interior_vertices.empty()) {
     const Eigen::MatrixXd right_hand_side = impl.boundary_coupling * boundary_uv;
-    interior_uv = impl.symmetric ? Eigen::MatrixXd(impl.cholesky.solve(right_hand_side))
-                                 : Eigen::MatrixXd(impl.lu.solve(right_hand_side));
+    interior_uv =
+        impl.symmetric
+            ? Eigen::MatrixXd(impl.cholesky.solve(right_hand_side))
+            : Eigen::MatrixXd(impl.lu_ordering *
+                              impl.lu.solve(impl.lu_ordering.transpose() * right_hand_side));
     if (!interior_uv.allFinite()) {
       return Internal("conformal map: back-substitution produced non-finite coordinates");
     }
@@ -355,8 +374,8 @@ Eigen::MatrixXd PlaceBoundaryOnCircle(const Eigen::MatrixXd& V, const Eigen::Vec
     for (int step = 1; step < steps; ++step) {
       arc_length += segment_length[(start + step - 1) % count];
       // Coincident vertices (zero span) are spread evenly instead.
-      const double fraction = span_length > 0 ? arc_length / span_length
-                                              : static_cast<double>(step) / steps;
+      const double fraction =
+          span_length > 0 ? arc_length / span_length : static_cast<double>(step) / steps;
       const double angle = start_angle + fraction * (end_angle - start_angle);
       placed.row((start + step) % count) << std::cos(angle), std::sin(angle);
     }

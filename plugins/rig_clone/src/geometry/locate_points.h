@@ -3,16 +3,20 @@
 //
 // A uniform grid over the triangulation's bounding box lists, per cell, the
 // triangles that overlap the cell; a query tests only the triangles of its own
-// cell: about O(1) per point for meshes of even density (100k triangles answer
-// 100k random points in about 20 ms, built in about 20 ms). The grid holds about one cell per
-// triangle and at most 32 cell entries per triangle, coarsened when a few giant
-// triangles would need more. Points on edges or vertices (within about 1e-14 of
-// the coordinates' magnitude) get the lowest-index incident triangle; points a
-// hair outside the triangulation (round-off on a boundary) or in a gap get the
-// nearest triangle with barycentric coordinates clamped onto it, and their
-// distance is reported; ties go to the lower index. A non-finite point gets an
-// arbitrary triangle at infinite distance. Locate keeps no state: any number of
-// threads may share one locator.
+// cell: about O(1) per point for meshes of even density (100k triangles: built
+// in 20 to 50 ms, 100k random points in 20 to 40 ms on a shared 2-core
+// machine). The grid holds about one cell per triangle and at most 32 cell
+// entries per triangle on average, coarsened when giant or overlapping
+// triangles would need more; fans of long slivers, which all meet in one cell,
+// are the slow case.
+//
+// Points on edges or vertices (within about 1e-14 of the coordinates'
+// magnitude) get the lowest-index incident triangle; points a hair outside the
+// triangulation (round-off on a boundary) or in a gap get the nearest triangle
+// with barycentric coordinates clamped onto it, and their distance is reported;
+// ties go to the lower index. A non-finite point gets an arbitrary triangle at
+// infinite distance. Locate keeps no state: any number of threads may share one
+// locator.
 #pragma once
 
 #include <vector>

@@ -23,9 +23,11 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include <Eigen/Geometry>
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 
@@ -195,8 +197,8 @@ void RelaxVertex(int vertex, const VertexLists& neighbours, double exponent, Eig
 // tan(theta / 2) for the angle theta between a and b, kept within [1e-6, 1e6] so
 // that slivers and straight angles still give finite positive weights.
 double TanHalfAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const double sine_term = a.cross(b).norm();                   // |a||b| sin(theta)
-  const double cosine_term = a.norm() * b.norm() + a.dot(b);    // |a||b| (1 + cos(theta))
+  const double sine_term = a.cross(b).norm();                 // |a||b| sin(theta)
+  const double cosine_term = a.norm() * b.norm() + a.dot(b);  // |a||b| (1 + cos(theta))
   const double tan_half = cosine_term > 0 ? sine_term / cosine_term : 1e6;
   return std::clamp(tan_half, 1e-6, 1e6);
 }
@@ -244,11 +246,17 @@ bool ReembedRegion(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   }
   Eigen::SparseMatrix<double> system(count, count);
   system.setFromTriplets(entries.begin(), entries.end());
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-  lu.analyzePattern(system);
-  lu.factorize(system);
+  // The pattern is symmetric and the diagonal dominates: permute symmetrically
+  // by minimum degree and keep the pivots on the diagonal (half the fill of
+  // SparseLU's default COLAMD column ordering).
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> ordering;
+  Eigen::AMDOrdering<int>()(system, ordering);
+  const Eigen::SparseMatrix<double> permuted = ordering.transpose() * system * ordering;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::NaturalOrdering<int>> lu;
+  lu.analyzePattern(permuted);
+  lu.factorize(permuted);
   if (lu.info() != Eigen::Success) return false;
-  const Eigen::MatrixXd solved = lu.solve(right_hand_side);
+  const Eigen::MatrixXd solved = ordering * lu.solve(ordering.transpose() * right_hand_side);
   if (!solved.allFinite()) return false;
 
   Eigen::MatrixXd previous(count, 2);
@@ -266,36 +274,62 @@ bool ReembedRegion(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   return true;
 }
 
+// Grows a region by whole rings of neighbours.
+class RingRegion {
+ public:
+  RingRegion(const std::vector<int>& seeds, int vertex_count)
+      : vertices_(seeds), frontier_(seeds), in_region_(vertex_count, 0) {
+    for (int vertex : seeds) in_region_[vertex] = 1;
+  }
+  const std::vector<int>& vertices() const { return vertices_; }
+  int depth() const { return depth_; }
+
+  // Adds rings until the region is target_depth rings deep or nothing is left
+  // to add; returns false when nothing was added.
+  bool GrowTo(int target_depth, const VertexLists& neighbours) {
+    const size_t previous_size = vertices_.size();
+    for (; depth_ < target_depth && !frontier_.empty(); ++depth_) {
+      next_frontier_.clear();
+      for (int vertex : frontier_) {
+        for (int k = neighbours.offsets[vertex]; k < neighbours.offsets[vertex + 1]; ++k) {
+          const int neighbour = neighbours.items[k];
+          if (in_region_[neighbour]) continue;
+          in_region_[neighbour] = 1;
+          next_frontier_.push_back(neighbour);
+          vertices_.push_back(neighbour);
+        }
+      }
+      frontier_.swap(next_frontier_);
+    }
+    return vertices_.size() > previous_size;
+  }
+
+ private:
+  std::vector<int> vertices_;
+  std::vector<int> frontier_, next_frontier_;
+  std::vector<char> in_region_;
+  int depth_ = 0;
+};
+
 // The fallback: regions 0, 1, 3, 7, ... rings around the seeds until one
-// re-embeds without fold-overs or the seeds' whole component has been tried.
+// re-embeds without fold-overs or the seeds' whole component has been tried. A
+// region holding more than half the vertices costs about as much as the whole
+// component, where success is guaranteed for a convex boundary, so it jumps
+// there.
 void ReembedAroundFoldovers(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                             const std::vector<bool>& fixed, const VertexLists& triangles,
                             const VertexLists& neighbours, const std::vector<int>& seeds,
                             Eigen::MatrixXd* UV) {
   const double length_floor =
       std::max(1e-12 * (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm(), 1e-30);
-  std::vector<char> in_region(UV->rows(), 0);
-  std::vector<int> region = seeds;
-  for (int vertex : seeds) in_region[vertex] = 1;
-  std::vector<int> frontier = seeds, next_frontier;
-  int depth = 0;
-  while (!ReembedRegion(V, F, fixed, triangles, region, length_floor, UV)) {
-    const size_t previous_size = region.size();
-    const int target_depth = 2 * depth + 1;
-    for (; depth < target_depth && !frontier.empty(); ++depth) {
-      next_frontier.clear();
-      for (int vertex : frontier) {
-        for (int k = neighbours.offsets[vertex]; k < neighbours.offsets[vertex + 1]; ++k) {
-          const int neighbour = neighbours.items[k];
-          if (in_region[neighbour]) continue;
-          in_region[neighbour] = 1;
-          next_frontier.push_back(neighbour);
-          region.push_back(neighbour);
-        }
-      }
-      frontier.swap(next_frontier);
+  const size_t vertex_count = static_cast<size_t>(UV->rows());
+  RingRegion region(seeds, static_cast<int>(vertex_count));
+  while (true) {
+    if (2 * region.vertices().size() > vertex_count) {
+      region.GrowTo(std::numeric_limits<int>::max(), neighbours);
     }
-    if (region.size() == previous_size) return;  // the whole component failed
+    if (ReembedRegion(V, F, fixed, triangles, region.vertices(), length_floor, UV)) return;
+    if (!region.GrowTo(2 * region.depth() + 1, neighbours)) return;  // the whole component failed
   }
 }
 
