@@ -14,3 +14,8 @@ target_compile_definitions(rigcook_bench_clone PRIVATE
   RIGCOOK_BENCH_SHARED_DIR="${RIGCOOK_BENCH_SHARED_DIR}"
   RIGCOOK_BENCH_PLUGIN_DIR="${RIGCOOK_PLUGIN_OUTPUT_DIR}")
 rigcook_set_warnings(rigcook_bench_clone)
+
+add_executable(rigcook_bench_quality quality_benchmark.cpp)
+target_link_libraries(rigcook_bench_quality PRIVATE rigcook_importer rigcook_rig_clone_core rigcook_procedural nanoflann::nanoflann)
+target_compile_definitions(rigcook_bench_quality PRIVATE RIGCOOK_BENCH_PLUGIN_DIR="${RIGCOOK_PLUGIN_OUTPUT_DIR}")
+rigcook_set_warnings(rigcook_bench_quality)

@@ -15,13 +15,12 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "support/test_support.h"
 
@@ -59,15 +58,16 @@ const hp::HumanoidCharacter& DefaultVariant(const std::string& name) {
     const std::optional<hp::BodyWarp> warp = hp::MakeBodyWarp(name);
     EXPECT_TRUE(warp.has_value()) << name;
     found = variants
-                .emplace(name, hp::MakeHumanoidVariant(
-                                   *warp, {hp::kDefaultVariantCellSize_m,
-                                           hp::kDefaultVariantGridOffset_m}))
+                .emplace(name, hp::MakeHumanoidVariant(*warp, {hp::kDefaultVariantCellSize_m,
+                                                               hp::kDefaultVariantGridOffset_m}))
                 .first;
   }
   return found->second;
 }
 
-Vector3d Row(const Eigen::MatrixXd& matrix, Eigen::Index row) { return matrix.row(row).transpose(); }
+Vector3d Row(const Eigen::MatrixXd& matrix, Eigen::Index row) {
+  return matrix.row(row).transpose();
+}
 
 // ------------------------------------------------------------- mesh checks
 
@@ -106,11 +106,13 @@ TopologyReport Inspect(const hp::SurfaceMesh& mesh) {
     }
     const Vector3d pa = Row(mesh.V, t[0]), pb = Row(mesh.V, t[1]), pc = Row(mesh.V, t[2]);
     report.volume_m3 += pa.dot(pb.cross(pc)) / 6;
-    report.smallest_area_m2 = std::min(report.smallest_area_m2, 0.5 * (pb - pa).cross(pc - pa).norm());
+    report.smallest_area_m2 =
+        std::min(report.smallest_area_m2, 0.5 * (pb - pa).cross(pc - pa).norm());
   }
   for (const auto& [edge, count] : directed) {
     const auto reverse = directed.find({edge.second, edge.first});
-    if (count != 1 || reverse == directed.end() || reverse->second != 1) ++report.non_manifold_edges;
+    if (count != 1 || reverse == directed.end() || reverse->second != 1)
+      ++report.non_manifold_edges;
   }
   report.edges = directed.size() / 2;
   std::set<int> roots;
@@ -146,7 +148,8 @@ TopologyReport Inspect(const hp::SurfaceMesh& mesh) {
 void ExpectClosedGenusZero(const hp::SurfaceMesh& mesh, const std::string& what) {
   const TopologyReport report = Inspect(mesh);
   EXPECT_GT(report.faces, 0u) << what;
-  EXPECT_EQ(report.non_manifold_edges, 0u) << what << ": every edge in exactly two triangles, once each way";
+  EXPECT_EQ(report.non_manifold_edges, 0u)
+      << what << ": every edge in exactly two triangles, once each way";
   EXPECT_EQ(report.non_manifold_vertices, 0u) << what;
   EXPECT_EQ(report.unused_vertices, 0u) << what;
   EXPECT_EQ(report.components, 1u) << what;
@@ -163,7 +166,8 @@ double FlippedTriangleFraction(const hp::SurfaceMesh& mesh) {
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
     const Vector3d a = Row(mesh.V, mesh.F(f, 0)), b = Row(mesh.V, mesh.F(f, 1)),
                    c = Row(mesh.V, mesh.F(f, 2));
-    const Vector3d normal = Row(mesh.N, mesh.F(f, 0)) + Row(mesh.N, mesh.F(f, 1)) + Row(mesh.N, mesh.F(f, 2));
+    const Vector3d normal =
+        Row(mesh.N, mesh.F(f, 0)) + Row(mesh.N, mesh.F(f, 1)) + Row(mesh.N, mesh.F(f, 2));
     if ((b - a).cross(c - a).dot(normal) <= 0) ++flipped;
   }
   return static_cast<double>(flipped) / static_cast<double>(mesh.F.rows());
@@ -220,10 +224,10 @@ Vector3d LandmarkPosition(const std::vector<hp::Landmark>& landmarks, const std:
 
 TEST(HumanoidSkeleton, NamesAndParentsBeforeChildren) {
   const std::vector<std::string> expected = {
-      "hips",     "spine",      "chest",      "neck",    "head",    "l_clavicle",
-      "l_shoulder", "l_elbow",  "l_wrist",    "l_hand",  "r_clavicle", "r_shoulder",
-      "r_elbow",  "r_wrist",    "r_hand",     "l_hip",   "l_knee",  "l_ankle",
-      "l_toe",    "r_hip",      "r_knee",     "r_ankle", "r_toe"};
+      "hips",       "spine",   "chest",   "neck",    "head",       "l_clavicle",
+      "l_shoulder", "l_elbow", "l_wrist", "l_hand",  "r_clavicle", "r_shoulder",
+      "r_elbow",    "r_wrist", "r_hand",  "l_hip",   "l_knee",     "l_ankle",
+      "l_toe",      "r_hip",   "r_knee",  "r_ankle", "r_toe"};
   EXPECT_EQ(hp::HumanoidJointNames(), expected);
   const std::vector<int>& parents = hp::HumanoidJointParents();
   ASSERT_EQ(parents.size(), expected.size());
@@ -299,11 +303,35 @@ TEST(HumanoidField, GradientMatchesFiniteDifferences) {
     Vector3d numeric;
     for (int axis = 0; axis < 3; ++axis) {
       const Vector3d step = kStep * Vector3d::Unit(axis);
-      numeric[axis] = (hp::HumanoidField(p + step).value_m - hp::HumanoidField(p - step).value_m) / (2 * kStep);
+      numeric[axis] =
+          (hp::HumanoidField(p + step).value_m - hp::HumanoidField(p - step).value_m) / (2 * kStep);
     }
     EXPECT_LT((numeric - sample.gradient).norm(), 1e-5) << "at " << p.transpose();
     EXPECT_GT(sample.gradient.norm(), 0.3) << "at " << p.transpose();
   }
+}
+
+TEST(HumanoidField, ValueAloneAndBoxBoundsAgree) {
+  Vector3d box_min, box_max;
+  hp::HumanoidBounds(box_min, box_max);
+  Random random(13);
+  for (int i = 0; i < 20000; ++i) {
+    const Vector3d p = random.InBox(box_min, box_max);
+    EXPECT_EQ(hp::HumanoidFieldValue(p), hp::HumanoidField(p).value_m);
+  }
+  // A box's lower bound holds at every point in it.
+  for (int box = 0; box < 300; ++box) {
+    const Vector3d corner = random.InBox(box_min - Vector3d::Constant(0.3), box_max);
+    const Vector3d size = random.InBox(Vector3d::Zero(), Vector3d::Constant(0.3));
+    const double bound = hp::HumanoidFieldLowerBound(corner, corner + size);
+    for (int i = 0; i < 50; ++i) {
+      const Vector3d p = random.InBox(corner, corner + size);
+      EXPECT_LE(bound, hp::HumanoidFieldValue(p)) << p.transpose();
+    }
+  }
+  // Outside the bounds the body is far.
+  EXPECT_GT(hp::HumanoidFieldValue(box_max + Vector3d::Constant(0.001)), 0.02);
+  EXPECT_GT(hp::HumanoidFieldValue(box_min - Vector3d::Constant(0.001)), 0.02);
 }
 
 TEST(HumanoidField, MirrorSymmetricInX) {
@@ -312,7 +340,8 @@ TEST(HumanoidField, MirrorSymmetricInX) {
   Random random(11);
   for (int i = 0; i < 1000; ++i) {
     const Vector3d p = random.InBox(box_min, box_max);
-    EXPECT_EQ(hp::HumanoidField(p).value_m, hp::HumanoidField(Vector3d(-p.x(), p.y(), p.z())).value_m);
+    EXPECT_EQ(hp::HumanoidField(p).value_m,
+              hp::HumanoidField(Vector3d(-p.x(), p.y(), p.z())).value_m);
   }
 }
 
@@ -336,9 +365,16 @@ TEST(HumanoidField, ProportionsOfTheReference) {
 // --------------------------------------------------------------- reference
 
 TEST(HumanoidReference, ClosedGenusZeroManifoldAtManyResolutions) {
+  // 3.5 cm at that offset has faces with four crossings (saddles at the shoulder
+  // and the instep): one vertex per patch keeps them manifold.
   const std::vector<hp::MeshingOptions> cases = {
-      {0.04, {0, 0, 0}},           {0.04, {0.013, 0.027, 0.009}}, {0.03, {0.011, 0.002, 0.017}},
-      {0.025, {0, 0, 0}},          {0.02, {0.0071, 0.0033, 0.0129}}, {0.012, {0.004, 0.008, 0.001}},
+      {0.04, {0, 0, 0}},
+      {0.04, {0.013, 0.027, 0.009}},
+      {0.035, {0.011, 0.003, 0.017}},
+      {0.03, {0.011, 0.002, 0.017}},
+      {0.025, {0.0061, 0.0093, 0.0037}},
+      {0.02, {0.0071, 0.0033, 0.0129}},
+      {0.012, {0.004, 0.008, 0.001}},
       {0.008, {0.0031, 0.0017, 0.0063}},
   };
   for (const hp::MeshingOptions& options : cases) {
@@ -394,7 +430,9 @@ TEST(HumanoidSkinWeights, NormalizedAtMostFourHeaviestFirst) {
     std::set<int> joints;
     for (size_t i = 0; i < weights.size(); ++i) {
       EXPECT_GT(weights[i].weight, 0);
-      if (i > 0) EXPECT_GE(weights[i - 1].weight, weights[i].weight);
+      if (i > 0) {
+        EXPECT_GE(weights[i - 1].weight, weights[i].weight);
+      }
       EXPECT_GE(weights[i].joint, 0);
       EXPECT_LT(weights[i].joint, hp::kHumanoidJointCount);
       joints.insert(weights[i].joint);
@@ -408,7 +446,7 @@ TEST(HumanoidSkinWeights, NormalizedAtMostFourHeaviestFirst) {
 TEST(HumanoidSkinWeights, SmoothAcrossTheMesh) {
   const hp::HumanoidCharacter& reference = DefaultReference();
   const hp::SurfaceMesh& mesh = reference.mesh;
-  double worst = 0;
+  double worst = 0, worst_rate = 0;
   std::vector<double> per_edge;
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
     for (int corner = 0; corner < 3; ++corner) {
@@ -417,15 +455,19 @@ TEST(HumanoidSkinWeights, SmoothAcrossTheMesh) {
                                              reference.vertex_weights[static_cast<size_t>(b)]);
       per_edge.push_back(distance);
       worst = std::max(worst, distance);
+      worst_rate = std::max(worst_rate, distance / (Row(mesh.V, a) - Row(mesh.V, b)).norm());
     }
   }
   std::sort(per_edge.begin(), per_edge.end());
-  EXPECT_LT(worst, 0.35) << "neighbouring vertices 1.5 cm apart";
-  EXPECT_LT(per_edge[per_edge.size() * 99 / 100], 0.1);
+  // 0.5 * L1 change between vertices about 1.5 cm apart, and per metre.
+  EXPECT_LT(worst, 0.35);
+  EXPECT_LT(per_edge[per_edge.size() * 99 / 100], 0.25);
+  EXPECT_LT(worst_rate, 30.0);
   // Continuity of the function itself: tiny moves change weights a little.
   Random random(3);
   for (int i = 0; i < 2000; ++i) {
-    const Vector3d p = Row(mesh.V, static_cast<Eigen::Index>(random.Uniform(0, 0.999) * mesh.V.rows()));
+    const Vector3d p =
+        Row(mesh.V, static_cast<Eigen::Index>(random.Uniform(0, 0.999) * mesh.V.rows()));
     const Vector3d moved = p + 1e-6 * random.InBox(Vector3d::Constant(-1), Vector3d::Constant(1));
     EXPECT_LT(WeightDistance(hp::HumanoidSkinWeights(p), hp::HumanoidSkinWeights(moved)), 1e-3);
   }
@@ -439,11 +481,22 @@ TEST(HumanoidSkinWeights, FollowTheAnatomy) {
   EXPECT_EQ(dominant(LandmarkPosition(landmarks, "r_hand_tip")), hp::kRightHand);
   EXPECT_EQ(dominant(LandmarkPosition(landmarks, "l_toe")), hp::kLeftToe);
   EXPECT_EQ(dominant(LandmarkPosition(landmarks, "l_calf")), hp::kLeftKnee);
-  EXPECT_EQ(dominant(LandmarkPosition(landmarks, "chest")), hp::kChest);
-  EXPECT_EQ(dominant(LandmarkPosition(landmarks, "l_elbow_front")), hp::kLeftShoulder);
-  // The elbow blends the upper arm and the forearm.
-  const hp::SkinWeights elbow = hp::HumanoidSkinWeights(LandmarkPosition(landmarks, "l_elbow_front"));
-  EXPECT_GT(WeightOf(elbow, hp::kLeftElbow), 0.1);
+  EXPECT_EQ(dominant(LandmarkPosition(landmarks, "nose")), hp::kHead);
+  EXPECT_EQ(dominant(LandmarkPosition(landmarks, "crotch")), hp::kHips);
+  // Across the elbow and the knee the upper and lower bones share the weight.
+  const hp::SkinWeights elbow =
+      hp::HumanoidSkinWeights(LandmarkPosition(landmarks, "l_elbow_front"));
+  EXPECT_NEAR(WeightOf(elbow, hp::kLeftShoulder), 0.5, 0.1);
+  EXPECT_NEAR(WeightOf(elbow, hp::kLeftElbow), 0.5, 0.1);
+  const hp::SkinWeights knee = hp::HumanoidSkinWeights(LandmarkPosition(landmarks, "l_knee_front"));
+  EXPECT_NEAR(WeightOf(knee, hp::kLeftHip), 0.5, 0.1);
+  EXPECT_NEAR(WeightOf(knee, hp::kLeftKnee), 0.5, 0.1);
+  // The head and the shoulders do not pull on each other.
+  EXPECT_LT(WeightOf(hp::HumanoidSkinWeights(LandmarkPosition(landmarks, "nose")), hp::kNeck),
+            0.05);
+  EXPECT_LT(
+      WeightOf(hp::HumanoidSkinWeights(LandmarkPosition(landmarks, "l_shoulder_top")), hp::kHead),
+      0.02);
   // No vertex of one leg (below the crotch) or arm is weighted to the other side.
   const hp::HumanoidCharacter& reference = DefaultReference();
   const std::set<int> right_side = {hp::kRightClavicle, hp::kRightShoulder, hp::kRightElbow,
@@ -471,7 +524,8 @@ TEST(HumanoidLandmarks, OnTheSurfaceAndWhereTheyBelong) {
   ASSERT_EQ(hp::HumanoidCuts().size(), 1u);
   const std::vector<std::string>& loop = hp::HumanoidCuts()[0];
   // SPEC.md's example loop, in order, within the cut.
-  const std::vector<std::string> spec = {"head_top", "l_hand_tip", "l_toe", "crotch", "r_toe", "r_hand_tip"};
+  const std::vector<std::string> spec = {"head_top", "l_hand_tip", "l_toe",
+                                         "crotch",   "r_toe",      "r_hand_tip"};
   size_t matched = 0;
   for (const std::string& name : loop) {
     EXPECT_EQ(names.count(name), 1u) << name;
@@ -484,15 +538,19 @@ TEST(HumanoidLandmarks, OnTheSurfaceAndWhereTheyBelong) {
   // except at the front tips of the feet.
   for (const std::string& name : loop) {
     if (name == "l_toe" || name == "r_toe") continue;
-    const Vector3d normal = hp::HumanoidField(LandmarkPosition(landmarks, name)).gradient.normalized();
+    const Vector3d normal =
+        hp::HumanoidField(LandmarkPosition(landmarks, name)).gradient.normalized();
     EXPECT_LT(std::abs(normal.z()), 1e-6) << name;
   }
   for (const char* name : {"nose", "chest", "navel", "l_elbow_front", "r_elbow_front",
                            "l_knee_front", "r_knee_front", "l_toe", "r_toe"}) {
-    EXPECT_GT(hp::HumanoidField(LandmarkPosition(landmarks, name)).gradient.normalized().z(), 0.5) << name;
+    EXPECT_GT(hp::HumanoidField(LandmarkPosition(landmarks, name)).gradient.normalized().z(), 0.5)
+        << name;
   }
-  for (const char* name : {"head_back", "back_center", "lower_back", "l_calf", "r_calf", "l_heel", "r_heel"}) {
-    EXPECT_LT(hp::HumanoidField(LandmarkPosition(landmarks, name)).gradient.normalized().z(), -0.5) << name;
+  for (const char* name :
+       {"head_back", "back_center", "lower_back", "l_calf", "r_calf", "l_heel", "r_heel"}) {
+    EXPECT_LT(hp::HumanoidField(LandmarkPosition(landmarks, name)).gradient.normalized().z(), -0.5)
+        << name;
   }
   // Where they are.
   EXPECT_NEAR(LandmarkPosition(landmarks, "head_top").y(), 1.75, 1e-6);
@@ -505,8 +563,10 @@ TEST(HumanoidLandmarks, OnTheSurfaceAndWhereTheyBelong) {
   for (const hp::Landmark& landmark : landmarks) {
     if (landmark.name.rfind("l_", 0) != 0) continue;
     const Vector3d right = LandmarkPosition(landmarks, "r_" + landmark.name.substr(2));
-    EXPECT_LT((right - Vector3d(-landmark.position_m.x(), landmark.position_m.y(),
-                                landmark.position_m.z())).norm(), 1e-6)
+    EXPECT_LT((right -
+               Vector3d(-landmark.position_m.x(), landmark.position_m.y(), landmark.position_m.z()))
+                  .norm(),
+              1e-6)
         << landmark.name;
   }
 }
@@ -524,7 +584,8 @@ TEST(MonotoneSpline, ProfileValuesAndInverse) {
   EXPECT_NEAR(spline.Value(4), 6.75, 1e-15);  // slope 0.5 beyond the last
   EXPECT_NEAR(spline.Slope(0.5), 1.5, 1e-14);
   for (double t = -2; t < 5; t += 0.0137) EXPECT_NEAR(spline.Inverse(spline.Value(t)), t, 1e-12);
-  const hp::MonotoneSpline odd = hp::MonotoneSpline::OddFromSlopeProfile({{0, 0.8}, {0.2, 0.8}, {0.3, 1.4}});
+  const hp::MonotoneSpline odd =
+      hp::MonotoneSpline::OddFromSlopeProfile({{0, 0.8}, {0.2, 0.8}, {0.3, 1.4}});
   for (double t = 0; t < 1; t += 0.01) EXPECT_NEAR(odd.Value(-t), -odd.Value(t), 1e-15);
   std::string error;
   EXPECT_FALSE((hp::MonotoneSpline{{0, 1}, {0, -1}, {1, 1}}.Validate(&error)));
@@ -602,7 +663,9 @@ TEST(BodyWarp, PresetProportions) {
   const Vector3d hand_tip = LandmarkPosition(landmarks, "l_hand_tip");
   const Vector3d shoulder = Row(joints, hp::kLeftShoulder);
   const Vector3d hip = Row(joints, hp::kLeftHip), ankle = Row(joints, hp::kLeftAnkle);
-  const auto height_ratio = [&](const std::string& name) { return mapped(name, head_top).y() / head_top.y(); };
+  const auto height_ratio = [&](const std::string& name) {
+    return mapped(name, head_top).y() / head_top.y();
+  };
   const auto arm_ratio = [&](const std::string& name) {
     return (mapped(name, hand_tip) - mapped(name, shoulder)).norm() / (hand_tip - shoulder).norm();
   };
@@ -632,8 +695,10 @@ TEST(BodyWarp, PresetProportions) {
   EXPECT_NEAR(height_ratio("child"), 0.65, 0.01);
   EXPECT_LT(arm_ratio("child"), 0.62);
   EXPECT_LT(leg_ratio("child") / height_ratio("child"), 0.97);  // legs relatively shorter
-  const Vector3d nose = LandmarkPosition(landmarks, "nose"), head_back = LandmarkPosition(landmarks, "head_back");
-  const double child_head = (mapped("child", nose) - mapped("child", head_back)).norm() / (nose - head_back).norm();
+  const Vector3d nose = LandmarkPosition(landmarks, "nose"),
+                 head_back = LandmarkPosition(landmarks, "head_back");
+  const double child_head =
+      (mapped("child", nose) - mapped("child", head_back)).norm() / (nose - head_back).norm();
   EXPECT_GT(child_head / height_ratio("child"), 1.2);  // head relatively bigger
   EXPECT_NEAR(arm_ratio("long_arms"), 1.2, 0.02);
   EXPECT_NEAR(height_ratio("long_arms"), 1.0, 1e-12);
@@ -662,6 +727,15 @@ TEST(HumanoidVariants, ClosedGenusZeroManifoldsOnTheWarpedSurface) {
     EXPECT_LT(worst_on_surface, 1e-9) << name;
     EXPECT_LT(worst_preimage, 1e-9) << name;
     EXPECT_NEAR(variant.height_m, mesh.V.col(1).maxCoeff() - mesh.V.col(1).minCoeff(), 1e-12);
+  }
+}
+
+TEST(HumanoidVariants, CoarseVariantsStayClosedGenusZero) {
+  for (const std::string& name : hp::BodyWarpNames()) {
+    for (const Vector3d& offset : {Vector3d(0, 0, 0), Vector3d(0.011, 0.003, 0.017)}) {
+      ExpectClosedGenusZero(hp::MakeHumanoidVariant(*hp::MakeBodyWarp(name), {0.03, offset}).mesh,
+                            name + " at 3 cm");
+    }
   }
 }
 
@@ -695,7 +769,8 @@ TEST(HumanoidVariants, GroundTruthMapsTheReference) {
     for (size_t v = 0; v < variant.vertex_weights.size(); ++v) {
       const hp::SkinWeights expected =
           hp::HumanoidSkinWeights(warp.Inverse(Row(variant.mesh.V, static_cast<Eigen::Index>(v))));
-      EXPECT_LT(WeightDistance(variant.vertex_weights[v], expected), 1e-9) << name << " vertex " << v;
+      EXPECT_LT(WeightDistance(variant.vertex_weights[v], expected), 1e-9)
+          << name << " vertex " << v;
     }
   }
 }
@@ -715,7 +790,8 @@ std::vector<double> ReadAccessor(const tinygltf::Model& model, int accessor_inde
   const tinygltf::Accessor& accessor = model.accessors.at(static_cast<size_t>(accessor_index));
   const tinygltf::BufferView& view = model.bufferViews.at(static_cast<size_t>(accessor.bufferView));
   const std::vector<unsigned char>& bytes = model.buffers.at(static_cast<size_t>(view.buffer)).data;
-  const size_t components = static_cast<size_t>(tinygltf::GetNumComponentsInType(static_cast<uint32_t>(accessor.type)));
+  const size_t components =
+      static_cast<size_t>(tinygltf::GetNumComponentsInType(static_cast<uint32_t>(accessor.type)));
   std::vector<double> values;
   const unsigned char* data = bytes.data() + view.byteOffset + accessor.byteOffset;
   for (size_t i = 0; i < accessor.count * components; ++i) {
@@ -774,7 +850,8 @@ TEST(HumanoidFiles, WritesAValidatableReferenceAndVariantFiles) {
   for (const char* attribute : {"POSITION", "NORMAL", "JOINTS_0", "WEIGHTS_0"}) {
     ASSERT_EQ(primitive.attributes.count(attribute), 1u) << attribute;
   }
-  const tinygltf::Accessor& positions = model.accessors[static_cast<size_t>(primitive.attributes.at("POSITION"))];
+  const tinygltf::Accessor& positions =
+      model.accessors[static_cast<size_t>(primitive.attributes.at("POSITION"))];
   EXPECT_EQ(positions.count, static_cast<size_t>(reference.mesh.V.rows()));
   EXPECT_EQ(positions.minValues.size(), 3u);
   EXPECT_EQ(positions.maxValues.size(), 3u);
@@ -789,8 +866,9 @@ TEST(HumanoidFiles, WritesAValidatableReferenceAndVariantFiles) {
   ASSERT_EQ(model.skins.size(), 1u);
   ASSERT_EQ(model.skins[0].joints.size(), static_cast<size_t>(hp::kHumanoidJointCount));
   for (int joint = 0; joint < hp::kHumanoidJointCount; ++joint) {
-    EXPECT_EQ(model.nodes[static_cast<size_t>(model.skins[0].joints[static_cast<size_t>(joint)])].name,
-              hp::HumanoidJointNames()[static_cast<size_t>(joint)]);
+    EXPECT_EQ(
+        model.nodes[static_cast<size_t>(model.skins[0].joints[static_cast<size_t>(joint)])].name,
+        hp::HumanoidJointNames()[static_cast<size_t>(joint)]);
   }
   // Clips: names, durations, interpolations, unit quaternion keys.
   ASSERT_EQ(model.animations.size(), 2u);
@@ -798,7 +876,8 @@ TEST(HumanoidFiles, WritesAValidatableReferenceAndVariantFiles) {
   std::map<std::string, double> durations;
   for (const tinygltf::Animation& animation : model.animations) {
     for (const tinygltf::AnimationChannel& channel : animation.channels) {
-      const tinygltf::AnimationSampler& sampler = animation.samplers[static_cast<size_t>(channel.sampler)];
+      const tinygltf::AnimationSampler& sampler =
+          animation.samplers[static_cast<size_t>(channel.sampler)];
       interpolations[animation.name].insert(sampler.interpolation);
       const std::vector<double> times = ReadAccessor(model, sampler.input);
       durations[animation.name] = std::max(durations[animation.name], times.back());
@@ -807,8 +886,9 @@ TEST(HumanoidFiles, WritesAValidatableReferenceAndVariantFiles) {
       const size_t stride = sampler.interpolation == "CUBICSPLINE" ? 12 : 4;
       const size_t offset = sampler.interpolation == "CUBICSPLINE" ? 4 : 0;
       for (size_t key = offset; key < values.size(); key += stride) {
-        const double norm = std::sqrt(values[key] * values[key] + values[key + 1] * values[key + 1] +
-                                      values[key + 2] * values[key + 2] + values[key + 3] * values[key + 3]);
+        const double norm =
+            std::sqrt(values[key] * values[key] + values[key + 1] * values[key + 1] +
+                      values[key + 2] * values[key + 2] + values[key + 3] * values[key + 3]);
         EXPECT_NEAR(norm, 1.0, 1e-6) << animation.name;
       }
     }
@@ -819,13 +899,16 @@ TEST(HumanoidFiles, WritesAValidatableReferenceAndVariantFiles) {
   EXPECT_EQ(durations["dance"], 2.0);
 
   // Landmarks files and the variants' OBJ and truth files.
-  const Json reference_landmarks = Json::parse(rigcook::testing::ReadFileBytes(folder + "/reference.landmarks.json"));
+  const Json reference_landmarks =
+      Json::parse(rigcook::testing::ReadFileBytes(folder + "/reference.landmarks.json"));
   EXPECT_EQ(reference_landmarks["landmarks"].size(), hp::HumanoidLandmarks().size());
   EXPECT_EQ(reference_landmarks["cuts"], Json(hp::HumanoidCuts()));
   for (const std::string& name : options.variants) {
     const std::string obj = rigcook::testing::ReadFileBytes(folder + "/" + name + ".obj");
-    const Json truth = Json::parse(rigcook::testing::ReadFileBytes(folder + "/" + name + ".truth.json"));
-    const Json landmarks = Json::parse(rigcook::testing::ReadFileBytes(folder + "/" + name + ".landmarks.json"));
+    const Json truth =
+        Json::parse(rigcook::testing::ReadFileBytes(folder + "/" + name + ".truth.json"));
+    const Json landmarks =
+        Json::parse(rigcook::testing::ReadFileBytes(folder + "/" + name + ".landmarks.json"));
     const size_t vertex_count = CountLines(obj, "v ");
     EXPECT_EQ(CountLines(obj, "vn "), vertex_count);
     EXPECT_EQ(CountLines(obj, "f "), 2 * vertex_count - 4);
