@@ -176,7 +176,9 @@ StatusOr<std::unique_ptr<LoadedPlugin>> LoadPlugin(const PluginManifest& manifes
                            std::to_string(manifest.abi_version) + ", this rigcook needs " +
                            std::to_string(RIGCOOK_PLUGIN_ABI_VERSION) + "; rebuild the plugin");
   }
-  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  // RTLD_NODELETE: a plugin may start worker threads (Embree's TBB pool does)
+  // that outlive the call; unmapping its code under them would crash at exit.
+  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
   if (handle == nullptr) {
     const char* reason = dlerror();
     return IoError(path, std::string("cannot load plugin library: ") + (reason ? reason : "unknown"));

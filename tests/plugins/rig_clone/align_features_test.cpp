@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,12 +20,12 @@ namespace rigcook::clone {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kDiskDiameter = 2.0;
 
 struct Disk {
-  Eigen::MatrixXd uv;  // V by 2
-  Eigen::MatrixXi F;   // F by 3, counter-clockwise
+  Eigen::MatrixXd uv;       // V by 2
+  Eigen::MatrixXi F;        // F by 3, counter-clockwise
   std::vector<bool> fixed;  // the outer ring
+  double diameter = 2;      // of the domain
 };
 
 double TwiceSignedArea(const Eigen::MatrixXd& uv, const Eigen::MatrixXi& F, int triangle) {
@@ -93,6 +94,19 @@ Disk MakeJitteredDisk(int rings, double jitter, unsigned seed) {
   return disk;
 }
 
+// The same disk pushed out radially onto the square [-1, 1]^2, a convex domain
+// with corners (rings must be a multiple of 4 for the corners to be vertices).
+Disk MakeJitteredSquare(int rings, double jitter, unsigned seed) {
+  Disk square = MakeJitteredDisk(rings, jitter, seed);
+  for (int vertex = 0; vertex < square.uv.rows(); ++vertex) {
+    const Eigen::Vector2d point = square.uv.row(vertex);
+    const double chebyshev = std::max(std::abs(point.x()), std::abs(point.y()));
+    if (chebyshev > 0) square.uv.row(vertex) *= point.norm() / chebyshev;
+  }
+  square.diameter = 2 * std::sqrt(2.0);
+  return square;
+}
+
 int NearestFreeVertex(const Disk& disk, const Eigen::Vector2d& point) {
   int best = -1;
   double best_distance = 1e300;
@@ -154,14 +168,14 @@ Eigen::MatrixXd TargetsOf(const Disk& disk, const std::vector<int>& features,
   return targets;
 }
 
-double MeasuredResidual(const Eigen::MatrixXd& uv, const std::vector<int>& features,
-                        const Eigen::MatrixXd& targets) {
+double MeasuredResidual(const Disk& disk, const Eigen::MatrixXd& uv,
+                        const std::vector<int>& features, const Eigen::MatrixXd& targets) {
   double residual = 0;
   for (size_t k = 0; k < features.size(); ++k) {
-    residual = std::max(
-        residual, (uv.row(features[k]) - targets.row(static_cast<Eigen::Index>(k))).norm());
+    residual = std::max(residual,
+                        (uv.row(features[k]) - targets.row(static_cast<Eigen::Index>(k))).norm());
   }
-  return residual / kDiskDiameter;
+  return residual / disk.diameter;
 }
 
 void ExpectFixedUnchanged(const Disk& before, const Eigen::MatrixXd& after) {
@@ -179,13 +193,13 @@ AlignmentResult AlignAndCheck(const Disk& disk, const std::vector<int>& features
                               const Eigen::MatrixXd& targets, Eigen::MatrixXd* uv,
                               const AlignmentOptions& options = {}) {
   *uv = disk.uv;
-  StatusOr<AlignmentResult> result = AlignFeatures(disk.F, disk.fixed, features, targets,
-                                                   options, uv);
+  StatusOr<AlignmentResult> result =
+      AlignFeatures(disk.F, disk.fixed, features, targets, options, uv);
   EXPECT_TRUE(result.ok()) << result.status().message();
   if (!result.ok()) return {};
   EXPECT_EQ(result->foldovers, 0);
   EXPECT_EQ(CountFlipped(disk.F, *uv), 0);
-  EXPECT_NEAR(result->max_residual, MeasuredResidual(*uv, features, targets), 1e-15);
+  EXPECT_NEAR(result->max_residual, MeasuredResidual(disk, *uv, features, targets), 1e-15);
   ExpectFixedUnchanged(disk, *uv);
   return *result;
 }
@@ -200,7 +214,7 @@ TEST(AlignFeaturesTest, OneFeatureMovesAFifthOfTheDiameter) {
   const Disk disk = MakeJitteredDisk(30, 0.3, 2);
   const std::vector<int> features = {NearestFreeVertex(disk, {0.1, -0.05})};
   Eigen::MatrixXd targets(1, 2);
-  targets.row(0) = disk.uv.row(features[0]) + Eigen::RowVector2d(0.6, 0.8) * 0.2 * kDiskDiameter;
+  targets.row(0) = disk.uv.row(features[0]) + Eigen::RowVector2d(0.6, 0.8) * 0.2 * disk.diameter;
   Eigen::MatrixXd uv;
   const AlignmentResult result = AlignAndCheck(disk, features, targets, &uv);
   EXPECT_LT(result.max_residual, 1e-7);
@@ -223,6 +237,17 @@ TEST(AlignFeaturesTest, FortyFeaturesFollowARotationAndShear) {
   const Eigen::MatrixXd targets = TargetsOf(disk, features, RotateAndShear);
   Eigen::MatrixXd uv;
   const AlignmentResult result = AlignAndCheck(disk, features, targets, &uv);
+  EXPECT_LT(result.max_residual, 1e-7);
+}
+
+TEST(AlignFeaturesTest, FeaturesInASquareFollowARotationAndShear) {
+  const Disk square = MakeJitteredSquare(32, 0.3, 26);
+  ASSERT_EQ(CountFlipped(square.F, square.uv), 0);
+  const std::vector<int> features = SpreadFeatures(square, 12, 0.7, 0.2, 27);
+  ASSERT_EQ(features.size(), 12u);
+  const Eigen::MatrixXd targets = TargetsOf(square, features, RotateAndShear);
+  Eigen::MatrixXd uv;
+  const AlignmentResult result = AlignAndCheck(square, features, targets, &uv);
   EXPECT_LT(result.max_residual, 1e-7);
 }
 
@@ -253,6 +278,21 @@ TEST(AlignFeaturesTest, FeatureCrossesManyTrianglesBetweenStillNeighbours) {
   for (int k = 1; k < 6; ++k) {
     targets.row(k) = disk.uv.row(features[k]) + Eigen::RowVector2d(0.01 * k, -0.01);
   }
+  Eigen::MatrixXd uv;
+  const AlignmentResult result = AlignAndCheck(disk, features, targets, &uv);
+  EXPECT_LT(result.max_residual, 1e-7);
+}
+
+// A still feature sits right on the straight way (the target is the mover's
+// mirror image through it): the mover has to go round it.
+TEST(AlignFeaturesTest, FeatureGoesRoundAStillFeatureInItsWay) {
+  const Disk disk = MakeJitteredDisk(30, 0.3, 25);
+  const int still = NearestFreeVertex(disk, {0.0, 0.0});
+  const int mover = NearestFreeVertex(disk, {-0.6, disk.uv(still, 1)});
+  const std::vector<int> features = {mover, still};
+  Eigen::MatrixXd targets(2, 2);
+  targets.row(0) = 2 * disk.uv.row(still) - disk.uv.row(mover);
+  targets.row(1) = disk.uv.row(still);
   Eigen::MatrixXd uv;
   const AlignmentResult result = AlignAndCheck(disk, features, targets, &uv);
   EXPECT_LT(result.max_residual, 1e-7);
@@ -346,9 +386,8 @@ TEST(AlignFeaturesTest, IterationLimitIsRespected) {
 TEST(AlignFeaturesTest, TargetsAtTheFeaturesChangeNothing) {
   const Disk disk = MakeJitteredDisk(20, 0.3, 17);
   const std::vector<int> features = SpreadFeatures(disk, 10, 0.8, 0.1, 18);
-  const Eigen::MatrixXd targets = TargetsOf(disk, features, [](const Eigen::Vector2d& point) {
-    return point;
-  });
+  const Eigen::MatrixXd targets =
+      TargetsOf(disk, features, [](const Eigen::Vector2d& point) { return point; });
   Eigen::MatrixXd uv;
   const AlignmentResult result = AlignAndCheck(disk, features, targets, &uv);
   EXPECT_EQ(result.max_residual, 0);
@@ -384,8 +423,7 @@ void ExpectRefused(const Eigen::MatrixXi& F, const std::vector<bool>& fixed,
   StatusOr<AlignmentResult> result = AlignFeatures(F, fixed, features, targets, options, &copy);
   ASSERT_FALSE(result.ok());
   EXPECT_EQ(result.status().code(), StatusCode::kInvalidArgument);
-  EXPECT_NE(result.status().message().find(words), std::string::npos)
-      << result.status().message();
+  EXPECT_NE(result.status().message().find(words), std::string::npos) << result.status().message();
   EXPECT_TRUE(copy == uv);
 }
 
@@ -456,8 +494,7 @@ TEST(AlignFeaturesTest, TwentyThousandVerticesTwentyFeaturesIsFast) {
   EXPECT_EQ(CountFlipped(disk.F, uv), 0);
   ExpectFixedUnchanged(disk, uv);
   std::printf("[ timing   ] %lld vertices, %zu features: %.3f s, %d iterations\n",
-              static_cast<long long>(disk.uv.rows()), features.size(), seconds,
-              result->iterations);
+              static_cast<long long>(disk.uv.rows()), features.size(), seconds, result->iterations);
   EXPECT_LT(result->max_residual, 1e-7);
 #ifdef NDEBUG
   EXPECT_LT(seconds, 1.0);

@@ -11,7 +11,7 @@
 //     consistent displacements stay consistent on the way.
 //  2. Spread: every free vertex x moves by a smooth blend of the steps,
 //       u(x) = sum_k w_k(x) bump(|x - p_k| / r_k) step_k / sum_k w_k(x),
-//     with Shepard weights w_k(x) = |x - p_k|^-2 and Wendland's C2 bump, all
+//     with Shepard weights w_k(x) = |x - p_k|^-2 and a smoothstep bump, all
 //     evaluated at the current positions (StepField). u(p_k) = step_k exactly,
 //     with zero gradient, so a feature's neighbourhood travels with it;
 //     features moving alike carry the region between them; |u| never exceeds
@@ -56,7 +56,8 @@ namespace rigcook::clone {
 namespace {
 
 // A feature moves at most this fraction of its support radius in one step, which
-// keeps the bump's slope (at most 2.1 / r_k per unit of step) well below one.
+// keeps the slope of its share of the field (at most 1.5 / r_k per unit of step)
+// well below one.
 constexpr double kStepFraction = 0.25;
 // A step is refused if it leaves any triangle with less than this fraction of
 // its area, so that the flow never creeps up to a degenerate triangle.
@@ -72,9 +73,13 @@ constexpr double kLaggingFraction = 1.0 / 16;
 // it, so that impossible targets end the loop long before max_iterations.
 constexpr int kProgressWindow = 32;
 constexpr double kMinProgress = 0.01;
-// A feature's way keeps this many of the longer of two ring edges away from the
-// way of a slower feature (see WayPlanner).
-constexpr double kClearanceEdges = 2;
+// A feature's way keeps kRoomyClearanceEdges of the longer of two ring edges
+// away from the way of a slower feature if that costs a detour of at most
+// kRoomyDetour times the way that keeps kTightClearanceEdges (see WayPlanner):
+// passing close to a still feature stretches the triangles left between them.
+constexpr double kRoomyClearanceEdges = 3;
+constexpr double kTightClearanceEdges = 2;
+constexpr double kRoomyDetour = 1.25;
 // Gauss-Seidel sweeps of shape relaxation after each step taken, and at the end.
 constexpr int kRelaxationSweeps = 2;
 constexpr int kFinalRelaxationSweeps = 10;
@@ -317,12 +322,12 @@ class FixedSet {
   std::vector<Eigen::Vector2d> points_;
 };
 
-// Wendland's C2 bump: 1 with zero slope at s = 0, 0 from s = 1 on, its slope
-// at most 2.11 in magnitude in between.
+// The cubic smoothstep falling from 1 at s = 0 to 0 at s = 1, both with zero
+// slope, its slope at most 1.5 in magnitude (at s = 1/2). Of the profiles tried
+// (Wendland's C2 bump, (1 - s)^2, 1 - s) it left the least distortion.
 double Bump(double s) {
   if (s >= 1) return 0;
-  const double t = 1 - s;
-  return t * t * t * t * (4 * s + 1);
+  return (1 - s) * (1 - s) * (1 + 2 * s);
 }
 
 // The displacement field of one step (see the top of this file).
@@ -563,8 +568,9 @@ double SegmentDistance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const
 // clearance (kClearanceEdges of the longer ring edge) of the way of a feature
 // that moves less than half as far, which would crush the triangles between
 // them; then it is the shortest path over mesh edges whose vertices keep the
-// clearance from every such way (A*), cut to as few legs as keep it. A feature
-// that cannot keep it anywhere goes straight. Features that move alike need no
+// clearance from every such way (A*), cut to as few legs as keep it. The roomy
+// clearance is kept unless that costs too long a detour; a feature that cannot
+// keep even the tight one goes straight. Features that move alike need no
 // plan: consistent motions do not collide, and inconsistent ones (two features
 // swapping places) are not asked for.
 class WayPlanner {
@@ -607,22 +613,34 @@ class WayPlanner {
   std::vector<Eigen::Vector2d> Plan(int k) const {
     const Eigen::Vector2d start = Position(features_[k]), goal = Row(goals_, k);
     if (goal == start) return {goal};
-    std::vector<Obstacle> obstacles;
-    for (size_t j = 0; j < features_.size(); ++j) {
-      const Eigen::Vector2d other_start = Position(features_[j]);
-      const Eigen::Vector2d other_goal = Row(goals_, static_cast<int>(j));
-      if (static_cast<int>(j) == k ||
-          (other_goal - other_start).norm() > kSlowerFraction * (goal - start).norm()) {
-        continue;
-      }
-      const double clearance = kClearanceEdges * std::max(ring_edges_[k], ring_edges_[j]);
-      obstacles.push_back({other_start, other_goal, clearance});
+    const std::optional<Legs> roomy = PlanWithClearance(k, kRoomyClearanceEdges);
+    if (roomy && roomy->size() == 1) return *roomy;  // straight
+    const std::optional<Legs> tight = PlanWithClearance(k, kTightClearanceEdges);
+    if (roomy && (!tight || Length(start, *roomy) <= kRoomyDetour * Length(start, *tight))) {
+      return *roomy;
     }
-    if (Clear(start, goal, obstacles)) return {goal};
-    std::vector<Eigen::Vector2d> path = ShortestClearPath(features_[k], goal, obstacles);
-    if (path.empty()) return {goal};
+    return tight ? *tight : Legs{goal};
+  }
+
+ private:
+  using Legs = std::vector<Eigen::Vector2d>;  // the ends of straight legs, the last the goal
+
+  struct Obstacle {
+    Eigen::Vector2d start, goal;  // the other feature's way
+    double clearance;
+  };
+
+  // Feature k's way keeping clearance_edges: straight if that keeps it, else
+  // the shortest clear path cut to as few legs as keep it; nothing if no path
+  // keeps it.
+  std::optional<Legs> PlanWithClearance(int k, double clearance_edges) const {
+    const Eigen::Vector2d start = Position(features_[k]), goal = Row(goals_, k);
+    const std::vector<Obstacle> obstacles = ObstaclesTo(k, clearance_edges);
+    if (Clear(start, goal, obstacles)) return Legs{goal};
+    Legs path = ShortestClearPath(features_[k], goal, obstacles);
+    if (path.empty()) return std::nullopt;
     path.push_back(goal);
-    std::vector<Eigen::Vector2d> legs;  // greedy: the farthest point still in clear sight
+    Legs legs;  // greedy: the farthest point still in clear sight
     Eigen::Vector2d from = start;
     for (size_t next = 0; next < path.size();) {
       size_t farthest = next;
@@ -636,11 +654,33 @@ class WayPlanner {
     return legs;
   }
 
- private:
-  struct Obstacle {
-    Eigen::Vector2d start, goal;  // the other feature's way
-    double clearance;
-  };
+  static double Length(const Eigen::Vector2d& start, const Legs& legs) {
+    double length = 0;
+    Eigen::Vector2d from = start;
+    for (const Eigen::Vector2d& to : legs) {
+      length += (to - from).norm();
+      from = to;
+    }
+    return length;
+  }
+
+  // The ways of the features that move less than kSlowerFraction as far as
+  // feature k, each with clearance_edges of the longer of the two ring edges.
+  std::vector<Obstacle> ObstaclesTo(int k, double clearance_edges) const {
+    const double way_length = (Row(goals_, k) - Position(features_[k])).norm();
+    std::vector<Obstacle> obstacles;
+    for (size_t j = 0; j < features_.size(); ++j) {
+      const Eigen::Vector2d other_start = Position(features_[j]);
+      const Eigen::Vector2d other_goal = Row(goals_, static_cast<int>(j));
+      if (static_cast<int>(j) == k ||
+          (other_goal - other_start).norm() > kSlowerFraction * way_length) {
+        continue;
+      }
+      const double clearance = clearance_edges * std::max(ring_edges_[k], ring_edges_[j]);
+      obstacles.push_back({other_start, other_goal, clearance});
+    }
+    return obstacles;
+  }
 
   // A feature moves at most this fraction as far as another to be an obstacle
   // to it.
