@@ -1,6 +1,6 @@
 rigcook_add_test(NAME rig_clone_test
   SOURCES landmarks_test.cpp surface_test.cpp clone_rig_test.cpp
-  LIBRARIES rigcook_rig_clone_core rigcook_importer)
+  LIBRARIES rigcook_rig_clone_core rigcook_importer rigcook_procedural)
 
 # One target per geometry algorithm, as the sources are laid out.
 rigcook_add_test(NAME rig_clone_geometry_test

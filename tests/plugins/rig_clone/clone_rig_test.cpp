@@ -9,6 +9,7 @@
 
 #include "clone_rig.h"
 #include "rigcook/pipeline.h"
+#include "rigcook/procedural/humanoid.h"
 #include "support/test_support.h"
 
 namespace rigcook::clone {
@@ -176,6 +177,49 @@ TEST(CloneCli, BadLandmarksLeaveNoOutput) {
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_FALSE(testing::FileExists(output));
   EXPECT_NE(result.standard_error.find("bad.landmarks.json"), std::string::npos) << result.standard_error;
+}
+
+}  // namespace
+}  // namespace rigcook::clone
+
+// A procedural humanoid onto a heavier, remeshed variant of itself: no shared
+// asset needed. Checks what must hold for any clone: no fold-over, landmarks
+// aligned, joints inside the target, every vertex weighted, clips kept, and a
+// cooked file that validates.
+namespace rigcook::clone {
+namespace {
+
+TEST(CloneRig, ProceduralHumanoidOntoAHeavierVariant) {
+  procedural::HumanoidFilesOptions files;
+  files.reference_meshing.cell_size_m = 0.025;
+  files.variant_meshing.cell_size_m = 0.03;
+  files.variants = {"heavy"};
+  const std::string folder = testing::ScratchPath("humanoids");
+  std::string error;
+  ASSERT_TRUE(procedural::WriteHumanoidFiles(files, folder, &error)) << error;
+  Loaded loaded;
+  const Scene reference = loaded.Read(folder + "/reference.gltf");
+  const Scene target = loaded.Read(folder + "/heavy.obj");
+  StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");
+  StatusOr<LandmarkSet> target_landmarks = ReadLandmarks(folder + "/heavy.landmarks.json");
+  ASSERT_TRUE(reference_landmarks.ok() && target_landmarks.ok());
+  plugin::Host host(nullptr);
+  json report;
+  StatusOr<Scene> cloned = CloneRig(reference, target, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &report);
+  ASSERT_TRUE(cloned.ok()) << cloned.status().message();
+  EXPECT_EQ(report["foldovers"], 0);
+  EXPECT_LT(report["max_landmark_residual"].get<double>(), 1e-6);
+  EXPECT_TRUE(report["joints_outside_target"].empty()) << report["joints_outside_target"].dump();
+  EXPECT_EQ(report["weights"]["nearest_vertices"], 0) << "every vertex of a one-part body is interpolated";
+  ASSERT_TRUE(cloned->Validate().ok());
+  EXPECT_EQ(cloned->animations.size(), reference.animations.size());
+  EXPECT_EQ(cloned->skins[0].joints.size(), reference.skins[0].joints.size());
+  // Cook it and read it back.
+  const std::string output = testing::OutputPath("humanoid_heavy.glb");
+  ASSERT_TRUE(WriteSceneAtomically(loaded.registry, *cloned, output, {}, loaded.reporter).ok());
+  const Scene cooked = loaded.Read(output);
+  EXPECT_TRUE(cooked.source.draco_compressed);
+  EXPECT_EQ(cooked.animations.size(), reference.animations.size());
 }
 
 }  // namespace
