@@ -6,31 +6,43 @@ namespace rigcook::clone {
 
 MeshConnectivity::MeshConnectivity(int vertex_count, const Eigen::MatrixXi& F)
     : vertex_count_(vertex_count) {
+  // Half-edges bucketed by their lower vertex (a counting sort), then each
+  // small bucket sorted by (higher vertex, face): O(F) for meshes of bounded degree.
   struct HalfEdge {
-    int low, high, face;
+    int high, face;
   };
-  std::vector<HalfEdge> half_edges;
-  half_edges.reserve(static_cast<size_t>(F.rows()) * 3);
+  std::vector<int> bucket_start(static_cast<size_t>(vertex_count) + 1, 0);
   for (int f = 0; f < F.rows(); ++f) {
     for (int k = 0; k < 3; ++k) {
       const int a = F(f, k), b = F(f, (k + 1) % 3);
-      if (a == b) continue;
-      half_edges.push_back({std::min(a, b), std::max(a, b), f});
+      if (a != b) ++bucket_start[std::min(a, b) + 1];
     }
   }
-  std::sort(half_edges.begin(), half_edges.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    return x.low != y.low ? x.low < y.low : x.high != y.high ? x.high < y.high : x.face < y.face;
-  });
-  for (size_t i = 0; i < half_edges.size();) {
-    size_t j = i;
-    while (j < half_edges.size() && half_edges[j].low == half_edges[i].low &&
-           half_edges[j].high == half_edges[i].high) {
-      ++j;
+  for (int v = 0; v < vertex_count; ++v) bucket_start[v + 1] += bucket_start[v];
+  std::vector<HalfEdge> half_edges(static_cast<size_t>(bucket_start.back()));
+  std::vector<int> fill_at(bucket_start.begin(), bucket_start.end() - 1);
+  for (int f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      if (a != b) half_edges[fill_at[std::min(a, b)]++] = {std::max(a, b), f};
     }
-    edges_.push_back({half_edges[i].low, half_edges[i].high});
-    edge_faces_.push_back({half_edges[i].face, j - i > 1 ? half_edges[i + 1].face : -1});
-    if (j - i > 2) ++non_manifold_edges_;
-    i = j;
+  }
+  edges_.reserve(half_edges.size() / 2 + 1);
+  edge_faces_.reserve(half_edges.size() / 2 + 1);
+  for (int low = 0; low < vertex_count; ++low) {
+    const auto begin = half_edges.begin() + bucket_start[low];
+    const auto end = half_edges.begin() + bucket_start[low + 1];
+    std::sort(begin, end, [](const HalfEdge& x, const HalfEdge& y) {
+      return x.high != y.high ? x.high < y.high : x.face < y.face;
+    });
+    for (auto i = begin; i != end;) {
+      auto j = i;
+      while (j != end && j->high == i->high) ++j;
+      edges_.push_back({low, i->high});
+      edge_faces_.push_back({i->face, j - i > 1 ? (i + 1)->face : -1});
+      if (j - i > 2) ++non_manifold_edges_;
+      i = j;
+    }
   }
   std::vector<int> degree(vertex_count + 1, 0);
   for (const auto& edge : edges_) {

@@ -31,19 +31,27 @@ WeldedSurface WeldVertices(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, d
   std::vector<int> parent(count);
   std::iota(parent.begin(), parent.end(), 0);
   if (tolerance > 0) {
-    // Vertices sorted by grid cell; neighbours are found by binary search over
-    // the 27 cells around each vertex. No per-cell allocation.
-    auto cell_of = [&](int v, int axis) { return static_cast<int64_t>(std::floor(V(v, axis) / tolerance)); };
+    // Vertices sorted by grid cell, the cells 8 tolerances wide: a vertex only
+    // looks into a neighbouring cell when it lies within the tolerance of that
+    // side, so most vertices search their own cell alone. No per-cell allocation.
+    const double cell = 8 * tolerance;
+    auto cell_of = [&](int v, int axis) { return static_cast<int64_t>(std::floor(V(v, axis) / cell)); };
     std::vector<std::pair<uint64_t, int>> sorted(count);
     for (int v = 0; v < count; ++v) sorted[v] = {CellKey(cell_of(v, 0), cell_of(v, 1), cell_of(v, 2)), v};
     std::sort(sorted.begin(), sorted.end());
     const double tolerance_squared = tolerance * tolerance;
     for (int v = 0; v < count; ++v) {
-      const int64_t cx = cell_of(v, 0), cy = cell_of(v, 1), cz = cell_of(v, 2);
-      for (int64_t dx = -1; dx <= 1; ++dx) {
-        for (int64_t dy = -1; dy <= 1; ++dy) {
-          for (int64_t dz = -1; dz <= 1; ++dz) {
-            const uint64_t key = CellKey(cx + dx, cy + dy, cz + dz);
+      int64_t base[3], low[3], high[3];
+      for (int axis = 0; axis < 3; ++axis) {
+        base[axis] = cell_of(v, axis);
+        const double offset = V(v, axis) - static_cast<double>(base[axis]) * cell;
+        low[axis] = offset < tolerance ? -1 : 0;
+        high[axis] = offset > cell - tolerance ? 1 : 0;
+      }
+      for (int64_t dx = low[0]; dx <= high[0]; ++dx) {
+        for (int64_t dy = low[1]; dy <= high[1]; ++dy) {
+          for (int64_t dz = low[2]; dz <= high[2]; ++dz) {
+            const uint64_t key = CellKey(base[0] + dx, base[1] + dy, base[2] + dz);
             auto it = std::lower_bound(sorted.begin(), sorted.end(), std::make_pair(key, -1));
             for (; it != sorted.end() && it->first == key; ++it) {
               const int other = it->second;
