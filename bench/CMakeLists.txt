@@ -15,7 +15,11 @@ target_compile_definitions(rigcook_bench_clone PRIVATE
   RIGCOOK_BENCH_PLUGIN_DIR="${RIGCOOK_PLUGIN_OUTPUT_DIR}")
 rigcook_set_warnings(rigcook_bench_clone)
 
-add_executable(rigcook_bench_quality quality_benchmark.cpp)
+add_executable(rigcook_bench_quality quality_benchmark.cpp remesh_surface.cpp)
 target_link_libraries(rigcook_bench_quality PRIVATE rigcook_importer rigcook_rig_clone_core rigcook_procedural nanoflann::nanoflann)
-target_compile_definitions(rigcook_bench_quality PRIVATE RIGCOOK_BENCH_PLUGIN_DIR="${RIGCOOK_PLUGIN_OUTPUT_DIR}")
+# surface_nets.h is internal to rigcook_procedural; the remesh of real assets uses it.
+target_include_directories(rigcook_bench_quality PRIVATE "${PROJECT_SOURCE_DIR}/sample_project/procedural/src")
+target_compile_definitions(rigcook_bench_quality PRIVATE
+  RIGCOOK_BENCH_SHARED_DIR="${RIGCOOK_BENCH_SHARED_DIR}"
+  RIGCOOK_BENCH_PLUGIN_DIR="${RIGCOOK_PLUGIN_OUTPUT_DIR}")
 rigcook_set_warnings(rigcook_bench_quality)

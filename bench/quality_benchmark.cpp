@@ -4,6 +4,7 @@
 //   build/bin/rigcook_bench_quality [--cases remesh,tall_thin,...] [--reference-cell-size M]
 //                                   [--variant-cell-size M] [--out DIR] [--boundary-smoothing N]
 //                                   [--silhouette-floor F] [--chi-weight W]
+//                                   [--cesium-cell-size M] [--no-real-assets]
 //
 // Cases come from the procedural humanoid: a rigged, animated reference and
 // static variants made by known smooth maps (remeshing, bone-length and girth
@@ -13,7 +14,16 @@
 // the closest point of the aligned reference surface, and the joints from the
 // same fit. Both rigs are animated with the same retargeted clips and compared
 // with the true rig animated the same way.
+//
+// Two real-asset cases follow when ../shared/assets is present: CesiumMan
+// remeshed by surface nets (the identity map, scored like the humanoid cases),
+// and CesiumMan cloned onto arnaud with its own rig stripped, whose limb joints
+// are compared with the artist's.
 #include <algorithm>
+#include <cctype>
+#include <cstring>
+#include <limits>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -38,18 +48,37 @@
 #include "rigcook/pipeline.h"
 #include "rigcook/procedural/humanoid.h"
 #include "rigcook/scene_evaluation.h"
+#include "remesh_surface.h"
 
 namespace {
 
 using Json = nlohmann::json;
 using rigcook::Scene;
+using rigcook::bench::ClosestOnTriangle;
 
+// A humanoid variant's truth file, as written by WriteHumanoidFiles.
 struct Truth {
   double height = 0;
   std::vector<std::string> joint_names;
   std::map<std::string, Eigen::Vector3d> joints;
   std::vector<std::vector<std::pair<int, double>>> weights;  // per OBJ vertex
   std::vector<Eigen::Vector3f> positions;                    // OBJ v order
+};
+
+// What any case is scored against, in the target scene's vertex order.
+struct CaseTruth {
+  double height = 0;                                       // m, the target's bounding-box height
+  std::vector<Eigen::Vector3d> joints;                     // target space, the reference's skin order
+  std::vector<rigcook::clone::Influences> influences;      // per target vertex
+  Eigen::MatrixXd pre_images;                              // target vertices by 3, reference bind space; NaN when unknown
+};
+
+// A reference character with what every case needs from it.
+struct ReferenceCharacter {
+  Scene scene;
+  rigcook::clone::LandmarkSet landmarks;
+  int up_axis = 1;       // 1 for Y up, 2 for Z up (bind space)
+  double hip_height = 0;  // m, root joint above the lowest vertex, along up_axis
 };
 
 struct Scores {
@@ -124,20 +153,19 @@ int MeshNode(const Scene& scene) {
 }
 
 // Scores a rigged target against the true rig built the same way.
-Scores Score(const Scene& rigged, const Scene& truth_scene, const Truth& truth) {
+Scores Score(const Scene& rigged, const Scene& truth_scene, const CaseTruth& truth) {
   Scores scores;
   const rigcook::Skin& skin = rigged.skins[0];
   const std::vector<rigcook::Matrix4> rest = rigcook::ComputeWorldMatrices(rigged);
   std::vector<double> joint_errors;
-  for (int node : skin.joints) {
-    const std::string& name = rigged.nodes[node].name;
-    const auto found = truth.joints.find(name);
-    if (found == truth.joints.end()) continue;
+  for (size_t j = 0; j < skin.joints.size() && j < truth.joints.size(); ++j) {
+    const int node = skin.joints[j];
     const Eigen::Vector3d p(rest[node][12], rest[node][13], rest[node][14]);
-    joint_errors.push_back(100 * (p - found->second).norm() / truth.height);
+    const Eigen::Vector3d& expected = truth.joints[j];
+    joint_errors.push_back(100 * (p - expected).norm() / truth.height);
     if (std::getenv("RIGCOOK_QUALITY_DEBUG")) {
-      std::fprintf(stderr, "debug joint %-12s error %.3f%% offset (%+.4f %+.4f %+.4f)\n", name.c_str(), joint_errors.back(),
-                   p.x() - found->second.x(), p.y() - found->second.y(), p.z() - found->second.z());
+      std::fprintf(stderr, "debug joint %2zu %-12s error %.3f%% offset (%+.4f %+.4f %+.4f)\n", j, rigged.nodes[node].name.c_str(),
+                   joint_errors.back(), p.x() - expected.x(), p.y() - expected.y(), p.z() - expected.z());
     }
   }
   for (double e : joint_errors) {
@@ -228,50 +256,31 @@ Scene Rerig(const Scene& reference, const Scene& target, rigcook::clone::RigPlac
   return *rigcook::clone::AssembleRiggedScene(reference, target, placement, {binding}, host);
 }
 
-double HipHeight(const Eigen::Vector3d& hips, const Eigen::MatrixXd& positions) {
-  return hips.y() - positions.col(1).minCoeff();
+double HipHeight(const Eigen::Vector3d& hips, const Eigen::MatrixXd& positions, int up_axis) {
+  return hips[up_axis] - positions.col(up_axis).minCoeff();
 }
 
-Eigen::Vector3d ClosestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                  const Eigen::Vector3d& c, Eigen::Vector3d* barycentric) {
-  // Ericson, Real-Time Collision Detection, 5.1.5.
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) { *barycentric = {1, 0, 0}; return a; }
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) { *barycentric = {0, 1, 0}; return b; }
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    const double v = d1 / (d1 - d3);
-    *barycentric = {1 - v, v, 0};
-    return a + v * ab;
+Eigen::MatrixXd PositionsOf(const rigcook::Primitive& primitive) {
+  Eigen::MatrixXd positions(static_cast<Eigen::Index>(primitive.vertex_count()), 3);
+  for (size_t v = 0; v < primitive.vertex_count(); ++v) {
+    for (int k = 0; k < 3; ++k) positions(static_cast<Eigen::Index>(v), k) = primitive.positions[v][k];
   }
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) { *barycentric = {0, 0, 1}; return c; }
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    const double w = d2 / (d2 - d6);
-    *barycentric = {1 - w, 0, w};
-    return a + w * ac;
+  return positions;
+}
+
+// Bind-pose joint positions of a skin: the translation of each inverse bind
+// matrix's full inverse (the matrices may hold scale), in skin order.
+std::vector<Eigen::Vector3d> BindJointPositions(const rigcook::Skin& skin) {
+  std::vector<Eigen::Vector3d> positions;
+  for (const rigcook::Matrix4& inverse_bind : skin.inverse_bind_matrices) {
+    positions.push_back(rigcook::clone::ToEigen(inverse_bind).inverse().block<3, 1>(0, 3));
   }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    *barycentric = {0, 1 - w, w};
-    return b + w * (c - b);
-  }
-  const double denominator = 1 / (va + vb + vc);
-  const double v = vb * denominator, w = vc * denominator;
-  *barycentric = {1 - v - w, v, w};
-  return a + ab * v + ac * w;
+  return positions;
 }
 
 // The closest-point baseline: affine landmark fit, then closest-point weights.
 Scene Baseline(const Scene& reference, const Scene& target, const rigcook::clone::LandmarkSet& reference_landmarks,
-               const rigcook::clone::LandmarkSet& target_landmarks, const rigcook::clone::RigPlacement& cloned_placement,
-               double* joint_scale_hips) {
+               const rigcook::clone::LandmarkSet& target_landmarks, const rigcook::clone::RigPlacement& cloned_placement) {
   const size_t count = reference_landmarks.landmarks.size();
   Eigen::MatrixXd design(static_cast<Eigen::Index>(count), 4), goal(static_cast<Eigen::Index>(count), 3);
   for (size_t i = 0; i < count; ++i) {
@@ -338,7 +347,6 @@ Scene Baseline(const Scene& reference, const Scene& target, const rigcook::clone
     const Eigen::Matrix4d bind = rigcook::clone::ToEigen(skin.inverse_bind_matrices[j]).inverse();
     placement.joint_positions[j] = apply(bind.block<3, 1>(0, 3));
   }
-  *joint_scale_hips = placement.joint_positions[0].y();
   return Rerig(reference, target, placement, influences, 1.0);
 }
 
@@ -374,6 +382,334 @@ std::string Argument(int argc, char** argv, const std::string& flag, const std::
   return fallback;
 }
 
+bool HasFlag(int argc, char** argv, const std::string& flag) {
+  for (int i = 1; i < argc; ++i) {
+    if (flag == argv[i]) return true;
+  }
+  return false;
+}
+
+// Clones the reference onto a target with known truth and scores the clone,
+// the correspondence and the closest-point baseline. Returns nullopt (after
+// printing the clone's error) when cloning fails.
+std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceCharacter& reference, const Scene& target,
+                                       const rigcook::clone::LandmarkSet& target_landmarks, const CaseTruth& truth,
+                                       const rigcook::clone::CloneOptions& clone_options) {
+  CaseResult result;
+  result.name = name;
+  const rigcook::Primitive& shape = target.meshes[0].primitives[0];
+  result.vertices = static_cast<int>(shape.vertex_count());
+  rigcook::plugin::Host host(nullptr);
+  Json report;
+  rigcook::clone::CloneDiagnostics diagnostics;
+  const auto start = std::chrono::steady_clock::now();
+  rigcook::StatusOr<Scene> cloned = rigcook::clone::CloneRig(reference.scene, target, reference.landmarks, target_landmarks,
+                                                             clone_options, host, &report, &diagnostics);
+  result.clone_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!cloned.ok()) {
+    std::fprintf(stderr, "quality: %s: CloneRig failed: %s\n", name.c_str(), cloned.status().message().c_str());
+    return std::nullopt;
+  }
+  result.foldovers = report["foldovers"].get<int>();
+  result.residual = report["max_landmark_residual"].get<double>();
+  // The correspondence alone, against the known pre-images.
+  std::vector<double> errors;
+  for (Eigen::Index v = 0; v < truth.pre_images.rows(); ++v) {
+    if (std::isnan(truth.pre_images(v, 0)) || std::isnan(diagnostics.target_vertex_on_reference(v, 0))) continue;
+    const double e = 100 * (diagnostics.target_vertex_on_reference.row(v) - truth.pre_images.row(v)).norm() / truth.height;
+    errors.push_back(e);
+    if (std::getenv("RIGCOOK_QUALITY_DEBUG") && e > 2.0) {
+      std::fprintf(stderr, "debug %s vertex at (%.3f %.3f %.3f) error %.2f%%\n", name.c_str(), shape.positions[v][0],
+                   shape.positions[v][1], shape.positions[v][2], e);
+    }
+  }
+  for (double e : errors) {
+    result.correspondence_mean += e / errors.size();
+    result.correspondence_max = std::max(result.correspondence_max, e);
+  }
+  result.correspondence_p95 = Percentile(errors, 0.95);
+  // The true rig: true joints (rotations as cloned), true weights.
+  const rigcook::clone::RigPlacement placement = PlacementOf(*cloned, reference.scene);
+  rigcook::clone::RigPlacement true_placement = placement;
+  true_placement.joint_positions = truth.joints;
+  const double true_scale =
+      HipHeight(true_placement.joint_positions[0], PositionsOf(shape), reference.up_axis) / reference.hip_height;
+  const Scene truth_scene = Rerig(reference.scene, target, true_placement, truth.influences, true_scale);
+  result.clone = Score(*cloned, truth_scene, truth);
+  const Scene baseline = Baseline(reference.scene, target, reference.landmarks, target_landmarks, placement);
+  result.baseline = Score(baseline, truth_scene, truth);
+  std::fprintf(stderr, "quality: %s done (%.0f ms)\n", name.c_str(), 1e3 * result.clone_seconds);
+  return result;
+}
+
+// A humanoid variant's truth, in the target's vertex order and the reference's skin order.
+CaseTruth HumanoidCaseTruth(const Truth& truth, const Scene& target, const Scene& reference,
+                            const rigcook::procedural::HumanoidCharacter& variant) {
+  CaseTruth case_truth;
+  case_truth.height = truth.height;
+  const rigcook::Skin& skin = reference.skins[0];
+  for (int node : skin.joints) case_truth.joints.push_back(truth.joints.at(reference.nodes[node].name));
+  case_truth.influences = TrueInfluences(target, truth, reference);
+  std::unordered_map<Eigen::Vector3f, int, PositionKey> index_of;
+  for (size_t v = 0; v < truth.positions.size(); ++v) index_of[truth.positions[v]] = static_cast<int>(v);
+  const rigcook::Primitive& shape = target.meshes[0].primitives[0];
+  case_truth.pre_images = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(shape.vertex_count()), 3, std::nan(""));
+  for (size_t v = 0; v < shape.vertex_count(); ++v) {
+    const auto found = index_of.find(Eigen::Vector3f(shape.positions[v][0], shape.positions[v][1], shape.positions[v][2]));
+    if (found == index_of.end()) continue;
+    case_truth.pre_images.row(static_cast<Eigen::Index>(v)) = variant.reference_points_m.row(found->second);
+  }
+  return case_truth;
+}
+
+// How a character stands in its bind space: axis indices and the landmark
+// search bands (m) along up and sideways.
+struct BodyFrame {
+  int up = 1, left = 0, forward = 2;
+  double toe_below_m = 0.1;
+  double crotch_half_width_m = 0.02, crotch_low_m = 0.3, crotch_high_m = 1.2;
+};
+
+// SPEC.md's silhouette landmarks, found from the geometry (V by 3).
+rigcook::clone::LandmarkSet SilhouetteLandmarks(const Eigen::MatrixXd& positions, const BodyFrame& frame, const std::string& file) {
+  auto extreme = [&](auto score) {
+    Eigen::Index best = 0;
+    for (Eigen::Index v = 1; v < positions.rows(); ++v) {
+      if (score(positions.row(v)) > score(positions.row(best))) best = v;
+    }
+    return Eigen::Vector3d(positions.row(best).transpose());
+  };
+  const int up = frame.up, left = frame.left, forward = frame.forward;
+  rigcook::clone::LandmarkSet set;
+  set.file = file;
+  auto add = [&](const std::string& name, const Eigen::Vector3d& p) { set.landmarks.push_back({name, p}); };
+  add("head_top", extreme([&](const auto& p) { return p[up]; }));
+  add("l_hand_tip", extreme([&](const auto& p) { return p[left]; }));
+  add("r_hand_tip", extreme([&](const auto& p) { return -p[left]; }));
+  add("l_toe", extreme([&](const auto& p) { return p[left] > 0 && p[up] < frame.toe_below_m ? p[forward] : -1e9; }));
+  add("r_toe", extreme([&](const auto& p) { return p[left] < 0 && p[up] < frame.toe_below_m ? p[forward] : -1e9; }));
+  add("crotch", extreme([&](const auto& p) {
+        const bool band = std::fabs(p[left]) < frame.crotch_half_width_m && p[up] > frame.crotch_low_m && p[up] < frame.crotch_high_m;
+        return band ? -p[up] : -1e9;
+      }));
+  return set;
+}
+
+double BoxHeight(const Eigen::MatrixXd& positions, int up_axis) {
+  return positions.col(up_axis).maxCoeff() - positions.col(up_axis).minCoeff();
+}
+
+// A static scene: one node, one mesh of one primitive, with area-weighted normals.
+Scene StaticScene(const std::string& name, const Eigen::MatrixXd& positions, const std::vector<uint32_t>& indices) {
+  Scene scene;
+  rigcook::Node node;
+  node.name = name;
+  node.mesh = 0;
+  scene.nodes.push_back(node);
+  scene.roots.push_back(0);
+  rigcook::Mesh mesh;
+  mesh.name = name;
+  rigcook::Primitive primitive;
+  std::vector<Eigen::Vector3d> normals(static_cast<size_t>(positions.rows()), Eigen::Vector3d::Zero());
+  for (size_t t = 0; t + 2 < indices.size(); t += 3) {
+    const Eigen::Vector3d a = positions.row(indices[t]), b = positions.row(indices[t + 1]), c = positions.row(indices[t + 2]);
+    const Eigen::Vector3d area_normal = (b - a).cross(c - a);
+    for (int k = 0; k < 3; ++k) normals[indices[t + k]] += area_normal;
+  }
+  for (Eigen::Index v = 0; v < positions.rows(); ++v) {
+    primitive.positions.push_back({static_cast<float>(positions(v, 0)), static_cast<float>(positions(v, 1)),
+                                   static_cast<float>(positions(v, 2))});
+    const Eigen::Vector3d n = normals[static_cast<size_t>(v)].norm() > 0 ? normals[static_cast<size_t>(v)].normalized()
+                                                                          : Eigen::Vector3d::UnitZ();
+    primitive.normals.push_back({static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())});
+  }
+  primitive.indices = indices;
+  mesh.primitives.push_back(std::move(primitive));
+  scene.meshes.push_back(std::move(mesh));
+  return scene;
+}
+
+size_t DistinctPositions(const rigcook::Primitive& primitive) {
+  std::unordered_map<Eigen::Vector3f, int, PositionKey> seen;
+  for (const rigcook::Float3& p : primitive.positions) seen[Eigen::Vector3f(p[0], p[1], p[2])] = 0;
+  return seen.size();
+}
+
+// Prints a skin's bind joint positions and parents (skin indices), to identify unnamed joints.
+void PrintSkinJoints(const Scene& scene, const std::string& label) {
+  const rigcook::Skin& skin = scene.skins[0];
+  const std::vector<Eigen::Vector3d> bind = BindJointPositions(skin);
+  std::map<int, int> skin_index;
+  for (size_t j = 0; j < skin.joints.size(); ++j) skin_index[skin.joints[j]] = static_cast<int>(j);
+  std::printf("\n%s skin joints (bind space): index parent name position\n", label.c_str());
+  for (size_t j = 0; j < skin.joints.size(); ++j) {
+    const int parent_node = scene.nodes[skin.joints[j]].parent;
+    const auto parent = skin_index.find(parent_node);
+    std::printf("  %2zu %3d %-24s (%+.3f %+.3f %+.3f)\n", j, parent == skin_index.end() ? -1 : parent->second,
+                scene.nodes[skin.joints[j]].name.c_str(), bind[j].x(), bind[j].y(), bind[j].z());
+  }
+}
+
+// CesiumMan (Z up, facing +X, its left on +Y) in its bind space.
+constexpr BodyFrame kCesiumFrame{2, 1, 0, 0.1, 0.02, 0.2, 0.9};
+// arnaud (Y up, facing +Z, its left on +X).
+constexpr BodyFrame kArnaudFrame{1, 0, 2, 0.1, 0.02, 0.3, 1.2};
+
+// CesiumMan remeshed by surface nets: the identity map onto a new topology.
+std::optional<CaseResult> CesiumRemeshCase(const ReferenceCharacter& cesium, double cell_size_m,
+                                           const rigcook::clone::CloneOptions& clone_options) {
+  const rigcook::Primitive& body = cesium.scene.meshes[0].primitives[0];
+  const Eigen::MatrixXd V = PositionsOf(body);
+  Eigen::MatrixXi F(static_cast<Eigen::Index>(body.triangle_count()), 3);
+  for (size_t t = 0; t < body.triangle_count(); ++t) {
+    for (int k = 0; k < 3; ++k) F(static_cast<Eigen::Index>(t), k) = static_cast<int>(body.indices[3 * t + k]);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const rigcook::bench::RemeshedSurface remeshed = rigcook::bench::RemeshSurface(V, F, cell_size_m);
+  std::fprintf(stderr, "quality: cesium_remesh: %d vertices, %d triangles at %.1f cm cells (%.0f ms)\n",
+               static_cast<int>(remeshed.vertices.rows()), static_cast<int>(remeshed.triangles.rows()), 100 * cell_size_m,
+               1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  std::vector<uint32_t> indices;
+  for (Eigen::Index t = 0; t < remeshed.triangles.rows(); ++t) {
+    for (int k = 0; k < 3; ++k) indices.push_back(static_cast<uint32_t>(remeshed.triangles(t, k)));
+  }
+  const Scene target = StaticScene("cesium_man_remeshed", remeshed.vertices, indices);
+  CaseTruth truth;
+  truth.height = BoxHeight(remeshed.vertices, cesium.up_axis);
+  truth.joints = BindJointPositions(cesium.scene.skins[0]);
+  truth.pre_images = remeshed.vertices;
+  for (Eigen::Index v = 0; v < remeshed.vertices.rows(); ++v) {
+    const int t = remeshed.source_triangle[static_cast<size_t>(v)];
+    std::map<uint32_t, float> blend;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t corner = body.indices[3 * static_cast<size_t>(t) + k];
+      for (int i = 0; i < 4; ++i) blend[body.joints[corner][i]] += static_cast<float>(remeshed.barycentric(v, k) * body.weights[corner][i]);
+    }
+    std::vector<uint32_t> joints;
+    std::vector<float> weights;
+    for (const auto& [joint, weight] : blend) {
+      joints.push_back(joint);
+      weights.push_back(weight);
+    }
+    rigcook::clone::Influences influences;
+    rigcook::ReduceInfluences(joints.data(), weights.data(), joints.size(), 0, &influences.joints, &influences.weights);
+    truth.influences.push_back(influences);
+  }
+  // The remesh is the identity map: the same landmark positions on both.
+  rigcook::clone::LandmarkSet target_landmarks = cesium.landmarks;
+  target_landmarks.file = "cesium_remesh.landmarks.json";
+  return EvaluateCase("cesium_rem", cesium, target, target_landmarks, truth, clone_options);
+}
+
+struct LimbJointError {
+  std::string name;             // arnaud's joint
+  int reference_joint = -1;     // CesiumMan skin index
+  double error_percent = 0;     // of arnaud's height
+  Eigen::Vector3d cloned, artist;
+};
+
+struct ArnaudResult {
+  bool ok = false;
+  std::string error;
+  int vertices = 0;
+  double height = 0, clone_seconds = 0, residual = 0;
+  int foldovers = 0;
+  std::vector<LimbJointError> joints;
+};
+
+// The index of a skin joint by name, ignoring case (arnaud spells "Lefthand"); -1 when absent.
+int SkinJointNamed(const Scene& scene, const std::string& name) {
+  auto lower = [](std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+  };
+  const rigcook::Skin& skin = scene.skins[0];
+  for (size_t j = 0; j < skin.joints.size(); ++j) {
+    if (lower(scene.nodes[skin.joints[j]].name) == lower(name)) return static_cast<int>(j);
+  }
+  return -1;
+}
+
+// CesiumMan cloned onto arnaud with its rig stripped; limb joints against the artist's.
+ArnaudResult CesiumOntoArnaudCase(const ReferenceCharacter& cesium, const Scene& arnaud,
+                                  const rigcook::clone::CloneOptions& clone_options) {
+  ArnaudResult result;
+  const rigcook::Primitive& skinned = arnaud.meshes[0].primitives[0];
+  const Eigen::MatrixXd positions = PositionsOf(skinned);  // world space already: World * IBM is the identity
+  Scene target = StaticScene("arnaud_static", positions, skinned.indices);
+  target.meshes[0].primitives[0].normals = skinned.normals.empty() ? target.meshes[0].primitives[0].normals : skinned.normals;
+  target.meshes[0].primitives[0].texcoords = skinned.texcoords;
+  target.materials = arnaud.materials;
+  target.textures = arnaud.textures;
+  target.samplers = arnaud.samplers;
+  target.images = arnaud.images;
+  target.meshes[0].primitives[0].material = skinned.material;
+  result.vertices = static_cast<int>(skinned.vertex_count());
+  result.height = BoxHeight(positions, kArnaudFrame.up);
+  const rigcook::clone::LandmarkSet target_landmarks = SilhouetteLandmarks(positions, kArnaudFrame, "arnaud.landmarks.json");
+  std::printf("\narnaud landmarks (m):");
+  for (const auto& landmark : target_landmarks.landmarks) {
+    std::printf(" %s (%+.3f %+.3f %+.3f)", landmark.name.c_str(), landmark.position.x(), landmark.position.y(), landmark.position.z());
+  }
+  std::printf("\n");
+  rigcook::plugin::Host host(nullptr);
+  Json report;
+  const auto start = std::chrono::steady_clock::now();
+  rigcook::StatusOr<Scene> cloned =
+      rigcook::clone::CloneRig(cesium.scene, target, cesium.landmarks, target_landmarks, clone_options, host, &report);
+  result.clone_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!cloned.ok()) {
+    result.error = cloned.status().message();
+    std::fprintf(stderr, "quality: cesium_on_arnaud: CloneRig failed: %s\n", result.error.c_str());
+    return result;
+  }
+  result.ok = true;
+  result.foldovers = report["foldovers"].get<int>();
+  result.residual = report["max_landmark_residual"].get<double>();
+  const std::vector<rigcook::Matrix4> cloned_world = rigcook::ComputeWorldMatrices(*cloned);
+  const std::vector<Eigen::Vector3d> artist = BindJointPositions(arnaud.skins[0]);
+  // CesiumMan's unnamed limb joints (skin indices, identified by their bind
+  // positions and parents, printed above) and arnaud's names for them.
+  const std::vector<std::pair<int, std::string>> limbs = {
+      {5, "LeftArm"},   {6, "RightArm"},   {7, "LeftForeArm"}, {8, "RightForeArm"}, {9, "LeftHand"},  {10, "RightHand"},
+      {11, "LeftUpLeg"}, {12, "RightUpLeg"}, {13, "LeftLeg"},    {14, "RightLeg"},     {15, "LeftFoot"}, {16, "RightFoot"}};
+  for (const auto& [reference_joint, name] : limbs) {
+    LimbJointError joint;
+    joint.name = name;
+    joint.reference_joint = reference_joint;
+    const int artist_joint = SkinJointNamed(arnaud, name);
+    if (artist_joint < 0) {
+      std::fprintf(stderr, "quality: arnaud has no joint %s\n", name.c_str());
+      continue;
+    }
+    const rigcook::Matrix4& m = cloned_world[cloned->skins[0].joints[static_cast<size_t>(reference_joint)]];
+    joint.cloned = Eigen::Vector3d(m[12], m[13], m[14]);
+    joint.artist = artist[static_cast<size_t>(artist_joint)];
+    joint.error_percent = 100 * (joint.cloned - joint.artist).norm() / result.height;
+    result.joints.push_back(joint);
+  }
+  std::fprintf(stderr, "quality: cesium_on_arnaud done (%.0f ms)\n", 1e3 * result.clone_seconds);
+  return result;
+}
+
+void PrintArnaud(const ArnaudResult& arnaud) {
+  std::printf("\nCesiumMan onto arnaud (rig stripped): %d vertices, height %.4f m\n", arnaud.vertices, arnaud.height);
+  if (!arnaud.ok) {
+    std::printf("  FAILED: CloneRig returned: %s\n", arnaud.error.c_str());
+    return;
+  }
+  std::printf("  folds %d, landmark residual %.0e, clone %.0f ms\n", arnaud.foldovers, arnaud.residual, 1e3 * arnaud.clone_seconds);
+  std::printf("%-13s %5s | %-25s | %-25s | %s\n", "arnaud joint", "cesium", "cloned (m)", "artist (m)", "error % height");
+  double sum = 0, worst = 0;
+  for (const LimbJointError& j : arnaud.joints) {
+    std::printf("%-13s %5d | %+.3f %+.3f %+.3f    | %+.3f %+.3f %+.3f    | %6.2f\n", j.name.c_str(), j.reference_joint,
+                j.cloned.x(), j.cloned.y(), j.cloned.z(), j.artist.x(), j.artist.y(), j.artist.z(), j.error_percent);
+    sum += j.error_percent;
+    worst = std::max(worst, j.error_percent);
+  }
+  if (!arnaud.joints.empty()) std::printf("%-13s       | mean %.2f, max %.2f\n", "limb joints", sum / arnaud.joints.size(), worst);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -386,6 +722,7 @@ int main(int argc, char** argv) {
       std::stod(Argument(argc, argv, "--silhouette-floor", std::to_string(clone_options.correspondence.silhouette_floor)));
   clone_options.correspondence.conformal.chi_weight =
       std::stod(Argument(argc, argv, "--chi-weight", std::to_string(clone_options.correspondence.conformal.chi_weight)));
+  const double cesium_cell_size_m = std::stod(Argument(argc, argv, "--cesium-cell-size", "0.012"));
   const std::string out = Argument(argc, argv, "--out", (std::filesystem::temp_directory_path() / ("rigcook-quality-" + std::to_string(::getpid()))).string());
   procedural::HumanoidFilesOptions files;
   files.reference_meshing.cell_size_m = std::stod(Argument(argc, argv, "--reference-cell-size", std::to_string(files.reference_meshing.cell_size_m)));
@@ -403,87 +740,56 @@ int main(int argc, char** argv) {
   }
   rigcook::PluginRegistry registry = rigcook::PluginRegistry::Discover({RIGCOOK_BENCH_PLUGIN_DIR});
   rigcook::Reporter reporter;
-  const Scene reference = *rigcook::ReadScene(registry, out + "/reference.gltf", {}, reporter);
-  const rigcook::clone::LandmarkSet reference_landmarks = *rigcook::clone::ReadLandmarks(out + "/reference.landmarks.json");
-  const rigcook::Skin& reference_skin = reference.skins[0];
-  const Eigen::Matrix4d reference_root = rigcook::clone::ToEigen(reference_skin.inverse_bind_matrices[0]).inverse();
-  Eigen::MatrixXd reference_positions(static_cast<Eigen::Index>(reference.meshes[0].primitives[0].vertex_count()), 3);
-  for (size_t v = 0; v < reference.meshes[0].primitives[0].vertex_count(); ++v) {
-    for (int k = 0; k < 3; ++k) reference_positions(static_cast<Eigen::Index>(v), k) = reference.meshes[0].primitives[0].positions[v][k];
-  }
-  const double reference_hip = HipHeight(reference_root.block<3, 1>(0, 3), reference_positions);
+  ReferenceCharacter humanoid;
+  humanoid.scene = *rigcook::ReadScene(registry, out + "/reference.gltf", {}, reporter);
+  humanoid.landmarks = *rigcook::clone::ReadLandmarks(out + "/reference.landmarks.json");
+  humanoid.up_axis = 1;
+  const Eigen::MatrixXd reference_positions = PositionsOf(humanoid.scene.meshes[0].primitives[0]);
+  humanoid.hip_height = HipHeight(BindJointPositions(humanoid.scene.skins[0])[0], reference_positions, humanoid.up_axis);
 
   std::vector<CaseResult> results;
   for (const std::string& name : files.variants) {
-    CaseResult result;
-    result.name = name;
     const Scene target = *rigcook::ReadScene(registry, out + "/" + name + ".obj", {}, reporter);
     const rigcook::clone::LandmarkSet target_landmarks = *rigcook::clone::ReadLandmarks(out + "/" + name + ".landmarks.json");
     const Truth truth = ReadTruth(out + "/" + name + ".truth.json", out + "/" + name + ".obj");
-    result.vertices = static_cast<int>(target.meshes[0].primitives[0].vertex_count());
-    rigcook::plugin::Host host(nullptr);
-    Json report;
-    rigcook::clone::CloneDiagnostics diagnostics;
-    const auto start = std::chrono::steady_clock::now();
-    rigcook::StatusOr<Scene> cloned = rigcook::clone::CloneRig(reference, target, reference_landmarks, target_landmarks,
-                                                               clone_options, host, &report, &diagnostics);
-    result.clone_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!cloned.ok()) {
-      std::fprintf(stderr, "quality: %s: %s\n", name.c_str(), cloned.status().message().c_str());
-      return 1;
-    }
-    result.foldovers = report["foldovers"].get<int>();
-    // The correspondence alone, against the known pre-images.
-    {
-      const procedural::HumanoidCharacter variant = procedural::MakeHumanoidVariant(
-          *procedural::MakeBodyWarp(name == "remesh" ? "remesh" : name), files.variant_meshing);
-      std::unordered_map<Eigen::Vector3f, int, PositionKey> index_of;
-      for (size_t v = 0; v < truth.positions.size(); ++v) index_of[truth.positions[v]] = static_cast<int>(v);
-      std::vector<double> errors;
-      const rigcook::Primitive& shape = target.meshes[0].primitives[0];
-      for (size_t v = 0; v < shape.vertex_count(); ++v) {
-        const auto found = index_of.find(Eigen::Vector3f(shape.positions[v][0], shape.positions[v][1], shape.positions[v][2]));
-        if (found == index_of.end() || std::isnan(diagnostics.target_vertex_on_reference(static_cast<Eigen::Index>(v), 0))) continue;
-        const Eigen::Vector3d pre_image = variant.reference_points_m.row(found->second).transpose();
-        errors.push_back(100 * (diagnostics.target_vertex_on_reference.row(static_cast<Eigen::Index>(v)).transpose() - pre_image).norm() / truth.height);
-      }
-      if (std::getenv("RIGCOOK_QUALITY_DEBUG")) {
-        for (size_t v = 0; v < shape.vertex_count(); v += 1) {
-          const auto found = index_of.find(Eigen::Vector3f(shape.positions[v][0], shape.positions[v][1], shape.positions[v][2]));
-          if (found == index_of.end()) continue;
-          const Eigen::Vector3d pre_image = variant.reference_points_m.row(found->second).transpose();
-          const double e = 100 * (diagnostics.target_vertex_on_reference.row(static_cast<Eigen::Index>(v)).transpose() - pre_image).norm() / truth.height;
-          if (e > 2.0) std::fprintf(stderr, "debug %s vertex at (%.3f %.3f %.3f) error %.2f%%\n", name.c_str(), shape.positions[v][0], shape.positions[v][1], shape.positions[v][2], e);
-        }
-      }
-      for (double e : errors) {
-        result.correspondence_mean += e / errors.size();
-        result.correspondence_max = std::max(result.correspondence_max, e);
-      }
-      result.correspondence_p95 = Percentile(errors, 0.95);
-    }
-    result.residual = report["max_landmark_residual"].get<double>();
-    const rigcook::clone::RigPlacement placement = PlacementOf(*cloned, reference);
-    // The true rig: true joints (rotations as cloned), true weights.
-    rigcook::clone::RigPlacement true_placement = placement;
-    for (size_t j = 0; j < reference_skin.joints.size(); ++j) {
-      true_placement.joint_positions[j] = truth.joints.at(reference.nodes[reference_skin.joints[j]].name);
-    }
-    Eigen::MatrixXd target_positions(result.vertices, 3);
-    for (int v = 0; v < result.vertices; ++v) {
-      for (int k = 0; k < 3; ++k) target_positions(v, k) = target.meshes[0].primitives[0].positions[v][k];
-    }
-    const double true_scale = HipHeight(true_placement.joint_positions[0], target_positions) / reference_hip;
-    const Scene truth_scene = Rerig(reference, target, true_placement, TrueInfluences(target, truth, reference), true_scale);
-    result.clone = Score(*cloned, truth_scene, truth);
-    double baseline_hips = 0;
-    const Scene baseline = Baseline(reference, target, reference_landmarks, target_landmarks, placement, &baseline_hips);
-    result.baseline = Score(baseline, truth_scene, truth);
-    results.push_back(result);
-    std::fprintf(stderr, "quality: %s done (%.0f ms)\n", name.c_str(), 1e3 * result.clone_seconds);
+    const procedural::HumanoidCharacter variant = procedural::MakeHumanoidVariant(*procedural::MakeBodyWarp(name), files.variant_meshing);
+    const std::optional<CaseResult> result =
+        EvaluateCase(name, humanoid, target, target_landmarks, HumanoidCaseTruth(truth, target, humanoid.scene, variant), clone_options);
+    if (!result) return 1;
+    results.push_back(*result);
   }
 
-  std::printf("\nrig cloning quality (%% of target height; weights: mean 0.5*L1); reference %d vertices\n",
+  // The real-asset cases, when the shared assets are present.
+  const std::string cesium_path = std::string(RIGCOOK_BENCH_SHARED_DIR) + "/assets/khronos/cesium_man.gltf";
+  const std::string arnaud_path = std::string(RIGCOOK_BENCH_SHARED_DIR) + "/assets/pab/arnaud.glb";
+  std::optional<ArnaudResult> arnaud_result;
+  if (HasFlag(argc, argv, "--no-real-assets")) {
+    std::fprintf(stderr, "quality: real-asset cases skipped (--no-real-assets)\n");
+  } else if (!std::filesystem::exists(cesium_path)) {
+    std::fprintf(stderr, "quality: %s is absent; skipping the CesiumMan remesh and CesiumMan onto arnaud cases\n", cesium_path.c_str());
+  } else {
+    ReferenceCharacter cesium;
+    cesium.scene = *rigcook::ReadScene(registry, cesium_path, {}, reporter);
+    cesium.up_axis = kCesiumFrame.up;
+    const Eigen::MatrixXd cesium_positions = PositionsOf(cesium.scene.meshes[0].primitives[0]);
+    cesium.landmarks = SilhouetteLandmarks(cesium_positions, kCesiumFrame, "cesium.landmarks.json");
+    cesium.hip_height = HipHeight(BindJointPositions(cesium.scene.skins[0])[0], cesium_positions, cesium.up_axis);
+    std::printf("\nCesiumMan: %zu vertices, %zu distinct positions, height %.4f m\n", static_cast<size_t>(cesium_positions.rows()),
+                DistinctPositions(cesium.scene.meshes[0].primitives[0]), BoxHeight(cesium_positions, cesium.up_axis));
+    PrintSkinJoints(cesium.scene, "CesiumMan");
+    std::optional<CaseResult> remesh = CesiumRemeshCase(cesium, cesium_cell_size_m, clone_options);
+    if (remesh) results.push_back(*remesh);
+    else std::printf("\ncesium_rem: FAILED (CloneRig error above)\n");
+    if (!std::filesystem::exists(arnaud_path)) {
+      std::fprintf(stderr, "quality: %s is absent; skipping the CesiumMan onto arnaud case\n", arnaud_path.c_str());
+    } else {
+      const Scene arnaud = *rigcook::ReadScene(registry, arnaud_path, {}, reporter);
+      PrintSkinJoints(arnaud, "arnaud");
+      arnaud_result = CesiumOntoArnaudCase(cesium, arnaud, clone_options);
+    }
+  }
+
+  std::printf("\nrig cloning quality (%% of target height; weights: mean 0.5*L1); humanoid reference %d vertices\n",
               static_cast<int>(reference_positions.rows()));
   std::printf("%-11s %6s | %-33s | %-33s | %6s %6s | %s\n", "case", "verts", "rigcook: joint mean/max  weight", "baseline: joint mean/max  weight", "folds", "resid", "clone ms");
   for (const CaseResult& r : results) {
@@ -504,6 +810,7 @@ int main(int argc, char** argv) {
   for (const CaseResult& r : results) {
     std::printf("%-11s | %7.3f %7.3f %8.3f\n", r.name.c_str(), r.correspondence_mean, r.correspondence_p95, r.correspondence_max);
   }
+  if (arnaud_result) PrintArnaud(*arnaud_result);
   std::printf("\nfiles in %s\n", out.c_str());
   return 0;
 }
