@@ -720,6 +720,8 @@ int main(int argc, char** argv) {
       std::stoi(Argument(argc, argv, "--boundary-smoothing", std::to_string(clone_options.correspondence.boundary_smoothing_sweeps)));
   clone_options.correspondence.silhouette_floor =
       std::stod(Argument(argc, argv, "--silhouette-floor", std::to_string(clone_options.correspondence.silhouette_floor)));
+  clone_options.correspondence.silhouette_plane_weight =
+      std::stod(Argument(argc, argv, "--plane-weight", std::to_string(clone_options.correspondence.silhouette_plane_weight)));
   clone_options.correspondence.conformal.chi_weight =
       std::stod(Argument(argc, argv, "--chi-weight", std::to_string(clone_options.correspondence.conformal.chi_weight)));
   const double cesium_cell_size_m = std::stod(Argument(argc, argv, "--cesium-cell-size", "0.012"));

@@ -108,12 +108,16 @@ struct TracedSurface {
 
 Status TraceAndCut(const CharacterSurface& surface, const std::vector<int>& landmark_vertices,
                    const std::vector<std::string>& names, const std::vector<std::vector<int>>& loops,
-                   double floor, const std::string& file, TracedSurface* traced) {
+                   double floor, double plane_weight, const std::string& file, TracedSurface* traced) {
   const MeshConnectivity connectivity(static_cast<int>(surface.V.rows()), surface.F);
   std::vector<Eigen::Vector3d> first_loop_points;
   for (int landmark : loops.front()) first_loop_points.push_back(surface.V.row(landmark_vertices[landmark]));
-  const std::vector<double> costs =
-      SilhouetteEdgeCosts(connectivity, surface.V, surface.F, PlaneNormal(first_loop_points), floor);
+  SilhouettePlane plane;
+  plane.normal = PlaneNormal(first_loop_points);
+  for (const Eigen::Vector3d& p : first_loop_points) plane.point += p / static_cast<double>(first_loop_points.size());
+  plane.weight = plane_weight;
+  plane.scale = 0.05 * surface.diagonal;
+  const std::vector<double> costs = SilhouetteEdgeCosts(connectivity, surface.V, surface.F, plane, floor);
   std::vector<char> used(static_cast<size_t>(surface.V.rows()), 0);
   for (int v : landmark_vertices) used[v] = 1;
   for (size_t l = 0; l < loops.size(); ++l) {
@@ -172,9 +176,9 @@ StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
   auto start = Clock::now();
   TracedSurface reference_cut, target_cut;
   RIGCOOK_RETURN_IF_ERROR(TraceAndCut(reference, landmarks.reference_vertices, landmarks.names, loops,
-                                      options.silhouette_floor, "reference", &reference_cut));
+                                      options.silhouette_floor, options.silhouette_plane_weight, "reference", &reference_cut));
   RIGCOOK_RETURN_IF_ERROR(TraceAndCut(target, landmarks.target_vertices, landmarks.names, loops,
-                                      options.silhouette_floor, "target", &target_cut));
+                                      options.silhouette_floor, options.silhouette_plane_weight, "target", &target_cut));
   cut_seconds += Since(start);
 
   // Markers are landmark indices here: CutAlongLoops was given all landmarks.

@@ -29,7 +29,8 @@ Eigen::Vector3d PositionOf(const CharacterSurface& surface, const SurfacePoint& 
 struct CorrespondenceOptions {
   ConformalMapOptions conformal;
   RelaxationOptions relaxation;
-  double silhouette_floor = 0.2;   // cut path cost: length * (floor + |n . front|)
+  double silhouette_floor = 0.2;   // cut path cost: length * (floor + |n . front| + ...
+  double silhouette_plane_weight = 0.0;  // ... + weight * distance to the anchors' plane / (5% of the diagonal))
   int boundary_smoothing_sweeps = 30;  // of the cut polyline before measuring its arc length
 };
 

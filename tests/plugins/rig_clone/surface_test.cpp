@@ -107,7 +107,7 @@ TEST(CutAlongLoops, SplitsASphereIntoTwoDisksWithAnchorsInOppositeOrder) {
     anchors.push_back(NearestVertex(sphere.V, Eigen::Vector3d(std::cos(angle), 0.3 * std::sin(angle), std::sin(angle)).normalized()));
     names.push_back("a" + std::to_string(k));
   }
-  const std::vector<double> costs = SilhouetteEdgeCosts(connectivity, sphere.V, sphere.F, Eigen::Vector3d::Zero(), 1.0);
+  const std::vector<double> costs = SilhouetteEdgeCosts(connectivity, sphere.V, sphere.F, SilhouettePlane{}, 1.0);
   std::vector<int> loop, slots;
   const std::vector<char> unused(sphere.V.rows(), 0);
   ASSERT_TRUE(TraceLoop(connectivity, costs, anchors, names, unused, &loop, &slots).ok());

@@ -48,7 +48,8 @@ StatusOr<std::vector<int>> ShortestEdgePath(const MeshConnectivity& connectivity
 
 std::vector<double> SilhouetteEdgeCosts(const MeshConnectivity& connectivity,
                                         const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-                                        const Eigen::Vector3d& view, double floor) {
+                                        const SilhouettePlane& plane, double floor) {
+  const Eigen::Vector3d& view = plane.normal;
   const double view_length = view.norm();
   std::vector<double> costs(connectivity.edge_count());
   auto face_normal = [&](int f) -> Eigen::Vector3d {
@@ -68,7 +69,12 @@ std::vector<double> SilhouetteEdgeCosts(const MeshConnectivity& connectivity,
       const double n_length = n.norm();
       if (n_length > 0) facing = std::fabs(n.dot(view)) / (n_length * view_length);
     }
-    costs[e] = length * (floor + facing);
+    double off_plane = 0;
+    if (view_length > 0 && plane.weight > 0) {
+      const Eigen::Vector3d middle = 0.5 * (V.row(ends[0]) + V.row(ends[1])).transpose();
+      off_plane = plane.weight * std::fabs((middle - plane.point).dot(view) / view_length) / plane.scale;
+    }
+    costs[e] = length * (floor + facing + off_plane);
   }
   return costs;
 }

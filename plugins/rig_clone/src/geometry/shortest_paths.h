@@ -20,14 +20,23 @@ StatusOr<std::vector<int>> ShortestEdgePath(const MeshConnectivity& connectivity
                                             const std::vector<double>& edge_costs, int source,
                                             int target, const std::vector<char>& blocked);
 
-// Edge lengths of V (V by 3) times (floor + |n . view|) where n is the mean of
-// the two incident face normals: with view the body's front direction, paths
-// prefer the silhouette, where the surface turns away from the viewer, so the
-// same loop is traced on two bodies of different shape. floor > 0 keeps every
-// cost positive. An all-zero view gives plain edge lengths.
+// Edge lengths of V (V by 3) times
+//   floor + |n . view| + plane_weight * |distance of the edge's midpoint to the plane| / plane_scale
+// where n is the mean of the two incident face normals: with view the body's
+// front direction, paths prefer the silhouette, where the surface turns away
+// from the viewer, and among silhouette edges (a flat sole is all silhouette)
+// those near the plane through the anchors, so the same loop is traced on two
+// bodies of different shape. floor > 0 keeps every cost positive. An all-zero
+// view gives plain edge lengths.
+struct SilhouettePlane {
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit, or zero for plain lengths
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  double weight = 0;
+  double scale = 1;  // metres
+};
 std::vector<double> SilhouetteEdgeCosts(const MeshConnectivity& connectivity,
                                         const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-                                        const Eigen::Vector3d& view, double floor);
+                                        const SilhouettePlane& plane, double floor);
 
 // A closed loop through anchors (vertex ids, in order): consecutive anchors are
 // joined by shortest paths that avoid every vertex used so far and every other
