@@ -4,7 +4,13 @@
 //   build/bin/rigcook_bench_quality [--cases remesh,tall_thin,...] [--reference-cell-size M]
 //                                   [--variant-cell-size M] [--out DIR] [--boundary-smoothing N]
 //                                   [--silhouette-floor F] [--chi-weight W]
-//                                   [--cesium-cell-size M] [--no-real-assets]
+//                                   [--cesium-cell-size M] [--no-real-assets] [--plane-weight W]
+//                                   [--landmark-frame-blend B] [--landmark-frame-count K]
+//                                   [--landmark-frame-axis-only 1]
+//
+// The flags after --out set CloneOptions for trying settings; with the
+// environment variable RIGCOOK_QUALITY_DEBUG set, per-joint offsets and the
+// worst correspondence vertices are printed to stderr.
 //
 // Cases come from the procedural humanoid: a rigged, animated reference and
 // static variants made by known smooth maps (remeshing, bone-length and girth
@@ -720,6 +726,9 @@ int main(int argc, char** argv) {
       std::stoi(Argument(argc, argv, "--boundary-smoothing", std::to_string(clone_options.correspondence.boundary_smoothing_sweeps)));
   clone_options.correspondence.silhouette_floor =
       std::stod(Argument(argc, argv, "--silhouette-floor", std::to_string(clone_options.correspondence.silhouette_floor)));
+  clone_options.landmark_frame_blend = std::stod(Argument(argc, argv, "--landmark-frame-blend", "0"));
+  clone_options.landmark_frame_count = std::stoi(Argument(argc, argv, "--landmark-frame-count", "8"));
+  clone_options.landmark_frame_axis_only = Argument(argc, argv, "--landmark-frame-axis-only", "0") == "1";
   clone_options.correspondence.silhouette_plane_weight =
       std::stod(Argument(argc, argv, "--plane-weight", std::to_string(clone_options.correspondence.silhouette_plane_weight)));
   clone_options.correspondence.conformal.chi_weight =

@@ -24,6 +24,15 @@ namespace rigcook::clone {
 struct CloneOptions {
   CorrespondenceOptions correspondence;
   double max_landmark_distance = 0.05;  // landmark snap limit, fraction of the bounding-box diagonal
+  // Joint positions may be pulled toward a local affine map fitted to the
+  // landmark_frame_count landmarks nearest each joint: 0 keeps the chords' least
+  // squares alone, 1 takes the landmark fit; with axis_only only the component
+  // along the joint's bone moves (the chords fix the cross-section well, the
+  // position along the limb less so). Off by default until the quality
+  // benchmark shows a setting that wins on every case.
+  double landmark_frame_blend = 0;
+  int landmark_frame_count = 8;
+  bool landmark_frame_axis_only = false;
 };
 
 // What a quality measurement needs beyond the report: where each target input
