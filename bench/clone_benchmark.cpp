@@ -13,22 +13,14 @@
 
 #include "clone_rig.h"
 #include "rigcook/file_io.h"
+#include "bench_support.h"
 #include "rigcook/pipeline.h"
 
 namespace {
 
-std::string Scratch(const std::string& name) {
-  const auto folder = std::filesystem::temp_directory_path() / ("rigcook-bench-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(folder);
-  return (folder / name).string();
-}
-
-rigcook::PluginRegistry& Registry() {
-  static rigcook::PluginRegistry registry = rigcook::PluginRegistry::Discover({RIGCOOK_BENCH_PLUGIN_DIR});
-  return registry;
-}
-
-std::string CesiumMan() { return std::string(RIGCOOK_BENCH_SHARED_DIR) + "/assets/khronos/cesium_man.gltf"; }
+using rigcook::bench::CesiumMan;
+using rigcook::bench::Registry;
+using rigcook::bench::Scratch;
 
 // Silhouette landmarks found from CesiumMan's geometry (Z up, facing +X).
 rigcook::clone::LandmarkSet Landmarks(const rigcook::Primitive& body, const rigcook::Matrix4& transform) {

@@ -9,23 +9,15 @@
 #include <filesystem>
 #include <unistd.h>
 
+#include "bench_support.h"
 #include "rigcook/pipeline.h"
 #include "rigcook/procedural/test_character.h"
 
 namespace {
 
-std::string Scratch(const std::string& name) {
-  const auto folder = std::filesystem::temp_directory_path() / ("rigcook-bench-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(folder);
-  return (folder / name).string();
-}
-
-rigcook::PluginRegistry& Registry() {
-  static rigcook::PluginRegistry registry = rigcook::PluginRegistry::Discover({RIGCOOK_BENCH_PLUGIN_DIR});
-  return registry;
-}
-
-std::string CesiumMan() { return std::string(RIGCOOK_BENCH_SHARED_DIR) + "/assets/khronos/cesium_man.gltf"; }
+using rigcook::bench::CesiumMan;
+using rigcook::bench::Registry;
+using rigcook::bench::Scratch;
 
 std::string Character(int segments) {
   const std::string path = Scratch("character_" + std::to_string(segments) + ".gltf");

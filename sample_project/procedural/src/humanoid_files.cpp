@@ -20,6 +20,8 @@
 
 #include "rigcook/procedural/humanoid.h"
 
+#include "gltf_buffer_writer.h"
+
 namespace rigcook::procedural {
 namespace {
 
@@ -31,61 +33,6 @@ constexpr double kRadiansPerDegree = kPi / 180.0;
 
 // ------------------------------------------------------------------ glTF buffer
 
-// Appends typed arrays to the model's only buffer: one 4-byte-aligned buffer
-// view and one accessor each. Assumes a little-endian host, as glTF data is.
-class BufferWriter {
- public:
-  explicit BufferWriter(tinygltf::Model& model) : model_(model) {
-    if (model_.buffers.empty()) model_.buffers.emplace_back();
-  }
-
-  // components: count * (components of type) values; target is an ARRAY_BUFFER
-  // or ELEMENT_ARRAY_BUFFER constant, or 0 for none.
-  template <typename Component>
-  int Add(const std::vector<Component>& components, int component_type, int type, int target) {
-    std::vector<unsigned char>& bytes = model_.buffers[0].data;
-    bytes.resize((bytes.size() + 3) / 4 * 4, 0);
-    tinygltf::BufferView view;
-    view.buffer = 0;
-    view.byteOffset = bytes.size();
-    view.byteLength = components.size() * sizeof(Component);
-    view.target = target;
-    bytes.resize(view.byteOffset + view.byteLength);
-    std::memcpy(bytes.data() + view.byteOffset, components.data(), view.byteLength);
-    model_.bufferViews.push_back(view);
-
-    tinygltf::Accessor accessor;
-    accessor.bufferView = static_cast<int>(model_.bufferViews.size()) - 1;
-    accessor.componentType = component_type;
-    accessor.type = type;
-    accessor.count =
-        components.size() /
-        static_cast<size_t>(tinygltf::GetNumComponentsInType(static_cast<uint32_t>(type)));
-    model_.accessors.push_back(accessor);
-    return static_cast<int>(model_.accessors.size()) - 1;
-  }
-
-  // A FLOAT accessor; with_bounds adds min and max of the stored float values.
-  int AddFloats(const std::vector<float>& components, int type, int target, bool with_bounds) {
-    const int index = Add(components, TINYGLTF_COMPONENT_TYPE_FLOAT, type, target);
-    if (with_bounds) {
-      tinygltf::Accessor& accessor = model_.accessors[static_cast<size_t>(index)];
-      const size_t width = components.size() / accessor.count;
-      accessor.minValues.assign(width, 1e300);
-      accessor.maxValues.assign(width, -1e300);
-      for (size_t i = 0; i < components.size(); ++i) {
-        accessor.minValues[i % width] =
-            std::min(accessor.minValues[i % width], double{components[i]});
-        accessor.maxValues[i % width] =
-            std::max(accessor.maxValues[i % width], double{components[i]});
-      }
-    }
-    return index;
-  }
-
- private:
-  tinygltf::Model& model_;
-};
 
 std::vector<float> RowsAsFloats(const Eigen::MatrixXd& rows) {
   std::vector<float> floats;
@@ -115,7 +62,7 @@ void AddSkinAttributes(const std::vector<SkinWeights>& vertex_weights, BufferWri
     row[0] = static_cast<float>(1.0 - others);
     weights.insert(weights.end(), row.begin(), row.end());
   }
-  primitive.attributes["JOINTS_0"] = buffer.Add(joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+  primitive.attributes["JOINTS_0"] = buffer.AddAccessor(joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
                                                 TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
   primitive.attributes["WEIGHTS_0"] =
       buffer.AddFloats(weights, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false);
@@ -145,10 +92,10 @@ void AddMesh(const HumanoidCharacter& reference, BufferWriter& buffer, tinygltf:
   }
   if (mesh.V.rows() <= 0xFFFF) {
     const std::vector<uint16_t> narrow(indices.begin(), indices.end());
-    primitive.indices = buffer.Add(narrow, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+    primitive.indices = buffer.AddAccessor(narrow, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
                                    TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
   } else {
-    primitive.indices = buffer.Add(indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+    primitive.indices = buffer.AddAccessor(indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
                                    TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
   }
   tinygltf::Mesh gltf_mesh;
