@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The demo: builds rigcook (installing what is missing), generates a skinned,
-# animated test character, cooks it into a Draco-compressed GLB, prints its
-# summary and checks it with the Khronos glTF-Validator. Output: out/demo/.
+# animated test character, cooks it into a Draco-compressed GLB, then clones a
+# procedural reference character's rig onto static body variants, prints the
+# summaries and checks every output with the Khronos glTF-Validator.
+# Output: out/demo/.
 set -euo pipefail
 
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -12,6 +14,9 @@ source_character="${demo_dir}/character.gltf"
 cooked_character="${demo_dir}/character.glb"
 rigcook_cli="build/bin/rigcook"
 make_character="build/bin/rigcook-make-character"
+make_humanoids="build/bin/rigcook-make-humanoids"
+humanoid_dir="${demo_dir}/humanoids"
+variants=(heavy child long_arms)
 
 log() { printf '\ndemo: %s\n' "$*"; }
 
@@ -38,7 +43,7 @@ require_file() {
 }
 
 run_step "building rigcook" bash scripts/build.sh
-for tool in "${rigcook_cli}" "${make_character}"; do
+for tool in "${rigcook_cli}" "${make_character}" "${make_humanoids}"; do
   [[ -x "${tool}" ]] || fail "the build finished but ${tool} is missing"
 done
 
@@ -58,6 +63,23 @@ run_step "inspecting the cooked file" "${rigcook_cli}" inspect "${cooked_charact
 run_step "validating the cooked file with the Khronos glTF-Validator" \
   node scripts/validate_gltf.mjs "${cooked_character}"
 
+run_step "generating a rigged reference humanoid and static body variants" \
+  "${make_humanoids}" "${humanoid_dir}" --variants "$(IFS=,; echo "${variants[*]}")"
+cloned=()
+for variant in "${variants[@]}"; do
+  output="${demo_dir}/${variant}.glb"
+  run_step "cloning the reference's rig onto ${variant}" \
+    "${rigcook_cli}" clone --reference "${humanoid_dir}/reference.gltf" \
+    --target "${humanoid_dir}/${variant}.obj" --out "${output}" --report "${demo_dir}/${variant}.report.json"
+  require_file "${output}" "rigcook clone"
+  cloned+=("${output}")
+done
+run_step "inspecting a cloned character" "${rigcook_cli}" inspect "${cloned[0]}"
+run_step "validating the cloned characters" node scripts/validate_gltf.mjs "${cloned[@]}"
+
 log "done"
 echo "  source character: ${repo_root}/${source_character}"
 echo "  cooked character: ${repo_root}/${cooked_character}"
+for output in "${cloned[@]}"; do
+  echo "  cloned character: ${repo_root}/${output} (report: ${repo_root}/${output%.glb}.report.json)"
+done
