@@ -68,4 +68,35 @@ class BufferWriter {
   tinygltf::Model& model_;
 };
 
+// One animated property of one joint, as the generators build it.
+struct ChannelKeys {
+  int joint;                  // skin order
+  const char* path;           // "translation", "rotation" or "scale"
+  const char* interpolation;  // "LINEAR", "STEP" or "CUBICSPLINE"
+  std::vector<float> times_s;
+  std::vector<float> values;  // 3 or 4 per key; CUBICSPLINE: in-tangent, value, out-tangent
+};
+
+// Adds an animation of the given channels; joint j is node first_joint_node + j.
+inline void AddAnimation(const char* name, const std::vector<ChannelKeys>& channels, int first_joint_node,
+                         BufferWriter& buffer, tinygltf::Model& model) {
+  tinygltf::Animation animation;
+  animation.name = name;
+  for (const ChannelKeys& keys : channels) {
+    tinygltf::AnimationSampler sampler;
+    sampler.interpolation = keys.interpolation;
+    sampler.input = buffer.AddFloats(keys.times_s, TINYGLTF_TYPE_SCALAR, 0, true);
+    const bool rotation = std::strcmp(keys.path, "rotation") == 0;
+    sampler.output =
+        buffer.AddFloats(keys.values, rotation ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, 0, false);
+    tinygltf::AnimationChannel channel;
+    channel.sampler = static_cast<int>(animation.samplers.size());
+    channel.target_node = first_joint_node + keys.joint;
+    channel.target_path = keys.path;
+    animation.samplers.push_back(std::move(sampler));
+    animation.channels.push_back(std::move(channel));
+  }
+  model.animations.push_back(std::move(animation));
+}
+
 }  // namespace rigcook::procedural

@@ -173,14 +173,6 @@ Quaternion AxisAngleRate(const Vector3d& unit_axis, double angle_rad, double rat
           -0.5 * rate_rad_per_s * std::sin(0.5 * angle_rad)};
 }
 
-struct ChannelKeys {
-  int joint;
-  const char* path;           // "translation" or "rotation"
-  const char* interpolation;  // "LINEAR", "STEP" or "CUBICSPLINE"
-  std::vector<float> times_s;
-  std::vector<float> values;  // 3 or 4 per key; CUBICSPLINE: in-tangent, value, out-tangent
-};
-
 void Append(const Vector3d& v, std::vector<float>& values) {
   values.insert(values.end(),
                 {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())});
@@ -188,27 +180,6 @@ void Append(const Vector3d& v, std::vector<float>& values) {
 void Append(const Quaternion& q, std::vector<float>& values) {
   values.insert(values.end(), {static_cast<float>(q.x), static_cast<float>(q.y),
                                static_cast<float>(q.z), static_cast<float>(q.w)});
-}
-
-void AddAnimation(const char* name, const std::vector<ChannelKeys>& channels, BufferWriter& buffer,
-                  tinygltf::Model& model) {
-  tinygltf::Animation animation;
-  animation.name = name;
-  for (const ChannelKeys& keys : channels) {
-    tinygltf::AnimationSampler sampler;
-    sampler.interpolation = keys.interpolation;
-    sampler.input = buffer.AddFloats(keys.times_s, TINYGLTF_TYPE_SCALAR, 0, true);
-    const bool rotation = std::strcmp(keys.path, "rotation") == 0;
-    sampler.output =
-        buffer.AddFloats(keys.values, rotation ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, 0, false);
-    tinygltf::AnimationChannel channel;
-    channel.sampler = static_cast<int>(animation.samplers.size());
-    channel.target_node = keys.joint;
-    channel.target_path = keys.path;
-    animation.samplers.push_back(std::move(sampler));
-    animation.channels.push_back(std::move(channel));
-  }
-  model.animations.push_back(std::move(animation));
 }
 
 // A joint turning about an axis of its (world-aligned) frame by
@@ -311,6 +282,19 @@ bool Fail(std::string* error, const std::string& message) {
 }
 
 // Writes beside the final path and renames, so the file is complete or absent.
+// Moves a finished temporary file over path; on failure removes it.
+bool RenameIntoPlace(const std::filesystem::path& temporary, const std::filesystem::path& path,
+                     std::string* error) {
+  std::error_code code;
+  std::filesystem::rename(temporary, path, code);
+  if (code) {
+    std::filesystem::remove(temporary, code);
+    return Fail(error,
+                "humanoids: cannot rename '" + temporary.string() + "' to '" + path.string() + "'");
+  }
+  return true;
+}
+
 bool WriteAtomically(const std::filesystem::path& path, const std::string& bytes,
                      std::string* error) {
   const std::filesystem::path temporary = path.string() + ".partial";
@@ -325,14 +309,7 @@ bool WriteAtomically(const std::filesystem::path& path, const std::string& bytes
                              "' (check that the folder is writable and has space)");
     }
   }
-  std::error_code code;
-  std::filesystem::rename(temporary, path, code);
-  if (code) {
-    std::filesystem::remove(temporary, code);
-    return Fail(error,
-                "humanoids: cannot rename '" + temporary.string() + "' to '" + path.string() + "'");
-  }
-  return true;
+  return RenameIntoPlace(temporary, path, error);
 }
 
 bool WriteGltf(const tinygltf::Model& model, const std::filesystem::path& path,
@@ -347,14 +324,7 @@ bool WriteGltf(const tinygltf::Model& model, const std::filesystem::path& path,
     return Fail(error, "humanoids: cannot write '" + temporary.string() +
                            "' (tinygltf could not open it; check that the folder is writable)");
   }
-  std::error_code code;
-  std::filesystem::rename(temporary, path, code);
-  if (code) {
-    std::filesystem::remove(temporary, code);
-    return Fail(error,
-                "humanoids: cannot rename '" + temporary.string() + "' to '" + path.string() + "'");
-  }
-  return true;
+  return RenameIntoPlace(temporary, path, error);
 }
 
 bool CheckCellSize(const char* which, double cell_size_m, std::string* error) {
@@ -374,8 +344,8 @@ tinygltf::Model MakeHumanoidModel(const HumanoidCharacter& reference) {
   BufferWriter buffer(model);
   AddNodesAndSkin(reference, buffer, model);
   AddMesh(reference, buffer, model);
-  AddAnimation("walk", WalkChannels(reference), buffer, model);
-  AddAnimation("dance", DanceChannels(reference), buffer, model);
+  AddAnimation("walk", WalkChannels(reference), 0, buffer, model);
+  AddAnimation("dance", DanceChannels(reference), 0, buffer, model);
   return model;
 }
 

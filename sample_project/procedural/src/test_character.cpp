@@ -676,14 +676,6 @@ void AddSkin(BufferWriter& buffer, tinygltf::Model& model) {
 
 // ------------------------------------------------------------------- animations
 
-struct ChannelKeys {
-  int joint;
-  const char* path;           // "translation", "rotation" or "scale"
-  const char* interpolation;  // "LINEAR", "STEP" or "CUBICSPLINE"
-  std::vector<float> times_s;
-  std::vector<float> values;  // per key 3 or 4; CUBICSPLINE: in-tangent, value, out-tangent
-};
-
 void AppendValue(const Vector3& v, std::vector<float>& values) {
   values.insert(values.end(),
                 {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)});
@@ -691,27 +683,6 @@ void AppendValue(const Vector3& v, std::vector<float>& values) {
 void AppendValue(const Quaternion& q, std::vector<float>& values) {
   values.insert(values.end(), {static_cast<float>(q.x), static_cast<float>(q.y),
                                static_cast<float>(q.z), static_cast<float>(q.w)});
-}
-
-void AddAnimation(const char* name, const std::vector<ChannelKeys>& channels, BufferWriter& buffer,
-                  tinygltf::Model& model) {
-  tinygltf::Animation animation;
-  animation.name = name;
-  for (const ChannelKeys& keys : channels) {
-    tinygltf::AnimationSampler sampler;
-    sampler.interpolation = keys.interpolation;
-    sampler.input = buffer.AddFloats(keys.times_s, TINYGLTF_TYPE_SCALAR, 0, true);
-    const bool rotation = std::strcmp(keys.path, "rotation") == 0;
-    sampler.output =
-        buffer.AddFloats(keys.values, rotation ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, 0, false);
-    tinygltf::AnimationChannel channel;
-    channel.sampler = static_cast<int>(animation.samplers.size());
-    channel.target_node = kFirstJointNode + keys.joint;
-    channel.target_path = keys.path;
-    animation.samplers.push_back(std::move(sampler));
-    animation.channels.push_back(std::move(channel));
-  }
-  model.animations.push_back(std::move(animation));
 }
 
 // Shapes over one cycle, phase in [0, 1): a sine; a bend 0 -> 1 -> 0; the same bend
@@ -816,8 +787,8 @@ tinygltf::Model MakeTestCharacter(const TestCharacterOptions& options) {
   AddNodes(skeleton, options, model);
   AddMesh(skeleton, options, buffer, model);
   AddSkin(buffer, model);
-  AddAnimation("walk", WalkChannels(skeleton), buffer, model);
-  AddAnimation("wave", WaveChannels(skeleton), buffer, model);
+  AddAnimation("walk", WalkChannels(skeleton), kFirstJointNode, buffer, model);
+  AddAnimation("wave", WaveChannels(skeleton), kFirstJointNode, buffer, model);
   return model;
 }
 
