@@ -726,6 +726,10 @@ int main(int argc, char** argv) {
       std::stoi(Argument(argc, argv, "--boundary-smoothing", std::to_string(clone_options.correspondence.boundary_smoothing_sweeps)));
   clone_options.correspondence.silhouette_floor =
       std::stod(Argument(argc, argv, "--silhouette-floor", std::to_string(clone_options.correspondence.silhouette_floor)));
+  clone_options.warp_reference_metric = Argument(argc, argv, "--warp-reference", "1") == "1";
+  clone_options.warp_moving_least_squares = Argument(argc, argv, "--warp-kind", "tps") == "mls";
+  clone_options.correspondence.guide_reference_cut = Argument(argc, argv, "--guide-cut", "1") == "1";
+  clone_options.exact_landmarks = Argument(argc, argv, "--exact-landmarks", "1") == "1";
   clone_options.landmark_frame_blend = std::stod(Argument(argc, argv, "--landmark-frame-blend", "0"));
   clone_options.landmark_frame_count = std::stoi(Argument(argc, argv, "--landmark-frame-count", "8"));
   clone_options.landmark_frame_axis_only = Argument(argc, argv, "--landmark-frame-axis-only", "0") == "1";

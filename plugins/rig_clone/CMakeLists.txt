@@ -11,6 +11,8 @@ add_library(rigcook_rig_clone_core STATIC
   src/geometry/align_features.cpp
   src/geometry/conformal_map.cpp
   src/geometry/cut_along_loops.cpp
+  src/geometry/insert_surface_points.cpp
+  src/geometry/landmark_warp.cpp
   src/geometry/locate_points.cpp
   src/geometry/mesh_connectivity.cpp
   src/geometry/ray_caster.cpp

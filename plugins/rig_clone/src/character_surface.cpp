@@ -146,4 +146,22 @@ StatusOr<CharacterSurface> TargetSurface(const Scene& scene, plugin::Host& host)
   return surface;
 }
 
+std::vector<int> InsertLandmarks(const std::vector<Eigen::Vector3d>& points, CharacterSurface* surface) {
+  std::vector<char> kind(static_cast<size_t>(surface->F.rows()), 0);
+  for (Eigen::Index f = surface->fill_face_begin; f < surface->F.rows(); ++f) kind[f] = 1;
+  SurfaceInsertionResult result = InsertSurfacePoints(points, &surface->V, &surface->F, &kind);
+  // Real faces first again, then the fill.
+  Eigen::MatrixXi ordered(surface->F.rows(), 3);
+  Eigen::Index row = 0;
+  for (const char wanted : {char{0}, char{1}}) {
+    if (wanted == 1) surface->fill_face_begin = static_cast<int>(row);
+    for (Eigen::Index f = 0; f < surface->F.rows(); ++f) {
+      if (kind[f] == wanted) ordered.row(row++) = surface->F.row(f);
+    }
+  }
+  surface->F = std::move(ordered);
+  surface->inserted.insert(surface->inserted.end(), result.inserted.begin(), result.inserted.end());
+  return result.vertices;
+}
+
 }  // namespace rigcook::clone

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "geometry/insert_surface_points.h"
 #include "geometry/weld_vertices.h"
 #include "rigcook/plugin_sdk.h"
 #include "rigcook/scene.h"
@@ -29,12 +30,14 @@ struct CharacterSurface {
   std::vector<PrimitiveSpan> primitives;
   Eigen::MatrixXd input_V;  // all primitives' vertices, bind space (N by 3)
   WeldedSurface welded;     // input_V welded: W vertices
-  // The main body, closed: V = welded.V plus one centre vertex per filled hole;
+  // The main body, closed: V = welded.V, one centre vertex per filled hole,
+  // then the landmark vertices inserted between existing ones (InsertLandmarks);
   // F = the main part's faces, then the fill faces.
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
   int filled_holes = 0;
   int fill_face_begin = 0;                 // F rows from here on are temporary fill
+  std::vector<InsertedVertex> inserted;    // rows of V after the fill centres
   std::vector<char> on_main_body;          // per welded vertex
   int part_count = 0;
   double diagonal = 0;                     // bounding-box diagonal
@@ -46,5 +49,11 @@ StatusOr<CharacterSurface> ReferenceSurface(const Scene& scene, int skin, plugin
 
 // Every primitive of every mesh node, with node transforms applied.
 StatusOr<CharacterSurface> TargetSurface(const Scene& scene, plugin::Host& host);
+
+// Makes each point's closest point on the main body (real faces only) a vertex
+// of V, splitting the face or edge it falls in, and returns those vertices.
+// A landmark between vertices thus corresponds exactly, not to within half an
+// edge. Call before anything indexes the surface's faces.
+std::vector<int> InsertLandmarks(const std::vector<Eigen::Vector3d>& points, CharacterSurface* surface);
 
 }  // namespace rigcook::clone

@@ -10,6 +10,7 @@
 
 #include "assemble_rigged_scene.h"
 #include "character_surface.h"
+#include "geometry/landmark_warp.h"
 #include "geometry/ray_caster.h"
 #include "rig_math.h"
 #include "transfer_joints.h"
@@ -179,6 +180,13 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   RIGCOOK_ASSIGN_OR_RETURN(
       landmarks.target_vertices,
       Snap(ordered_target, target_surface, options.max_landmark_distance * target_surface.diagonal));
+  if (options.exact_landmarks) {
+    std::vector<Eigen::Vector3d> reference_points, target_points;
+    for (const Landmark& landmark : reference_landmarks.landmarks) reference_points.push_back(landmark.position);
+    for (const Landmark& landmark : ordered_target.landmarks) target_points.push_back(landmark.position);
+    landmarks.reference_vertices = InsertLandmarks(reference_points, &reference_surface);
+    landmarks.target_vertices = InsertLandmarks(target_points, &target_surface);
+  }
   std::vector<std::vector<int>> loops;
   for (const auto& names : loop_names) {
     std::vector<int> loop;
@@ -187,9 +195,32 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   }
   timings["landmarks"] = Since(start);
 
+  // The reference as the correspondence sees it: warped onto the target's
+  // landmarks when asked (same connectivity, so points carry over as they are).
+  CharacterSurface shaped_reference;
+  const CharacterSurface* parameterized_reference = &reference_surface;
+  if (options.warp_reference_metric) {
+    const Eigen::Index count = static_cast<Eigen::Index>(landmarks.names.size());
+    Eigen::MatrixXd from(count, 3), to(count, 3);
+    for (Eigen::Index i = 0; i < count; ++i) {
+      from.row(i) = reference_surface.V.row(landmarks.reference_vertices[i]);
+      to.row(i) = target_surface.V.row(landmarks.target_vertices[i]);
+    }
+    if (const std::optional<LandmarkWarp> warp = LandmarkWarp::Fit(from, to, options.warp_moving_least_squares ? LandmarkWarp::Kind::kMovingLeastSquares : LandmarkWarp::Kind::kThinPlate)) {
+      shaped_reference = reference_surface;
+      shaped_reference.V = warp->Apply(reference_surface.V);
+      const Eigen::Vector3d low = shaped_reference.V.colwise().minCoeff(), high = shaped_reference.V.colwise().maxCoeff();
+      shaped_reference.diagonal = (high - low).norm();
+      parameterized_reference = &shaped_reference;
+    } else {
+      host.Warn(reference_landmarks.file, "landmarks", "do not span space; the reference is parameterized unwarped");
+    }
+  }
+  CorrespondenceOptions correspondence_options = options.correspondence;
+  correspondence_options.reference_in_target_space = parameterized_reference != &reference_surface;
   RIGCOOK_ASSIGN_OR_RETURN(std::unique_ptr<SurfaceCorrespondence> correspondence,
-                           SurfaceCorrespondence::Build(reference_surface, target_surface, landmarks, loops,
-                                                        options.correspondence, host));
+                           SurfaceCorrespondence::Build(*parameterized_reference, target_surface, landmarks, loops,
+                                                        correspondence_options, host));
   for (const auto& [stage, seconds] : correspondence->stage_seconds()) timings[stage] = seconds;
 
   start = Clock::now();

@@ -24,6 +24,14 @@ namespace rigcook::clone {
 struct CloneOptions {
   CorrespondenceOptions correspondence;
   double max_landmark_distance = 0.05;  // landmark snap limit, fraction of the bounding-box diagonal
+  // Each landmark's closest surface point becomes a vertex (the face or edge
+  // under it is split), so landmarks between vertices correspond exactly; off,
+  // a landmark is its nearest vertex.
+  bool exact_landmarks = true;
+  // Parameterize the reference as warped onto the target's landmarks (a thin-
+  // plate spline), so that its conformal maps see the target's proportions.
+  bool warp_reference_metric = true;
+  bool warp_moving_least_squares = false;
   // Joint positions may be pulled toward a local affine map fitted to the
   // landmark_frame_count landmarks nearest each joint: 0 keeps the chords' least
   // squares alone, 1 takes the landmark fit; with axis_only only the component

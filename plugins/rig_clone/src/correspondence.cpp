@@ -106,10 +106,9 @@ struct TracedSurface {
   std::vector<Patch> patches;
 };
 
-Status TraceAndCut(const CharacterSurface& surface, const std::vector<int>& landmark_vertices,
-                   const std::vector<std::string>& names, const std::vector<std::vector<int>>& loops,
-                   double floor, double plane_weight, const std::string& file, TracedSurface* traced) {
-  const MeshConnectivity connectivity(static_cast<int>(surface.V.rows()), surface.F);
+std::vector<double> SilhouetteCosts(const CharacterSurface& surface, const MeshConnectivity& connectivity,
+                                    const std::vector<int>& landmark_vertices,
+                                    const std::vector<std::vector<int>>& loops, double floor, double plane_weight) {
   std::vector<Eigen::Vector3d> first_loop_points;
   for (int landmark : loops.front()) first_loop_points.push_back(surface.V.row(landmark_vertices[landmark]));
   SilhouettePlane plane;
@@ -117,7 +116,37 @@ Status TraceAndCut(const CharacterSurface& surface, const std::vector<int>& land
   for (const Eigen::Vector3d& p : first_loop_points) plane.point += p / static_cast<double>(first_loop_points.size());
   plane.weight = plane_weight;
   plane.scale = 0.05 * surface.diagonal;
-  const std::vector<double> costs = SilhouetteEdgeCosts(connectivity, surface.V, surface.F, plane, floor);
+  return SilhouetteEdgeCosts(connectivity, surface.V, surface.F, plane, floor);
+}
+
+// A guided path's cost per unit length: floor + (distance to the guide / its mean segment length)^2.
+constexpr double kGuideFloor = 0.001;
+
+// The traced loops as segments of surface.V.
+std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> LoopSegments(const CharacterSurface& surface,
+                                                                      const std::vector<std::vector<int>>& loops) {
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> segments;
+  for (const std::vector<int>& loop : loops) {
+    for (size_t i = 0; i < loop.size(); ++i) {
+      segments.emplace_back(surface.V.row(loop[i]).transpose(), surface.V.row(loop[(i + 1) % loop.size()]).transpose());
+    }
+  }
+  return segments;
+}
+
+Status TraceAndCut(const CharacterSurface& surface, const std::vector<int>& landmark_vertices,
+                   const std::vector<std::string>& names, const std::vector<std::vector<int>>& loops,
+                   double floor, double plane_weight, const std::string& file, TracedSurface* traced,
+                   const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>* guide = nullptr) {
+  const MeshConnectivity connectivity(static_cast<int>(surface.V.rows()), surface.F);
+  std::vector<double> costs;
+  if (guide != nullptr) {
+    double length = 0;
+    for (const auto& [p, q] : *guide) length += (q - p).norm() / static_cast<double>(guide->size());
+    costs = GuidedEdgeCosts(connectivity, surface.V, *guide, length, kGuideFloor);
+  } else {
+    costs = SilhouetteCosts(surface, connectivity, landmark_vertices, loops, floor, plane_weight);
+  }
   std::vector<char> used(static_cast<size_t>(surface.V.rows()), 0);
   for (int v : landmark_vertices) used[v] = 1;
   for (size_t l = 0; l < loops.size(); ++l) {
@@ -175,10 +204,26 @@ StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
   double cut_seconds = 0, map_seconds = 0, relax_seconds = 0, align_seconds = 0, overlay_seconds = 0;
   auto start = Clock::now();
   TracedSurface reference_cut, target_cut;
-  RIGCOOK_RETURN_IF_ERROR(TraceAndCut(reference, landmarks.reference_vertices, landmarks.names, loops,
-                                      options.silhouette_floor, options.silhouette_plane_weight, "reference", &reference_cut));
   RIGCOOK_RETURN_IF_ERROR(TraceAndCut(target, landmarks.target_vertices, landmarks.names, loops,
                                       options.silhouette_floor, options.silhouette_plane_weight, "target", &target_cut));
+  bool reference_traced = false;
+  if (options.reference_in_target_space && options.guide_reference_cut) {
+    // The reference follows the target's cut, so that both run over the same
+    // part of the body even where the silhouette is ambiguous (a foot's sole).
+    const auto guide = LoopSegments(target, target_cut.loops);
+    reference_traced = TraceAndCut(reference, landmarks.reference_vertices, landmarks.names, loops,
+                                   options.silhouette_floor, options.silhouette_plane_weight, "reference",
+                                   &reference_cut, &guide)
+                           .ok();
+    if (!reference_traced) {
+      reference_cut = TracedSurface{};
+      host.Info("", "cut loops", "the reference could not follow the target's cut; traced along its own silhouette");
+    }
+  }
+  if (!reference_traced) {
+    RIGCOOK_RETURN_IF_ERROR(TraceAndCut(reference, landmarks.reference_vertices, landmarks.names, loops,
+                                        options.silhouette_floor, options.silhouette_plane_weight, "reference", &reference_cut));
+  }
   cut_seconds += Since(start);
 
   // Markers are landmark indices here: CutAlongLoops was given all landmarks.

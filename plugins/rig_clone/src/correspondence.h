@@ -32,6 +32,10 @@ struct CorrespondenceOptions {
   double silhouette_floor = 0.2;   // cut path cost: length * (floor + |n . front| + ...
   double silhouette_plane_weight = 0.0;  // ... + weight * distance to the anchors' plane / (5% of the diagonal))
   int boundary_smoothing_sweeps = 30;  // of the cut polyline before measuring its arc length
+  // The reference surface given to Build lies in the target's space (warped
+  // onto its landmarks); then its cut can follow the target's.
+  bool reference_in_target_space = false;
+  bool guide_reference_cut = true;
 };
 
 // What happened to one pair of patches, for the report.

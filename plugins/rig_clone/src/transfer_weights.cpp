@@ -52,6 +52,12 @@ std::vector<Influences> ReferenceInfluences(const Scene& scene, const CharacterS
       influences[welded] = {primitive.joints[v], primitive.weights[v]};
     }
   }
+  // Inserted landmark vertices, from the corners they were placed between.
+  for (const InsertedVertex& vertex : reference.inserted) {
+    InfluenceBlend blend;
+    for (int k = 0; k < 3; ++k) blend.Add(influences[vertex.corners[k]], vertex.barycentric[k]);
+    influences[vertex.vertex] = blend.Result();
+  }
   // Fill centres: every fill face is (rim, rim, centre).
   std::map<int, InfluenceBlend> centres;
   for (Eigen::Index f = reference.fill_face_begin; f < reference.F.rows(); ++f) {

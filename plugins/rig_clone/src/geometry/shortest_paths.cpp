@@ -4,9 +4,11 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <queue>
 
 #include <Eigen/Geometry>
+#include <nanoflann.hpp>
 
 namespace rigcook::clone {
 
@@ -108,6 +110,44 @@ Status TraceLoop(const MeshConnectivity& connectivity, const std::vector<double>
     }
   }
   return Status::Ok();
+}
+
+std::vector<double> GuidedEdgeCosts(const MeshConnectivity& connectivity, const Eigen::MatrixXd& V,
+                                    const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& guide,
+                                    double scale, double floor) {
+  std::vector<double> costs(static_cast<size_t>(connectivity.edge_count()));
+  // Segments are looked up through their midpoints: a midpoint within reach
+  // of the query can be the nearest only if its segment is, so the nearest
+  // few midpoints' segments are measured exactly.
+  Eigen::MatrixXd middles(static_cast<Eigen::Index>(guide.size()), 3);
+  for (size_t i = 0; i < guide.size(); ++i) middles.row(static_cast<Eigen::Index>(i)) = 0.5 * (guide[i].first + guide[i].second).transpose();
+  using Tree = nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>;
+  std::unique_ptr<Tree> tree;
+  if (!guide.empty()) tree = std::make_unique<Tree>(3, std::cref(middles), 10);
+  constexpr size_t kCandidates = 8;
+  Eigen::Index found[kCandidates];
+  double found_distances[kCandidates];
+  for (int e = 0; e < connectivity.edge_count(); ++e) {
+    const auto& ends = connectivity.edge_vertices(e);
+    const Eigen::Vector3d a = V.row(ends[0]).transpose(), b = V.row(ends[1]).transpose();
+    const Eigen::Vector3d middle = 0.5 * (a + b);
+    double nearest = 0;
+    if (tree) {
+      const size_t count = std::min(kCandidates, guide.size());
+      tree->query(middle.data(), count, found, found_distances);
+      nearest = std::numeric_limits<double>::max();
+      for (size_t k = 0; k < count; ++k) {
+        const auto& [p, q] = guide[static_cast<size_t>(found[k])];
+        const Eigen::Vector3d pq = q - p;
+        const double length2 = pq.squaredNorm();
+        const double t = length2 > 0 ? std::clamp((middle - p).dot(pq) / length2, 0.0, 1.0) : 0.0;
+        nearest = std::min(nearest, (p + t * pq - middle).norm());
+      }
+    }
+    const double d = nearest / scale;
+    costs[static_cast<size_t>(e)] = (a - b).norm() * (floor + d * d);
+  }
+  return costs;
 }
 
 }  // namespace rigcook::clone

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,6 +38,14 @@ struct SilhouettePlane {
 std::vector<double> SilhouetteEdgeCosts(const MeshConnectivity& connectivity,
                                         const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                         const SilhouettePlane& plane, double floor);
+
+// Edge lengths of V times floor + (d / scale)^2, where d is the distance of the
+// edge's midpoint to the guide polyline (segments given by their end points):
+// paths follow a curve traced on another mesh of the same shape, such as the
+// other character's cut warped into this one's space.
+std::vector<double> GuidedEdgeCosts(const MeshConnectivity& connectivity, const Eigen::MatrixXd& V,
+                                    const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& guide,
+                                    double scale, double floor);
 
 // A closed loop through anchors (vertex ids, in order): consecutive anchors are
 // joined by shortest paths that avoid every vertex used so far and every other

@@ -1,0 +1,265 @@
+#include "geometry/insert_surface_points.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <unordered_map>
+#include <utility>
+
+#include <Eigen/Geometry>
+
+namespace rigcook::clone {
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::Vector3i;
+
+// A point closer than this fraction of its face's mean edge length to a corner
+// is that corner; closer to an edge, it splits the edge.
+constexpr double kCornerFraction = 0.02;
+constexpr double kEdgeFraction = 0.05;
+// Flips are limited to nearly flat pairs of faces (normals within 30 degrees),
+// so that they do not change the surface's shape, and bounded per insertion.
+constexpr double kFlatCosine = 0.8660254037844387;
+constexpr int kMaxFlipsPerPoint = 64;
+
+uint64_t Key(int a, int b) { return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b); }
+
+class EditableMesh {
+ public:
+  EditableMesh(Eigen::MatrixXd* V, Eigen::MatrixXi* F, std::vector<char>* kind) : kind_(*kind) {
+    vertices_.reserve(static_cast<size_t>(V->rows()));
+    for (Eigen::Index v = 0; v < V->rows(); ++v) vertices_.push_back(V->row(v).transpose());
+    faces_.reserve(static_cast<size_t>(F->rows()));
+    for (Eigen::Index f = 0; f < F->rows(); ++f) faces_.push_back(F->row(f).transpose());
+    kind_.resize(faces_.size(), 0);
+    for (size_t f = 0; f < faces_.size(); ++f) AddEdges(static_cast<int>(f));
+  }
+
+  void WriteBack(Eigen::MatrixXd* V, Eigen::MatrixXi* F) const {
+    V->resize(static_cast<Eigen::Index>(vertices_.size()), 3);
+    for (size_t v = 0; v < vertices_.size(); ++v) V->row(static_cast<Eigen::Index>(v)) = vertices_[v].transpose();
+    F->resize(static_cast<Eigen::Index>(faces_.size()), 3);
+    for (size_t f = 0; f < faces_.size(); ++f) F->row(static_cast<Eigen::Index>(f)) = faces_[f].transpose();
+  }
+
+  // The face of kind 0 closest to p and the barycentric weights of the closest point.
+  int ClosestFace(const Vector3d& p, Vector3d* barycentric) const {
+    int best_face = -1;
+    double best = std::numeric_limits<double>::max();
+    for (size_t f = 0; f < faces_.size(); ++f) {
+      if (kind_[f] != 0) continue;
+      const Vector3d& a = vertices_[faces_[f][0]];
+      const Vector3d& b = vertices_[faces_[f][1]];
+      const Vector3d& c = vertices_[faces_[f][2]];
+      // A face whose corners are all farther than the best distance plus its
+      // longest edge cannot hold a closer point.
+      const double reach = std::sqrt(best) + std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+      if ((p - a).norm() > reach) continue;
+      const Vector3d w = ClosestPointBarycentric(p, a, b, c);
+      const double distance = (w[0] * a + w[1] * b + w[2] * c - p).squaredNorm();
+      if (distance < best) {
+        best = distance;
+        best_face = static_cast<int>(f);
+        *barycentric = w;
+      }
+    }
+    return best_face;
+  }
+
+  int Insert(const Vector3d& p, InsertedVertex* record, bool* inserted) {
+    *inserted = false;
+    Vector3d w;
+    const int f = ClosestFace(p, &w);
+    if (f < 0) return -1;
+    const Vector3i face = faces_[f];
+    const Vector3d corner[3] = {vertices_[face[0]], vertices_[face[1]], vertices_[face[2]]};
+    const Vector3d q = w[0] * corner[0] + w[1] * corner[1] + w[2] * corner[2];
+    const double scale = ((corner[1] - corner[0]).norm() + (corner[2] - corner[1]).norm() + (corner[0] - corner[2]).norm()) / 3;
+    for (int k = 0; k < 3; ++k) {
+      if ((q - corner[k]).norm() <= kCornerFraction * scale) return face[k];
+    }
+    const double area2 = (corner[1] - corner[0]).cross(corner[2] - corner[0]).norm();
+    for (int k = 0; k < 3; ++k) {
+      // Edge (k, k + 1), opposite corner k + 2.
+      const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+      const double length = (corner[k1] - corner[k]).norm();
+      const double distance = length > 0 ? w[k2] * area2 / length : 0;
+      if (distance > kEdgeFraction * scale) continue;
+      const double t = std::clamp(w[k1] / std::max(w[k] + w[k1], 1e-300), 0.0, 1.0);
+      const int v = AddVertex((1 - t) * corner[k] + t * corner[k1]);
+      record->vertex = v;
+      record->corners[0] = face[k];
+      record->corners[1] = face[k1];
+      record->corners[2] = face[k];
+      record->barycentric = Vector3d(1 - t, t, 0);
+      *inserted = true;
+      Legalize(v, SplitEdge(face[k], face[k1], v));
+      return v;
+    }
+    const int v = AddVertex(q);
+    record->vertex = v;
+    for (int k = 0; k < 3; ++k) record->corners[k] = face[k];
+    record->barycentric = w;
+    *inserted = true;
+    Legalize(v, SplitFace(f, v));
+    return v;
+  }
+
+ private:
+  int AddVertex(const Vector3d& p) {
+    vertices_.push_back(p);
+    return static_cast<int>(vertices_.size()) - 1;
+  }
+
+  void AddEdges(int f) {
+    for (int k = 0; k < 3; ++k) edge_face_[Key(faces_[f][k], faces_[f][(k + 1) % 3])] = f;
+  }
+  void RemoveEdges(int f) {
+    for (int k = 0; k < 3; ++k) edge_face_.erase(Key(faces_[f][k], faces_[f][(k + 1) % 3]));
+  }
+  int FaceWithEdge(int a, int b) const {
+    const auto found = edge_face_.find(Key(a, b));
+    return found == edge_face_.end() ? -1 : found->second;
+  }
+  bool HasEdge(int a, int b) const { return FaceWithEdge(a, b) >= 0 || FaceWithEdge(b, a) >= 0; }
+
+  void SetFace(int f, const Vector3i& face) {
+    RemoveEdges(f);
+    faces_[f] = face;
+    AddEdges(f);
+  }
+  int AppendFace(const Vector3i& face, char kind) {
+    faces_.push_back(face);
+    kind_.push_back(kind);
+    const int f = static_cast<int>(faces_.size()) - 1;
+    AddEdges(f);
+    return f;
+  }
+
+  // One face (a, b, c) becomes (a, b, v), (b, c, v), (c, a, v).
+  std::vector<int> SplitFace(int f, int v) {
+    const Vector3i face = faces_[f];
+    SetFace(f, Vector3i(face[0], face[1], v));
+    return {f, AppendFace(Vector3i(face[1], face[2], v), kind_[f]),
+            AppendFace(Vector3i(face[2], face[0], v), kind_[f])};
+  }
+
+  // Every face at edge (a, b) is cut in two at v, each keeping its own corner order.
+  std::vector<int> SplitEdge(int a, int b, int v) {
+    std::vector<int> faces;
+    for (const auto& [from, to] : {std::pair<int, int>(a, b), std::pair<int, int>(b, a)}) {
+      const int f = FaceWithEdge(from, to);
+      if (f < 0) continue;
+      const Vector3i face = faces_[f];
+      int k = 0;
+      while (!(face[k] == from && face[(k + 1) % 3] == to)) ++k;
+      Vector3i first = face, second = face;
+      first[(k + 1) % 3] = v;
+      second[k] = v;
+      SetFace(f, first);
+      faces.push_back(f);
+      faces.push_back(AppendFace(second, kind_[f]));
+    }
+    return faces;
+  }
+
+  static double Angle(const Vector3d& at, const Vector3d& p, const Vector3d& q) {
+    const Vector3d u = p - at, w = q - at;
+    return std::atan2(u.cross(w).norm(), u.dot(w));
+  }
+
+  // Lawson flips of the edges opposite v (in the faces around it) until each
+  // is locally Delaunay.
+  void Legalize(int v, const std::vector<int>& faces_at_v) {
+    std::vector<std::pair<int, int>> pending;  // edges (a, b) of faces (v, a, b)
+    for (int f : faces_at_v) {
+      const Vector3i& face = faces_[f];
+      for (int k = 0; k < 3; ++k) {
+        if (face[k] == v) pending.emplace_back(face[(k + 1) % 3], face[(k + 2) % 3]);
+      }
+    }
+    int flips = 0;
+    while (!pending.empty() && flips < kMaxFlipsPerPoint) {
+      const auto [a, b] = pending.back();
+      pending.pop_back();
+      const int f = FaceWithEdge(a, b);
+      const int g = FaceWithEdge(b, a);
+      if (f < 0 || g < 0 || kind_[f] != kind_[g]) continue;
+      int y = -1;
+      for (int k = 0; k < 3; ++k) {
+        if (faces_[g][k] != a && faces_[g][k] != b) y = faces_[g][k];
+      }
+      if (y < 0 || y == v || HasEdge(v, y)) continue;
+      const Vector3d &pv = vertices_[v], &pa = vertices_[a], &pb = vertices_[b], &py = vertices_[y];
+      const Vector3d nf = (pa - pv).cross(pb - pv), ng = (pa - pb).cross(py - pb);
+      if (!(nf.norm() > 0 && ng.norm() > 0) || nf.normalized().dot(ng.normalized()) < kFlatCosine) continue;
+      if (Angle(pv, pa, pb) + Angle(py, pb, pa) <= M_PI + 1e-12) continue;
+      // The flipped pair must stay consistently oriented with the old one.
+      const Vector3d n1 = (pa - pv).cross(py - pv), n2 = (py - pv).cross(pb - pv);
+      if (n1.dot(nf) <= 0 || n2.dot(nf) <= 0) continue;
+      SetFace(f, Vector3i(v, a, y));
+      SetFace(g, Vector3i(v, y, b));
+      ++flips;
+      pending.emplace_back(a, y);
+      pending.emplace_back(y, b);
+    }
+  }
+
+  std::vector<Vector3d> vertices_;
+  std::vector<Vector3i> faces_;
+  std::vector<char>& kind_;
+  std::unordered_map<uint64_t, int> edge_face_;
+};
+
+}  // namespace
+
+Vector3d ClosestPointBarycentric(const Vector3d& p, const Vector3d& a, const Vector3d& b, const Vector3d& c) {
+  // Voronoi regions of the triangle's features, as in Ericson's "Real-Time
+  // Collision Detection", section 5.1.5.
+  const Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return Vector3d(1, 0, 0);
+  const Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return Vector3d(0, 1, 0);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double t = d1 / (d1 - d3);
+    return Vector3d(1 - t, t, 0);
+  }
+  const Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return Vector3d(0, 0, 1);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double t = d2 / (d2 - d6);
+    return Vector3d(1 - t, 0, t);
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double t = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return Vector3d(0, 1 - t, t);
+  }
+  const double denominator = va + vb + vc;
+  if (!(denominator > 0)) return Vector3d(1, 0, 0);  // a degenerate triangle: its first corner
+  const double v = vb / denominator, w = vc / denominator;
+  return Vector3d(1 - v - w, v, w);
+}
+
+SurfaceInsertionResult InsertSurfacePoints(const std::vector<Vector3d>& points, Eigen::MatrixXd* V,
+                                           Eigen::MatrixXi* F, std::vector<char>* kind) {
+  SurfaceInsertionResult result;
+  EditableMesh mesh(V, F, kind);
+  for (const Vector3d& p : points) {
+    InsertedVertex record;
+    bool inserted = false;
+    result.vertices.push_back(mesh.Insert(p, &record, &inserted));
+    if (inserted) result.inserted.push_back(record);
+  }
+  mesh.WriteBack(V, F);
+  return result;
+}
+
+}  // namespace rigcook::clone
