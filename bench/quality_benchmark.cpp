@@ -6,7 +6,8 @@
 //                                   [--silhouette-floor F] [--chi-weight W]
 //                                   [--cesium-cell-size M] [--no-real-assets] [--plane-weight W]
 //                                   [--landmark-frame-blend B] [--landmark-frame-count K]
-//                                   [--landmark-frame-axis-only 1]
+//                                   [--landmark-frame-axis-only 1] [--exact-landmarks 0|1]
+//                                   [--warp-reference 0|1] [--warp-stiffness S] [--guide-cut 0|1]
 //
 // The flags after --out set CloneOptions for trying settings; with the
 // environment variable RIGCOOK_QUALITY_DEBUG set, per-joint offsets and the
@@ -727,8 +728,8 @@ int main(int argc, char** argv) {
   clone_options.correspondence.silhouette_floor =
       std::stod(Argument(argc, argv, "--silhouette-floor", std::to_string(clone_options.correspondence.silhouette_floor)));
   clone_options.warp_reference_metric = Argument(argc, argv, "--warp-reference", "1") == "1";
-  clone_options.warp_moving_least_squares = Argument(argc, argv, "--warp-kind", "tps") == "mls";
   clone_options.correspondence.guide_reference_cut = Argument(argc, argv, "--guide-cut", "1") == "1";
+  clone_options.warp_stiffness = std::stod(Argument(argc, argv, "--warp-stiffness", std::to_string(clone_options.warp_stiffness)));
   clone_options.exact_landmarks = Argument(argc, argv, "--exact-landmarks", "1") == "1";
   clone_options.landmark_frame_blend = std::stod(Argument(argc, argv, "--landmark-frame-blend", "0"));
   clone_options.landmark_frame_count = std::stoi(Argument(argc, argv, "--landmark-frame-count", "8"));

@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
+#include <nanoflann.hpp>
 
 #include "assemble_rigged_scene.h"
 #include "character_surface.h"
@@ -150,6 +151,27 @@ Json PatchReportJson(const PatchPairReport& report) {
           {"max_landmark_residual", report.max_landmark_residual}};
 }
 
+// A reference (aligned or warped) lies on the target when its mean distance to
+// the target's vertices is below this fraction of the target's diagonal: the
+// procedural body variants warp to 0.25-0.45%, CesiumMan onto arnaud (six
+// landmarks, A-pose onto T-pose) only to 2.3%.
+constexpr double kOnSurfaceFraction = 0.01;
+
+// Mean distance from each row of points to the nearest row of V.
+double MeanDistanceToVertices(const Eigen::MatrixXd& points, const Eigen::MatrixXd& V) {
+  using Tree = nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>;
+  const Tree tree(3, std::cref(V), 10);
+  double sum = 0;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const Eigen::Vector3d query = points.row(i).transpose();
+    Eigen::Index nearest = 0;
+    double distance_squared = 0;
+    tree.query(query.data(), 1, &nearest, &distance_squared);
+    sum += std::sqrt(distance_squared);
+  }
+  return points.rows() > 0 ? sum / static_cast<double>(points.rows()) : 0.0;
+}
+
 }  // namespace
 
 StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
@@ -195,29 +217,61 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   }
   timings["landmarks"] = Since(start);
 
-  // The reference as the correspondence sees it: warped onto the target's
-  // landmarks when asked (same connectivity, so points carry over as they are).
-  CharacterSurface shaped_reference;
-  const CharacterSurface* parameterized_reference = &reference_surface;
-  if (options.warp_reference_metric) {
+  // The reference as the correspondence sees it, in the target's space: moved
+  // by the similarity that best fits the landmarks (which changes no conformal
+  // map), or warped onto the target's landmarks when that brings it closer to
+  // the target's surface. Same connectivity, so points carry over as they are.
+  CharacterSurface shaped_reference = reference_surface;
+  bool reference_on_target = false;
+  {
     const Eigen::Index count = static_cast<Eigen::Index>(landmarks.names.size());
     Eigen::MatrixXd from(count, 3), to(count, 3);
     for (Eigen::Index i = 0; i < count; ++i) {
       from.row(i) = reference_surface.V.row(landmarks.reference_vertices[i]);
       to.row(i) = target_surface.V.row(landmarks.target_vertices[i]);
     }
-    if (const std::optional<LandmarkWarp> warp = LandmarkWarp::Fit(from, to, options.warp_moving_least_squares ? LandmarkWarp::Kind::kMovingLeastSquares : LandmarkWarp::Kind::kThinPlate)) {
-      shaped_reference = reference_surface;
-      shaped_reference.V = warp->Apply(reference_surface.V);
-      const Eigen::Vector3d low = shaped_reference.V.colwise().minCoeff(), high = shaped_reference.V.colwise().maxCoeff();
-      shaped_reference.diagonal = (high - low).norm();
-      parameterized_reference = &shaped_reference;
-    } else {
-      host.Warn(reference_landmarks.file, "landmarks", "do not span space; the reference is parameterized unwarped");
+    const Eigen::Matrix4d similarity =
+        count >= 3 ? Eigen::Matrix4d(Eigen::umeyama(from.transpose(), to.transpose(), true)) : Eigen::Matrix4d::Identity();
+    shaped_reference.V = (reference_surface.V * similarity.topLeftCorner<3, 3>().transpose()).rowwise() +
+                         similarity.topRightCorner<3, 1>().transpose();
+    const std::optional<LandmarkWarp> warp =
+        options.warp_reference_metric
+            ? LandmarkWarp::Fit(from, to, options.warp_stiffness * target_surface.diagonal)
+            : std::nullopt;
+    bool warped = false;
+    double distance = MeanDistanceToVertices(shaped_reference.V, target_surface.V);
+    if (warp) {
+      Eigen::MatrixXd warped_V = warp->Apply(reference_surface.V);
+      const double warped_distance = MeanDistanceToVertices(warped_V, target_surface.V);
+      if (report != nullptr) {
+        (*report)["reference_warp"] = {{"mean_distance_to_target", warped_distance},
+                                       {"similarity_mean_distance_to_target", distance}};
+      }
+      if (warped_distance < distance) {
+        shaped_reference.V = std::move(warped_V);
+        distance = warped_distance;
+        warped = true;
+      }
     }
+    // Only a reference brought onto the target's surface can lend the target
+    // its cut; otherwise each is cut along its own silhouette, unwarped.
+    reference_on_target = distance <= kOnSurfaceFraction * target_surface.diagonal;
+    if (!reference_on_target && warped) {
+      shaped_reference.V = (reference_surface.V * similarity.topLeftCorner<3, 3>().transpose()).rowwise() +
+                           similarity.topRightCorner<3, 1>().transpose();
+      warped = false;
+    }
+    if (options.warp_reference_metric && !warped) {
+      host.Info(reference_landmarks.file, "landmarks",
+                "cannot warp the reference onto the target (mean distance " + std::to_string(distance) +
+                    "); it is parameterized and cut unwarped");
+    }
+    const Eigen::Vector3d low = shaped_reference.V.colwise().minCoeff(), high = shaped_reference.V.colwise().maxCoeff();
+    shaped_reference.diagonal = (high - low).norm();
   }
+  const CharacterSurface* parameterized_reference = &shaped_reference;
   CorrespondenceOptions correspondence_options = options.correspondence;
-  correspondence_options.reference_in_target_space = parameterized_reference != &reference_surface;
+  correspondence_options.reference_in_target_space = reference_on_target;
   RIGCOOK_ASSIGN_OR_RETURN(std::unique_ptr<SurfaceCorrespondence> correspondence,
                            SurfaceCorrespondence::Build(*parameterized_reference, target_surface, landmarks, loops,
                                                         correspondence_options, host));

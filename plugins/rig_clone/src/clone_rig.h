@@ -31,7 +31,10 @@ struct CloneOptions {
   // Parameterize the reference as warped onto the target's landmarks (a thin-
   // plate spline), so that its conformal maps see the target's proportions.
   bool warp_reference_metric = true;
-  bool warp_moving_least_squares = false;
+  // Smoothing of that warp (a fraction of the target's bounding-box diagonal):
+  // 0 interpolates the landmarks exactly; a little lets the warp bend less
+  // between landmarks far apart (long arms).
+  double warp_stiffness = 0.01;
   // Joint positions may be pulled toward a local affine map fitted to the
   // landmark_frame_count landmarks nearest each joint: 0 keeps the chords' least
   // squares alone, 1 takes the landmark fit; with axis_only only the component

@@ -2,8 +2,6 @@
 
 #include <cmath>
 #include <limits>
-#include <cstdio>
-#include <cstdlib>
 
 #include <Eigen/Geometry>
 
@@ -123,11 +121,6 @@ std::vector<TransferredJoint> TransferJoints(const std::vector<JointRecord>& rec
       if (first.face < 0 || second.face < 0) continue;
       const Eigen::Vector3d estimate = (1 - chord.fraction) * PositionOf(target, first) +
                                        chord.fraction * PositionOf(target, second);
-      if (std::getenv("RIGCOOK_JOINT_DEBUG") && (int)j == std::atoi(std::getenv("RIGCOOK_JOINT_DEBUG"))) {
-        const Eigen::Vector3d a = PositionOf(target, first), b = PositionOf(target, second);
-        std::fprintf(stderr, "chord w %.1f f %.3f A (%.4f %.4f %.4f) B (%.4f %.4f %.4f) est (%.4f %.4f %.4f)\n", chord.weight, chord.fraction,
-                     a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), estimate.x(), estimate.y(), estimate.z());
-      }
       sum += chord.weight * estimate;
       weight_sum += chord.weight;
       ++joints[j].chords_used;

@@ -1,10 +1,18 @@
 #include "geometry/landmark_warp.h"
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 namespace rigcook::clone {
+namespace {
 
-std::optional<LandmarkWarp> LandmarkWarp::Fit(const Eigen::MatrixXd& from, const Eigen::MatrixXd& to, Kind kind) {
+// The ridge on the affine correction: (this fraction of the landmarks' RMS
+// spread)^2 per landmark.
+constexpr double kRidgeFraction = 0.05;
+
+}  // namespace
+
+std::optional<LandmarkWarp> LandmarkWarp::Fit(const Eigen::MatrixXd& from, const Eigen::MatrixXd& to, double stiffness) {
   const Eigen::Index n = from.rows();
   if (n < 4 || to.rows() != n || from.cols() != 3 || to.cols() != 3) return std::nullopt;
   // The points must span space, or the affine part is undetermined.
@@ -13,63 +21,49 @@ std::optional<LandmarkWarp> LandmarkWarp::Fit(const Eigen::MatrixXd& from, const
   const Eigen::JacobiSVD<Eigen::MatrixXd> spread(centred);
   const Eigen::Vector3d sigma = spread.singularValues();
   if (!(sigma[2] > 1e-6 * sigma[0])) return std::nullopt;
-  if (kind == Kind::kMovingLeastSquares) {
-    LandmarkWarp warp;
-    warp.kind_ = kind;
-    warp.centres_ = from;
-    warp.targets_ = to;
-    return warp;
-  }
-
-  // [K P; P^T 0] [w; a] = [to; 0], K_ij = |from_i - from_j|, P = [from 1].
-  Eigen::MatrixXd system = Eigen::MatrixXd::Zero(n + 4, n + 4);
+  // The large-scale part: the best similarity, then an affine correction
+  // fitted by ridge regression, so that a direction the landmarks barely span
+  // (a silhouette loop is nearly planar) keeps the similarity's scale instead
+  // of an arbitrary one.
+  const Eigen::Matrix4d similarity = Eigen::umeyama(from.transpose(), to.transpose(), true);
+  const Eigen::Matrix3d rotation_scale = similarity.topLeftCorner<3, 3>();
+  const Eigen::Vector3d shift = similarity.topRightCorner<3, 1>();
+  const Eigen::MatrixXd moved = (from * rotation_scale.transpose()).rowwise() + shift.transpose();
+  const Eigen::RowVector3d moved_mean = moved.colwise().mean();
+  const Eigen::MatrixXd X = moved.rowwise() - moved_mean;
+  const Eigen::MatrixXd R = to - moved;
+  const double spread2 = X.squaredNorm() / static_cast<double>(n);
+  const double ridge = static_cast<double>(n) * kRidgeFraction * kRidgeFraction * spread2;
+  const Eigen::Matrix3d normal = X.transpose() * X + ridge * Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d correction = normal.ldlt().solve(X.transpose() * (R.rowwise() - R.colwise().mean())).transpose();
+  LandmarkWarp warp;
+  warp.linear_ = (Eigen::Matrix3d::Identity() + correction) * rotation_scale;
+  warp.offset_ = (Eigen::Matrix3d::Identity() + correction) * shift - correction * moved_mean.transpose() +
+                 R.colwise().mean().transpose();
+  // The rest interpolated exactly: [K 1; 1^T 0] [w; c] = [residual; 0], kernel |r|
+  // (conditionally positive definite of order 1, so a constant suffices).
+  const Eigen::MatrixXd base = (from * warp.linear_.transpose()).rowwise() + warp.offset_.transpose();
+  Eigen::MatrixXd system = Eigen::MatrixXd::Zero(n + 1, n + 1);
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index j = 0; j < n; ++j) system(i, j) = (from.row(i) - from.row(j)).norm();
-    system.block<1, 3>(i, n) = from.row(i);
-    system(i, n + 3) = 1;
+    system(i, i) += stiffness;
+    system(i, n) = 1;
+    system(n, i) = 1;
   }
-  system.block(n, 0, 4, n) = system.block(0, n, n, 4).transpose();
-  Eigen::MatrixXd right = Eigen::MatrixXd::Zero(n + 4, 3);
-  right.topRows(n) = to;
+  Eigen::MatrixXd right = Eigen::MatrixXd::Zero(n + 1, 3);
+  right.topRows(n) = to - base;
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(system);
   if (!lu.isInvertible()) return std::nullopt;
   const Eigen::MatrixXd solution = lu.solve(right);
-  if (!solution.allFinite()) return std::nullopt;
-  LandmarkWarp warp;
+  if (!solution.allFinite() || !warp.linear_.allFinite()) return std::nullopt;
   warp.centres_ = from;
   warp.weights_ = solution.topRows(n);
-  warp.affine_ = solution.bottomRows(4);
+  warp.offset_ += solution.row(n).transpose();
   return warp;
 }
 
 Eigen::Vector3d LandmarkWarp::Apply(const Eigen::Vector3d& p) const {
-  if (kind_ == Kind::kMovingLeastSquares) {
-    // Schaefer, McPhail and Warren 2006, affine moving least squares in 3-D.
-    const Eigen::Index n = centres_.rows();
-    double weight_sum = 0;
-    Eigen::Vector3d from_mean = Eigen::Vector3d::Zero(), to_mean = Eigen::Vector3d::Zero();
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double d2 = (centres_.row(i).transpose() - p).squaredNorm();
-      if (!(d2 > 0)) return targets_.row(i).transpose();
-      const double w = 1 / d2;
-      weight_sum += w;
-      from_mean += w * centres_.row(i).transpose();
-      to_mean += w * targets_.row(i).transpose();
-    }
-    from_mean /= weight_sum;
-    to_mean /= weight_sum;
-    Eigen::Matrix3d moment = Eigen::Matrix3d::Zero(), cross = Eigen::Matrix3d::Zero();
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double w = 1 / (centres_.row(i).transpose() - p).squaredNorm();
-      const Eigen::Vector3d x = centres_.row(i).transpose() - from_mean;
-      const Eigen::Vector3d y = targets_.row(i).transpose() - to_mean;
-      moment += w * x * x.transpose();
-      cross += w * x * y.transpose();
-    }
-    const Eigen::Matrix3d map = moment.ldlt().solve(cross);  // row-vector convention: y^T = x^T map
-    return to_mean + map.transpose() * (p - from_mean);
-  }
-  Eigen::Vector3d out = affine_.topRows<3>().transpose() * p + affine_.row(3).transpose();
+  Eigen::Vector3d out = linear_ * p + offset_;
   for (Eigen::Index i = 0; i < centres_.rows(); ++i) {
     out += (centres_.row(i).transpose() - p).norm() * weights_.row(i).transpose();
   }

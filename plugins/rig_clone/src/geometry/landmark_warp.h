@@ -1,6 +1,8 @@
-// A smooth map of space through corresponding landmarks: the 3-D thin-plate
-// spline (kernel |r|, the biharmonic Green's function in 3-D, plus an affine
-// part), interpolating every landmark pair exactly.
+// A smooth map of space through corresponding landmarks, interpolating every
+// landmark pair exactly: a large-scale part (the best similarity, corrected by
+// an affine map fitted with a ridge so that directions the landmarks barely
+// span keep the similarity's scale) plus a 3-D thin-plate spline of what is
+// left (kernel |r|, the biharmonic Green's function in 3-D).
 //
 // Used to give the reference the target's proportions before parameterizing
 // it: a conformal map depends on the surface's metric, so two characters that
@@ -18,25 +20,22 @@ namespace rigcook::clone {
 
 class LandmarkWarp {
  public:
-  enum class Kind {
-    kThinPlate,          // global: minimal bending
-    kMovingLeastSquares  // local: at each point the affine map that best fits the landmarks weighted by 1 / d^2
-  };
   // from, to: N by 3 corresponding points. nullopt when fewer than four or
   // when they do not span space (all on one plane), or the system is singular.
+  // stiffness >= 0 (a length) trades exact interpolation for less bending:
+  // 0 interpolates, very large values leave only the affine part.
   static std::optional<LandmarkWarp> Fit(const Eigen::MatrixXd& from, const Eigen::MatrixXd& to,
-                                         Kind kind = Kind::kThinPlate);
+                                         double stiffness = 0);
 
   Eigen::Vector3d Apply(const Eigen::Vector3d& p) const;
   // Every row of V.
   Eigen::MatrixXd Apply(const Eigen::MatrixXd& V) const;
 
  private:
-  Kind kind_ = Kind::kThinPlate;
   Eigen::MatrixXd centres_;  // N by 3
-  Eigen::MatrixXd targets_;  // N by 3
   Eigen::MatrixXd weights_;  // N by 3
-  Eigen::Matrix<double, 4, 3> affine_ = Eigen::Matrix<double, 4, 3>::Zero();  // rows: x, y, z, 1
+  Eigen::Matrix3d linear_ = Eigen::Matrix3d::Identity();  // the large-scale part: linear_ p + offset_
+  Eigen::Vector3d offset_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace rigcook::clone
