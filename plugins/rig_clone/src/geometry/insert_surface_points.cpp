@@ -17,8 +17,8 @@ using Eigen::Vector3i;
 
 // A point closer than this fraction of its face's mean edge length to a corner
 // is that corner; closer to an edge, it splits the edge.
-constexpr double kCornerFraction = 0.02;
-constexpr double kEdgeFraction = 0.05;
+constexpr double kCornerFraction = 0.01;
+constexpr double kEdgeFraction = 0.01;
 // Flips are limited to nearly flat pairs of faces (normals within 30 degrees),
 // so that they do not change the surface's shape, and bounded per insertion.
 constexpr double kFlatCosine = 0.8660254037844387;
