@@ -55,13 +55,14 @@
 #include "rigcook/pipeline.h"
 #include "rigcook/procedural/humanoid.h"
 #include "rigcook/scene_evaluation.h"
+#include "geometry/closest_point.h"
 #include "remesh_surface.h"
 
 namespace {
 
 using Json = nlohmann::json;
 using rigcook::Scene;
-using rigcook::bench::ClosestOnTriangle;
+using rigcook::clone::ClosestPointOnTriangle;
 
 // A humanoid variant's truth file, as written by WriteHumanoidFiles.
 struct Truth {
@@ -325,8 +326,8 @@ Scene Baseline(const Scene& reference, const Scene& target, const rigcook::clone
     for (Eigen::Index n : nearest) {
       for (int t : faces_of_vertex[n]) {
         Eigen::Vector3d bary;
-        const Eigen::Vector3d c = ClosestOnTriangle(q, aligned.row(body.indices[3 * t]), aligned.row(body.indices[3 * t + 1]),
-                                                    aligned.row(body.indices[3 * t + 2]), &bary);
+        const Eigen::Vector3d c = ClosestPointOnTriangle(q, aligned.row(body.indices[3 * t]), aligned.row(body.indices[3 * t + 1]),
+                                                         aligned.row(body.indices[3 * t + 2]), &bary);
         const double d = (c - q).squaredNorm();
         if (d < best) {
           best = d;

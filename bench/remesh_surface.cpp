@@ -8,44 +8,10 @@
 
 #include <nanoflann.hpp>
 
+#include "geometry/closest_point.h"
 #include "surface_nets.h"
 
 namespace rigcook::bench {
-
-Eigen::Vector3d ClosestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                  const Eigen::Vector3d& c, Eigen::Vector3d* barycentric) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) { *barycentric = {1, 0, 0}; return a; }
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) { *barycentric = {0, 1, 0}; return b; }
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    const double v = d1 / (d1 - d3);
-    *barycentric = {1 - v, v, 0};
-    return a + v * ab;
-  }
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) { *barycentric = {0, 0, 1}; return c; }
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    const double w = d2 / (d2 - d6);
-    *barycentric = {1 - w, 0, w};
-    return a + w * ac;
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    *barycentric = {0, 1 - w, w};
-    return b + w * (c - b);
-  }
-  const double denominator = 1 / (va + vb + vc);
-  const double v = vb * denominator, w = vc * denominator;
-  *barycentric = {1 - v - w, v, w};
-  return a + ab * v + ac * w;
-}
 
 namespace {
 
@@ -80,7 +46,7 @@ Eigen::Vector3d ClosestOnMesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
   Eigen::Vector3d closest = p;
   for (Eigen::Index t = 0; t < F.rows(); ++t) {
     Eigen::Vector3d bary;
-    const Eigen::Vector3d c = ClosestOnTriangle(p, Corner(V, F, t, 0), Corner(V, F, t, 1), Corner(V, F, t, 2), &bary);
+    const Eigen::Vector3d c = rigcook::clone::ClosestPointOnTriangle(p, Corner(V, F, t, 0), Corner(V, F, t, 1), Corner(V, F, t, 2), &bary);
     const double d = (c - p).squaredNorm();
     if (d < best) {
       best = d;
@@ -122,7 +88,7 @@ RemeshedSurface RemeshSurface(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
         for (Eigen::Index n : nearest) {
           for (int t : faces_of_vertex[static_cast<size_t>(n)]) {
             Eigen::Vector3d bary;
-            const Eigen::Vector3d c = ClosestOnTriangle(p, Corner(V, F, t, 0), Corner(V, F, t, 1), Corner(V, F, t, 2), &bary);
+            const Eigen::Vector3d c = rigcook::clone::ClosestPointOnTriangle(p, Corner(V, F, t, 0), Corner(V, F, t, 1), Corner(V, F, t, 2), &bary);
             distance_m = std::min(distance_m, (c - p).norm());
           }
         }

@@ -14,11 +14,6 @@
 
 namespace rigcook::bench {
 
-// The closest point to p on triangle (a, b, c), with its barycentric
-// coordinates (Ericson, Real-Time Collision Detection, 5.1.5).
-Eigen::Vector3d ClosestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                  const Eigen::Vector3d& c, Eigen::Vector3d* barycentric);
-
 struct RemeshedSurface {
   Eigen::MatrixXd vertices;           // N by 3, on the original surface
   Eigen::MatrixXi triangles;          // M by 3, counter-clockwise seen from outside

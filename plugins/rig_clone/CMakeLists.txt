@@ -9,6 +9,7 @@ add_library(rigcook_rig_clone_core STATIC
   src/transfer_joints.cpp
   src/transfer_weights.cpp
   src/geometry/align_features.cpp
+  src/geometry/closest_point.cpp
   src/geometry/conformal_map.cpp
   src/geometry/cut_along_loops.cpp
   src/geometry/insert_surface_points.cpp

@@ -52,20 +52,23 @@ StatusOr<std::vector<int>> Snap(const LandmarkSet& landmarks, const CharacterSur
   return snapped;
 }
 
-// The similarity that best maps the reference landmarks onto the target's:
-// its rotation relates the two characters' frames (a Z-up reference onto a
-// Y-up target, say).
-Eigen::Matrix3d FrameRotation(const CharacterSurface& reference, const CharacterSurface& target,
-                              const Landmarks3& landmarks) {
-  const Eigen::Index count = static_cast<Eigen::Index>(landmarks.names.size());
-  Eigen::MatrixXd from(3, count), to(3, count);
-  for (Eigen::Index i = 0; i < count; ++i) {
-    from.col(i) = reference.V.row(landmarks.reference_vertices[i]).transpose();
-    to.col(i) = target.V.row(landmarks.target_vertices[i]).transpose();
-  }
-  if (count < 3) return Eigen::Matrix3d::Identity();
-  const Eigen::Matrix4d similarity = Eigen::umeyama(from, to, true);
-  return Orthonormalize(similarity.topLeftCorner<3, 3>());
+// Rows of V at the given vertices.
+Eigen::MatrixXd RowsAt(const Eigen::MatrixXd& V, const std::vector<int>& vertices) {
+  Eigen::MatrixXd rows(static_cast<Eigen::Index>(vertices.size()), 3);
+  for (size_t i = 0; i < vertices.size(); ++i) rows.row(static_cast<Eigen::Index>(i)) = V.row(vertices[i]);
+  return rows;
+}
+
+// The similarity (4 by 4) that best maps the reference landmarks (N by 3) onto
+// the target's; its rotation relates the two characters' frames (a Z-up
+// reference onto a Y-up target, say).
+Eigen::Matrix4d BestSimilarity(const Eigen::MatrixXd& from, const Eigen::MatrixXd& to) {
+  if (from.rows() < 3) return Eigen::Matrix4d::Identity();
+  return Eigen::umeyama(from.transpose(), to.transpose(), true);
+}
+
+Eigen::MatrixXd Transformed(const Eigen::MatrixXd& V, const Eigen::Matrix4d& transform) {
+  return (V * transform.topLeftCorner<3, 3>().transpose()).rowwise() + transform.topRightCorner<3, 1>().transpose();
 }
 
 struct ReferenceRig {
@@ -157,20 +160,27 @@ Json PatchReportJson(const PatchPairReport& report) {
 // landmarks, A-pose onto T-pose) only to 2.3%.
 constexpr double kOnSurfaceFraction = 0.01;
 
-// Mean distance from each row of points to the nearest row of V.
-double MeanDistanceToVertices(const Eigen::MatrixXd& points, const Eigen::MatrixXd& V) {
-  using Tree = nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>;
-  const Tree tree(3, std::cref(V), 10);
-  double sum = 0;
-  for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    const Eigen::Vector3d query = points.row(i).transpose();
-    Eigen::Index nearest = 0;
-    double distance_squared = 0;
-    tree.query(query.data(), 1, &nearest, &distance_squared);
-    sum += std::sqrt(distance_squared);
+// Mean distance from each row of a point set to the nearest vertex of a
+// surface, the vertices' k-d tree built once for every set measured.
+class DistanceToVertices {
+ public:
+  explicit DistanceToVertices(const Eigen::MatrixXd& V) : tree_(3, std::cref(V), 10) {}
+
+  double Mean(const Eigen::MatrixXd& points) const {
+    double sum = 0;
+    for (Eigen::Index i = 0; i < points.rows(); ++i) {
+      const Eigen::Vector3d query = points.row(i).transpose();
+      Eigen::Index nearest = 0;
+      double distance_squared = 0;
+      tree_.query(query.data(), 1, &nearest, &distance_squared);
+      sum += std::sqrt(distance_squared);
+    }
+    return points.rows() > 0 ? sum / static_cast<double>(points.rows()) : 0.0;
   }
-  return points.rows() > 0 ? sum / static_cast<double>(points.rows()) : 0.0;
-}
+
+ private:
+  nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd> tree_;
+};
 
 }  // namespace
 
@@ -221,59 +231,47 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   // by the similarity that best fits the landmarks (which changes no conformal
   // map), or warped onto the target's landmarks when that brings it closer to
   // the target's surface. Same connectivity, so points carry over as they are.
+  const Eigen::MatrixXd reference_points = RowsAt(reference_surface.V, landmarks.reference_vertices);
+  const Eigen::MatrixXd target_points = RowsAt(target_surface.V, landmarks.target_vertices);
+  const Eigen::Matrix4d similarity = BestSimilarity(reference_points, target_points);
   CharacterSurface shaped_reference = reference_surface;
-  bool reference_on_target = false;
-  {
-    const Eigen::Index count = static_cast<Eigen::Index>(landmarks.names.size());
-    Eigen::MatrixXd from(count, 3), to(count, 3);
-    for (Eigen::Index i = 0; i < count; ++i) {
-      from.row(i) = reference_surface.V.row(landmarks.reference_vertices[i]);
-      to.row(i) = target_surface.V.row(landmarks.target_vertices[i]);
-    }
-    const Eigen::Matrix4d similarity =
-        count >= 3 ? Eigen::Matrix4d(Eigen::umeyama(from.transpose(), to.transpose(), true)) : Eigen::Matrix4d::Identity();
-    shaped_reference.V = (reference_surface.V * similarity.topLeftCorner<3, 3>().transpose()).rowwise() +
-                         similarity.topRightCorner<3, 1>().transpose();
-    const std::optional<LandmarkWarp> warp =
-        options.warp_reference_metric
-            ? LandmarkWarp::Fit(from, to, options.warp_stiffness * target_surface.diagonal)
-            : std::nullopt;
-    bool warped = false;
-    double distance = MeanDistanceToVertices(shaped_reference.V, target_surface.V);
-    if (warp) {
+  shaped_reference.V = Transformed(reference_surface.V, similarity);
+  const double on_target_limit = kOnSurfaceFraction * target_surface.diagonal;
+  const DistanceToVertices distance_to_target(target_surface.V);
+  double distance = distance_to_target.Mean(shaped_reference.V);
+  bool warped = false;
+  if (options.warp_reference_metric) {
+    if (const std::optional<LandmarkWarp> warp =
+            LandmarkWarp::Fit(reference_points, target_points, options.warp_stiffness * target_surface.diagonal)) {
       Eigen::MatrixXd warped_V = warp->Apply(reference_surface.V);
-      const double warped_distance = MeanDistanceToVertices(warped_V, target_surface.V);
+      const double warped_distance = distance_to_target.Mean(warped_V);
       if (report != nullptr) {
         (*report)["reference_warp"] = {{"mean_distance_to_target", warped_distance},
                                        {"similarity_mean_distance_to_target", distance}};
       }
+      // Only a reference brought onto the target's surface lends the target
+      // its metric; otherwise it is parameterized unwarped.
       if (warped_distance < distance) {
-        shaped_reference.V = std::move(warped_V);
         distance = warped_distance;
-        warped = true;
+        if (warped_distance <= on_target_limit) {
+          shaped_reference.V = std::move(warped_V);
+          warped = true;
+        }
       }
     }
-    // Only a reference brought onto the target's surface can lend the target
-    // its cut; otherwise each is cut along its own silhouette, unwarped.
-    reference_on_target = distance <= kOnSurfaceFraction * target_surface.diagonal;
-    if (!reference_on_target && warped) {
-      shaped_reference.V = (reference_surface.V * similarity.topLeftCorner<3, 3>().transpose()).rowwise() +
-                           similarity.topRightCorner<3, 1>().transpose();
-      warped = false;
-    }
-    if (options.warp_reference_metric && !warped) {
+    if (!warped) {
       host.Info(reference_landmarks.file, "landmarks",
                 "cannot warp the reference onto the target (mean distance " + std::to_string(distance) +
                     "); it is parameterized and cut unwarped");
     }
-    const Eigen::Vector3d low = shaped_reference.V.colwise().minCoeff(), high = shaped_reference.V.colwise().maxCoeff();
-    shaped_reference.diagonal = (high - low).norm();
   }
-  const CharacterSurface* parameterized_reference = &shaped_reference;
+  const Eigen::Vector3d low = shaped_reference.V.colwise().minCoeff(), high = shaped_reference.V.colwise().maxCoeff();
+  shaped_reference.diagonal = (high - low).norm();
   CorrespondenceOptions correspondence_options = options.correspondence;
-  correspondence_options.reference_in_target_space = reference_on_target;
+  // and only a reference on the target's surface can follow the target's cut.
+  correspondence_options.reference_in_target_space = distance <= on_target_limit;
   RIGCOOK_ASSIGN_OR_RETURN(std::unique_ptr<SurfaceCorrespondence> correspondence,
-                           SurfaceCorrespondence::Build(*parameterized_reference, target_surface, landmarks, loops,
+                           SurfaceCorrespondence::Build(shaped_reference, target_surface, landmarks, loops,
                                                         correspondence_options, host));
   for (const auto& [stage, seconds] : correspondence->stage_seconds()) timings[stage] = seconds;
 
@@ -284,7 +282,7 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   const std::vector<JointRecord> records =
       RecordJoints(reference_surface, reference_caster, rig.positions, rig.bone_directions);
   std::vector<TransferredJoint> joints = TransferJoints(records, *correspondence, target_surface, target_caster);
-  const Eigen::Matrix3d frame_rotation = FrameRotation(reference_surface, target_surface, landmarks);
+  const Eigen::Matrix3d frame_rotation = Orthonormalize(similarity.topLeftCorner<3, 3>());
   if (options.landmark_frame_blend > 0) {
     // Blend toward a local affine map fitted to the nearest landmarks (CloneOptions).
     const size_t count = landmarks.names.size();
@@ -292,7 +290,7 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
       const Eigen::Vector3d joint = rig.positions.row(static_cast<Eigen::Index>(j)).transpose();
       std::vector<std::pair<double, size_t>> nearest;
       for (size_t i = 0; i < count; ++i) {
-        nearest.push_back({(reference_surface.V.row(landmarks.reference_vertices[i]).transpose() - joint).squaredNorm(), i});
+        nearest.push_back({(reference_points.row(static_cast<Eigen::Index>(i)).transpose() - joint).squaredNorm(), i});
       }
       std::sort(nearest.begin(), nearest.end());
       const size_t used = std::min<size_t>(options.landmark_frame_count, nearest.size());
@@ -300,8 +298,8 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
       Eigen::MatrixXd design(static_cast<Eigen::Index>(used), 4), goal(static_cast<Eigen::Index>(used), 3);
       for (size_t k = 0; k < used; ++k) {
         const double w = 1.0 / std::sqrt(nearest[k].first + 1e-6);
-        const Eigen::Vector3d from = reference_surface.V.row(landmarks.reference_vertices[nearest[k].second]).transpose();
-        const Eigen::Vector3d to = target_surface.V.row(landmarks.target_vertices[nearest[k].second]).transpose();
+        const Eigen::Vector3d from = reference_points.row(static_cast<Eigen::Index>(nearest[k].second)).transpose();
+        const Eigen::Vector3d to = target_points.row(static_cast<Eigen::Index>(nearest[k].second)).transpose();
         design.row(static_cast<Eigen::Index>(k)) << w * from.x(), w * from.y(), w * from.z(), w;
         goal.row(static_cast<Eigen::Index>(k)) = w * to.transpose();
       }

@@ -8,34 +8,12 @@
 
 #include "geometry/mesh_connectivity.h"
 #include "geometry/shortest_paths.h"
+#include "grid_mesh.h"
 
 namespace rigcook::clone {
 namespace {
 
 constexpr int kCells = 40;
-
-// A kCells by kCells grid of cells 0.025 wide on [0, 1]^2, alternating diagonals.
-void Grid(Eigen::MatrixXd* V, Eigen::MatrixXi* F) {
-  const int n = kCells;
-  V->resize((n + 1) * (n + 1), 3);
-  for (int y = 0; y <= n; ++y) {
-    for (int x = 0; x <= n; ++x) V->row(y * (n + 1) + x) << x / double(n), y / double(n), 0;
-  }
-  F->resize(2 * n * n, 3);
-  int f = 0;
-  for (int y = 0; y < n; ++y) {
-    for (int x = 0; x < n; ++x) {
-      const int a = y * (n + 1) + x, b = a + 1, c = a + n + 1, d = c + 1;
-      if ((x + y) % 2 == 0) {
-        F->row(f++) << a, b, d;
-        F->row(f++) << a, d, c;
-      } else {
-        F->row(f++) << a, b, c;
-        F->row(f++) << b, d, c;
-      }
-    }
-  }
-}
 
 // The arc y = 0.5 + 0.3 sin(pi x) from (0, 0.5) to (1, 0.5), a hair above the plane.
 Eigen::Vector3d Arc(double x) { return {x, 0.5 + 0.3 * std::sin(M_PI * x), 0.004}; }
@@ -49,7 +27,7 @@ double DistanceToArc(const Eigen::Vector3d& p) {
 TEST(GuidedEdgeCosts, ShortestPathFollowsTheGuide) {
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
-  Grid(&V, &F);
+  GridMesh(kCells, 1.0 / kCells, &V, &F);  // on [0, 1]^2
   const MeshConnectivity connectivity(static_cast<int>(V.rows()), F);
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> guide;
   for (int i = 0; i < 57; ++i) guide.emplace_back(Arc(i / 57.0), Arc((i + 1) / 57.0));  // its own, coarser polyline

@@ -1,4 +1,4 @@
-// Tests of InsertSurfacePoints and ClosestPointBarycentric: exact placement,
+// Tests of InsertSurfacePoints: exact placement,
 // corners and edges reused or split, surface area and orientation kept, the
 // mesh stays manifold (and closed when it was), fill faces are never
 // projected onto, and the Delaunay flips remove the slivers a near-edge split
@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 
 #include "geometry/mesh_connectivity.h"
+#include "grid_mesh.h"
 
 namespace rigcook::clone {
 namespace {
@@ -27,27 +28,10 @@ struct Mesh {
   Eigen::MatrixXi F;
 };
 
-// An n by n grid of unit cells on z = 0, split along alternating diagonals.
+// An n by n grid of unit cells on z = 0.
 Mesh Grid(int n) {
   Mesh mesh;
-  mesh.V.resize((n + 1) * (n + 1), 3);
-  for (int y = 0; y <= n; ++y) {
-    for (int x = 0; x <= n; ++x) mesh.V.row(y * (n + 1) + x) << x, y, 0;
-  }
-  mesh.F.resize(2 * n * n, 3);
-  int f = 0;
-  for (int y = 0; y < n; ++y) {
-    for (int x = 0; x < n; ++x) {
-      const int a = y * (n + 1) + x, b = a + 1, c = a + n + 1, d = c + 1;
-      if ((x + y) % 2 == 0) {
-        mesh.F.row(f++) << a, b, d;
-        mesh.F.row(f++) << a, d, c;
-      } else {
-        mesh.F.row(f++) << a, b, c;
-        mesh.F.row(f++) << b, d, c;
-      }
-    }
-  }
+  GridMesh(n, 1.0, &mesh.V, &mesh.F);
   return mesh;
 }
 
@@ -121,26 +105,6 @@ double SmallestAngleAt(const Mesh& mesh, int v) {
     }
   }
   return smallest;
-}
-
-TEST(ClosestPointBarycentric, NoSampledPointOfTheTriangleIsCloser) {
-  std::mt19937 random(7);
-  std::uniform_real_distribution<double> coordinate(-1, 1), unit(0, 1);
-  for (int trial = 0; trial < 200; ++trial) {
-    const Eigen::Vector3d a(coordinate(random), coordinate(random), coordinate(random));
-    const Eigen::Vector3d b(coordinate(random), coordinate(random), coordinate(random));
-    const Eigen::Vector3d c(coordinate(random), coordinate(random), coordinate(random));
-    const Eigen::Vector3d p = 2 * Eigen::Vector3d(coordinate(random), coordinate(random), coordinate(random));
-    const Eigen::Vector3d w = ClosestPointBarycentric(p, a, b, c);
-    EXPECT_NEAR(w.sum(), 1.0, 1e-12);
-    EXPECT_GE(w.minCoeff(), -1e-12);
-    const double found = (w[0] * a + w[1] * b + w[2] * c - p).norm();
-    for (int s = 0; s < 500; ++s) {
-      double u = unit(random), v = unit(random);
-      if (u + v > 1) u = 1 - u, v = 1 - v;
-      EXPECT_LE(found, ((1 - u - v) * a + u * b + v * c - p).norm() + 1e-12);
-    }
-  }
 }
 
 TEST(InsertSurfacePoints, PointsBecomeVerticesExactlyAndTheSurfaceIsKept) {

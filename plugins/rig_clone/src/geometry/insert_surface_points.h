@@ -30,10 +30,6 @@ struct SurfaceInsertionResult {
   std::vector<InsertedVertex> inserted;   // new vertices, in creation order
 };
 
-// The closest point of p to the triangle (a, b, c): barycentric weights.
-Eigen::Vector3d ClosestPointBarycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                        const Eigen::Vector3d& b, const Eigen::Vector3d& c);
-
 // V (N by 3) and F (M by 3) are updated in place: new vertices are appended to
 // V, split faces keep their row and their extra pieces are appended to F.
 // kind[f] (M entries, extended for appended faces with the kind of the face
