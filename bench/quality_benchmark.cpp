@@ -5,8 +5,7 @@
 //                                   [--variant-cell-size M] [--out DIR] [--boundary-smoothing N]
 //                                   [--silhouette-floor F] [--chi-weight W]
 //                                   [--cesium-cell-size M] [--no-real-assets] [--plane-weight W]
-//                                   [--landmark-frame-blend B] [--landmark-frame-count K]
-//                                   [--landmark-frame-axis-only 1] [--exact-landmarks 0|1]
+//                                   [--landmark-fit-sigma S] [--landmark-fit-count K] [--exact-landmarks 0|1]
 //                                   [--warp-reference 0|1] [--warp-stiffness S] [--guide-cut 0|1]
 //
 // The flags after --out set CloneOptions for trying settings; with the
@@ -732,9 +731,10 @@ int main(int argc, char** argv) {
   clone_options.correspondence.guide_reference_cut = Argument(argc, argv, "--guide-cut", "1") == "1";
   clone_options.warp_stiffness = std::stod(Argument(argc, argv, "--warp-stiffness", std::to_string(clone_options.warp_stiffness)));
   clone_options.exact_landmarks = Argument(argc, argv, "--exact-landmarks", "1") == "1";
-  clone_options.landmark_frame_blend = std::stod(Argument(argc, argv, "--landmark-frame-blend", "0"));
-  clone_options.landmark_frame_count = std::stoi(Argument(argc, argv, "--landmark-frame-count", "8"));
-  clone_options.landmark_frame_axis_only = Argument(argc, argv, "--landmark-frame-axis-only", "0") == "1";
+  clone_options.landmark_fit_sigma =
+      std::stod(Argument(argc, argv, "--landmark-fit-sigma", std::to_string(clone_options.landmark_fit_sigma)));
+  clone_options.landmark_fit_count =
+      std::stoi(Argument(argc, argv, "--landmark-fit-count", std::to_string(clone_options.landmark_fit_count)));
   clone_options.correspondence.silhouette_plane_weight =
       std::stod(Argument(argc, argv, "--plane-weight", std::to_string(clone_options.correspondence.silhouette_plane_weight)));
   clone_options.correspondence.conformal.chi_weight =

@@ -281,39 +281,14 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   const RayCaster target_caster(target_surface.V, target_surface.F);
   const std::vector<JointRecord> records =
       RecordJoints(reference_surface, reference_caster, rig.positions, rig.bone_directions);
-  std::vector<TransferredJoint> joints = TransferJoints(records, *correspondence, target_surface, target_caster);
+  LandmarkFit landmark_fit;
+  landmark_fit.reference_points = &reference_points;
+  landmark_fit.target_points = &target_points;
+  landmark_fit.count = options.landmark_fit_count;
+  landmark_fit.chord_sigma = options.landmark_fit_sigma * target_surface.diagonal;
+  const std::vector<TransferredJoint> joints = TransferJoints(
+      records, *correspondence, target_surface, target_caster, options.landmark_fit_sigma > 0 ? &landmark_fit : nullptr);
   const Eigen::Matrix3d frame_rotation = Orthonormalize(similarity.topLeftCorner<3, 3>());
-  if (options.landmark_frame_blend > 0) {
-    // Blend toward a local affine map fitted to the nearest landmarks (CloneOptions).
-    const size_t count = landmarks.names.size();
-    for (size_t j = 0; j < joints.size(); ++j) {
-      const Eigen::Vector3d joint = rig.positions.row(static_cast<Eigen::Index>(j)).transpose();
-      std::vector<std::pair<double, size_t>> nearest;
-      for (size_t i = 0; i < count; ++i) {
-        nearest.push_back({(reference_points.row(static_cast<Eigen::Index>(i)).transpose() - joint).squaredNorm(), i});
-      }
-      std::sort(nearest.begin(), nearest.end());
-      const size_t used = std::min<size_t>(options.landmark_frame_count, nearest.size());
-      if (used < 4) continue;
-      Eigen::MatrixXd design(static_cast<Eigen::Index>(used), 4), goal(static_cast<Eigen::Index>(used), 3);
-      for (size_t k = 0; k < used; ++k) {
-        const double w = 1.0 / std::sqrt(nearest[k].first + 1e-6);
-        const Eigen::Vector3d from = reference_points.row(static_cast<Eigen::Index>(nearest[k].second)).transpose();
-        const Eigen::Vector3d to = target_points.row(static_cast<Eigen::Index>(nearest[k].second)).transpose();
-        design.row(static_cast<Eigen::Index>(k)) << w * from.x(), w * from.y(), w * from.z(), w;
-        goal.row(static_cast<Eigen::Index>(k)) = w * to.transpose();
-      }
-      const Eigen::MatrixXd affine = design.colPivHouseholderQr().solve(goal);
-      const Eigen::Vector3d estimate = (Eigen::RowVector4d(joint.x(), joint.y(), joint.z(), 1) * affine).transpose();
-      Eigen::Vector3d axis = frame_rotation * rig.bone_directions.row(static_cast<Eigen::Index>(j)).transpose();
-      if (options.landmark_frame_axis_only && axis.norm() > 0.5) {
-        axis.normalize();
-        joints[j].position += options.landmark_frame_blend * axis.dot(estimate - joints[j].position) * axis;
-      } else {
-        joints[j].position = (1 - options.landmark_frame_blend) * joints[j].position + options.landmark_frame_blend * estimate;
-      }
-    }
-  }
   timings["transfer_joints"] = Since(start);
 
   start = Clock::now();

@@ -35,15 +35,13 @@ struct CloneOptions {
   // 0 interpolates the landmarks exactly; a little lets the warp bend less
   // between landmarks far apart (long arms).
   double warp_stiffness = 0.01;
-  // Joint positions may be pulled toward a local affine map fitted to the
-  // landmark_frame_count landmarks nearest each joint: 0 keeps the chords' least
-  // squares alone, 1 takes the landmark fit; with axis_only only the component
-  // along the joint's bone moves (the chords fix the cross-section well, the
-  // position along the limb less so). Off by default until the quality
-  // benchmark shows a setting that wins on every case.
-  double landmark_frame_blend = 0;
-  int landmark_frame_count = 8;
-  bool landmark_frame_axis_only = false;
+  // Each joint found by the chords is fused with the joint carried by the
+  // affine map that best fits its landmark_fit_count nearest landmark pairs,
+  // weighted by their uncertainties: landmark_fit_sigma (a fraction of the
+  // target's bounding-box diagonal) for the chords, the fit's own residual for
+  // the affine estimate (TransferJoints). 0 keeps the chords alone.
+  double landmark_fit_sigma = 0.0005;
+  int landmark_fit_count = 8;
 };
 
 // What a quality measurement needs beyond the report: where each target input

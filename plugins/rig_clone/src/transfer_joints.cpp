@@ -1,7 +1,10 @@
 #include "transfer_joints.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -18,6 +21,33 @@ void Perpendiculars(const Eigen::Vector3d& axis, Eigen::Vector3d* u, Eigen::Vect
 }
 
 SurfacePoint ToSurfacePoint(const RayHit& hit) { return SurfacePoint{hit.face, hit.barycentric}; }
+
+// The landmark-fit estimate of a joint and its variance (LandmarkFit); false
+// when fewer than four landmarks are available.
+bool LandmarkFitEstimate(const LandmarkFit& fit, const Eigen::Vector3d& joint, Eigen::Vector3d* estimate,
+                         double* variance) {
+  const Eigen::MatrixXd& from = *fit.reference_points;
+  const Eigen::MatrixXd& to = *fit.target_points;
+  std::vector<std::pair<double, Eigen::Index>> nearest;
+  nearest.reserve(static_cast<size_t>(from.rows()));
+  for (Eigen::Index i = 0; i < from.rows(); ++i) nearest.push_back({(from.row(i).transpose() - joint).squaredNorm(), i});
+  const size_t used = std::min<size_t>(static_cast<size_t>(std::max(fit.count, 0)), nearest.size());
+  if (used < 4) return false;
+  std::partial_sort(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(used), nearest.end());
+  Eigen::MatrixXd design(static_cast<Eigen::Index>(used), 4), goal(static_cast<Eigen::Index>(used), 3);
+  double weight2 = 0;
+  for (size_t k = 0; k < used; ++k) {
+    const double w = 1.0 / std::sqrt(nearest[k].first + 1e-6);
+    const Eigen::Index i = nearest[k].second;
+    design.row(static_cast<Eigen::Index>(k)) << w * from(i, 0), w * from(i, 1), w * from(i, 2), w;
+    goal.row(static_cast<Eigen::Index>(k)) = w * to.row(i);
+    weight2 += w * w;
+  }
+  const Eigen::MatrixXd affine = design.colPivHouseholderQr().solve(goal);
+  *estimate = (Eigen::RowVector4d(joint.x(), joint.y(), joint.z(), 1) * affine).transpose();
+  *variance = (design * affine - goal).squaredNorm() / weight2;
+  return estimate->allFinite() && std::isfinite(*variance);
+}
 
 }  // namespace
 
@@ -48,6 +78,7 @@ std::vector<JointRecord> RecordJoints(const CharacterSurface& reference, const R
   for (Eigen::Index j = 0; j < joints.rows(); ++j) {
     const Eigen::Vector3d joint = joints.row(j).transpose();
     JointRecord& record = records[j];
+    record.position = joint;
     record.inside = IsInside(caster, joint);
 
     // The paper's chord: A = nearest body vertex, B = exit of the ray A -> J.
@@ -110,7 +141,8 @@ std::vector<JointRecord> RecordJoints(const CharacterSurface& reference, const R
 std::vector<TransferredJoint> TransferJoints(const std::vector<JointRecord>& records,
                                              const SurfaceCorrespondence& correspondence,
                                              const CharacterSurface& target,
-                                             const RayCaster& target_caster) {
+                                             const RayCaster& target_caster,
+                                             const LandmarkFit* fit) {
   std::vector<TransferredJoint> joints(records.size());
   for (size_t j = 0; j < records.size(); ++j) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -130,6 +162,13 @@ std::vector<TransferredJoint> TransferJoints(const std::vector<JointRecord>& rec
     } else if (records[j].nearest.face >= 0) {
       const SurfacePoint anchor = correspondence.ReferencePointOnTarget(records[j].nearest);
       if (anchor.face >= 0) joints[j].position = PositionOf(target, anchor) + records[j].offset;
+    }
+    Eigen::Vector3d estimate;
+    double variance = 0;
+    if (fit != nullptr && joints[j].chords_used > 0 && LandmarkFitEstimate(*fit, records[j].position, &estimate, &variance)) {
+      const double chord_variance = fit->chord_sigma * fit->chord_sigma;
+      const double blend = chord_variance / (chord_variance + variance);
+      joints[j].position = (1 - blend) * joints[j].position + blend * estimate;
     }
     joints[j].inside_target = IsInside(target_caster, joints[j].position);
   }

@@ -31,6 +31,7 @@ struct JointChord {
 };
 
 struct JointRecord {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // the reference joint
   std::vector<JointChord> chords;
   bool inside = true;  // the joint lies inside the reference body
   // For a joint no chord can record (outside the body): its offset from the
@@ -51,10 +52,27 @@ std::vector<JointRecord> RecordJoints(const CharacterSurface& reference, const R
                                       const Eigen::MatrixXd& joints,
                                       const Eigen::MatrixXd& bone_directions);
 
+// A second estimate of each joint: the affine map that best fits the `count`
+// landmark pairs nearest the reference joint (weights 1 / distance) carries the
+// joint over. It is fused with the chords' estimate by inverse variances:
+// chord_sigma^2 for the chords (the correspondence's typical error, a length),
+// the fit's weighted mean squared residual for the affine estimate. The
+// residual is small where the two characters differ by a locally affine map
+// (a limb made longer or thicker) and large where they do not (proportions
+// changing across the pelvis), so each estimate wins where it is reliable.
+struct LandmarkFit {
+  const Eigen::MatrixXd* reference_points = nullptr;  // N by 3
+  const Eigen::MatrixXd* target_points = nullptr;     // N by 3, the same landmarks
+  int count = 8;
+  double chord_sigma = 0;
+};
+
+// fit (optional) fuses each joint with its landmark-fit estimate, as above.
 std::vector<TransferredJoint> TransferJoints(const std::vector<JointRecord>& records,
                                              const SurfaceCorrespondence& correspondence,
                                              const CharacterSurface& target,
-                                             const RayCaster& target_caster);
+                                             const RayCaster& target_caster,
+                                             const LandmarkFit* fit = nullptr);
 
 // True when most of a few rays from p leave the surface on their first hit.
 bool IsInside(const RayCaster& caster, const Eigen::Vector3d& p);

@@ -2,12 +2,16 @@
 // weights must come back as they were.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
+#include <Eigen/LU>
 #include <nlohmann/json.hpp>
 
 #include "clone_rig.h"
+#include "rig_math.h"
 #include "rigcook/pipeline.h"
 #include "rigcook/procedural/humanoid.h"
 #include "support/test_support.h"
@@ -220,6 +224,60 @@ TEST(CloneRig, ProceduralHumanoidOntoAHeavierVariant) {
   const Scene cooked = loaded.Read(output);
   EXPECT_TRUE(cooked.source.draco_compressed);
   EXPECT_EQ(cooked.animations.size(), reference.animations.size());
+}
+
+// The quality targets on joints, against the true (warped) joints of the
+// procedural variants at the benchmark's meshing: the pure remesh within 0.1%
+// of the height on average, the reshaped bodies within 0.25% on average and
+// 0.75% at worst (SPEC.md's joint error).
+struct JointScore {
+  double mean = 0, max = 0;
+};
+
+JointScore ScoreJoints(const Scene& cloned, const json& truth) {
+  JointScore score;
+  const Skin& skin = cloned.skins[0];
+  const double height = truth["height_m"].get<double>();
+  for (size_t j = 0; j < skin.joints.size(); ++j) {
+    const std::string& name = cloned.nodes[skin.joints[j]].name;
+    const Eigen::Vector3d position = ToEigen(skin.inverse_bind_matrices[j]).inverse().block<3, 1>(0, 3);
+    const std::vector<double> expected = truth["joints"].at(name).get<std::vector<double>>();
+    const double error = 100 * (position - Eigen::Vector3d(expected[0], expected[1], expected[2])).norm() / height;
+    score.mean += error / static_cast<double>(skin.joints.size());
+    score.max = std::max(score.max, error);
+  }
+  return score;
+}
+
+TEST(CloneRig, ProceduralVariantsMeetTheJointTargets) {
+  procedural::HumanoidFilesOptions files;  // the quality benchmark's meshing
+  files.variants = {"remesh", "tall_thin", "heavy", "child", "long_arms", "short_legs"};
+  const std::string folder = testing::ScratchPath("humanoid_quality");
+  std::string error;
+  ASSERT_TRUE(procedural::WriteHumanoidFiles(files, folder, &error)) << error;
+  Loaded loaded;
+  const Scene reference = loaded.Read(folder + "/reference.gltf");
+  StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");
+  ASSERT_TRUE(reference_landmarks.ok());
+  for (const std::string& name : files.variants) {
+    SCOPED_TRACE(name);
+    const Scene target = loaded.Read(folder + "/" + name + ".obj");
+    StatusOr<LandmarkSet> target_landmarks = ReadLandmarks(folder + "/" + name + ".landmarks.json");
+    ASSERT_TRUE(target_landmarks.ok());
+    plugin::Host host(nullptr);
+    json report;
+    StatusOr<Scene> cloned = CloneRig(reference, target, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &report);
+    ASSERT_TRUE(cloned.ok()) << cloned.status().message();
+    EXPECT_EQ(report["foldovers"], 0);
+    const JointScore score = ScoreJoints(*cloned, json::parse(testing::ReadFileBytes(folder + "/" + name + ".truth.json")));
+    std::printf("%s: joint error mean %.3f%%, max %.3f%% of height\n", name.c_str(), score.mean, score.max);
+    if (name == "remesh") {
+      EXPECT_LT(score.mean, 0.1);
+    } else {
+      EXPECT_LT(score.mean, 0.25);
+    }
+    EXPECT_LT(score.max, 0.75);
+  }
 }
 
 }  // namespace
