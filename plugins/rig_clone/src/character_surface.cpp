@@ -81,6 +81,7 @@ Status Finish(const std::vector<Eigen::Vector3d>& positions,
   // Fill each hole with a fan around its centroid, wound against the hole's
   // boundary direction so the closed surface stays consistently oriented.
   surface->filled_holes = static_cast<int>(holes.size());
+  surface->hole_rims = holes;
   surface->V.resize(welded_count + surface->filled_holes, 3);
   surface->V.topRows(welded_count) = welded.V;
   std::vector<Eigen::Vector3i> fill;
@@ -146,11 +147,10 @@ StatusOr<CharacterSurface> TargetSurface(const Scene& scene, plugin::Host& host)
   return surface;
 }
 
-std::vector<int> InsertLandmarks(const std::vector<Eigen::Vector3d>& points, CharacterSurface* surface) {
-  std::vector<char> kind(static_cast<size_t>(surface->F.rows()), 0);
-  for (Eigen::Index f = surface->fill_face_begin; f < surface->F.rows(); ++f) kind[f] = 1;
-  SurfaceInsertionResult result = InsertSurfacePoints(points, &surface->V, &surface->F, &kind);
-  // Real faces first again, then the fill.
+namespace {
+
+// F reordered so that the real faces (kind 0) come first, then the fill.
+void RealFacesFirst(const std::vector<char>& kind, CharacterSurface* surface) {
   Eigen::MatrixXi ordered(surface->F.rows(), 3);
   Eigen::Index row = 0;
   for (const char wanted : {char{0}, char{1}}) {
@@ -160,6 +160,35 @@ std::vector<int> InsertLandmarks(const std::vector<Eigen::Vector3d>& points, Cha
     }
   }
   surface->F = std::move(ordered);
+}
+
+std::vector<char> FaceKinds(const CharacterSurface& surface) {
+  std::vector<char> kind(static_cast<size_t>(surface.F.rows()), 0);
+  for (Eigen::Index f = surface.fill_face_begin; f < surface.F.rows(); ++f) kind[f] = 1;
+  return kind;
+}
+
+}  // namespace
+
+double MeanEdgeLength(const CharacterSurface& surface) {
+  double sum = 0;
+  for (Eigen::Index f = 0; f < surface.fill_face_begin; ++f) {
+    for (int k = 0; k < 3; ++k) sum += (surface.V.row(surface.F(f, k)) - surface.V.row(surface.F(f, (k + 1) % 3))).norm();
+  }
+  return surface.fill_face_begin > 0 ? sum / (3.0 * surface.fill_face_begin) : 0.0;
+}
+
+void Refine(CharacterSurface* surface) {
+  std::vector<char> kind = FaceKinds(*surface);
+  const std::vector<InsertedVertex> midpoints = SubdivideMidpoints(&surface->V, &surface->F, &kind);
+  RealFacesFirst(kind, surface);
+  surface->inserted.insert(surface->inserted.end(), midpoints.begin(), midpoints.end());
+}
+
+std::vector<int> InsertLandmarks(const std::vector<Eigen::Vector3d>& points, CharacterSurface* surface) {
+  std::vector<char> kind = FaceKinds(*surface);
+  SurfaceInsertionResult result = InsertSurfacePoints(points, &surface->V, &surface->F, &kind);
+  RealFacesFirst(kind, surface);
   surface->inserted.insert(surface->inserted.end(), result.inserted.begin(), result.inserted.end());
   return result.vertices;
 }

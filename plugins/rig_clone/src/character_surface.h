@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "geometry/insert_surface_points.h"
+#include "geometry/subdivide_midpoints.h"
 #include "geometry/weld_vertices.h"
 #include "rigcook/plugin_sdk.h"
 #include "rigcook/scene.h"
@@ -31,13 +32,15 @@ struct CharacterSurface {
   Eigen::MatrixXd input_V;  // all primitives' vertices, bind space (N by 3)
   WeldedSurface welded;     // input_V welded: W vertices
   // The main body, closed: V = welded.V, one centre vertex per filled hole,
-  // then the landmark vertices inserted between existing ones (InsertLandmarks);
-  // F = the main part's faces, then the fill faces.
+  // then vertices inserted on the surface (Refine, InsertLandmarks), each
+  // interpolated from vertices before it; F = the main part's faces, then the
+  // fill faces.
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
   int filled_holes = 0;
-  int fill_face_begin = 0;                 // F rows from here on are temporary fill
-  std::vector<InsertedVertex> inserted;    // rows of V after the fill centres
+  std::vector<std::vector<int>> hole_rims;  // per filled hole: its rim (welded vertices); centre welded.V.rows() + h
+  int fill_face_begin = 0;                  // F rows from here on are temporary fill
+  std::vector<InsertedVertex> inserted;     // rows of V after the fill centres, in order
   std::vector<char> on_main_body;          // per welded vertex
   int part_count = 0;
   double diagonal = 0;                     // bounding-box diagonal
@@ -49,6 +52,13 @@ StatusOr<CharacterSurface> ReferenceSurface(const Scene& scene, int skin, plugin
 
 // Every primitive of every mesh node, with node transforms applied.
 StatusOr<CharacterSurface> TargetSurface(const Scene& scene, plugin::Host& host);
+
+// Mean edge length of the real (not fill) faces.
+double MeanEdgeLength(const CharacterSurface& surface);
+
+// Midpoint subdivision of the whole closed surface (real and fill faces), for
+// a surface much coarser than the one it is matched with (subdivide_midpoints.h).
+void Refine(CharacterSurface* surface);
 
 // Makes each point's closest point on the main body (real faces only) a vertex
 // of V, splitting the face or edge it falls in, and returns those vertices.

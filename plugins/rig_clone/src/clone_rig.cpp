@@ -160,6 +160,9 @@ Json PatchReportJson(const PatchPairReport& report) {
 // landmarks, A-pose onto T-pose) only to 2.3%.
 constexpr double kOnSurfaceFraction = 0.01;
 
+// Midpoint subdivisions of either surface at most (each quadruples its faces).
+constexpr int kMaxRefinements = 3;
+
 // Mean distance from each row of a point set to the nearest vertex of a
 // surface, the vertices' k-d tree built once for every set measured.
 class DistanceToVertices {
@@ -193,6 +196,20 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   RIGCOOK_ASSIGN_OR_RETURN(const int skin, ChooseSkin(reference));
   RIGCOOK_ASSIGN_OR_RETURN(CharacterSurface reference_surface, ReferenceSurface(reference, skin, host));
   RIGCOOK_ASSIGN_OR_RETURN(CharacterSurface target_surface, TargetSurface(target, host));
+  // The coarser character refined until it is about as fine as the other
+  // (only that one, so the two cannot leapfrog), so that both discrete
+  // conformal maps resolve the surface alike.
+  int reference_refinements = 0, target_refinements = 0;
+  if (options.refine_ratio > 0) {
+    const bool reference_coarser = MeanEdgeLength(reference_surface) > MeanEdgeLength(target_surface);
+    CharacterSurface& coarse = reference_coarser ? reference_surface : target_surface;
+    const double fine_edge = MeanEdgeLength(reference_coarser ? target_surface : reference_surface);
+    int& refinements = reference_coarser ? reference_refinements : target_refinements;
+    while (refinements < kMaxRefinements && MeanEdgeLength(coarse) > options.refine_ratio * fine_edge) {
+      Refine(&coarse);
+      ++refinements;
+    }
+  }
   timings["prepare_surfaces"] = Since(start);
 
   start = Clock::now();
@@ -378,6 +395,7 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
     (*report)["root_motion_scale"] = placement.root_motion_scale;
     (*report)["target_parts"] = target_surface.part_count;
     (*report)["target_filled_holes"] = target_surface.filled_holes;
+    (*report)["refinements"] = {{"reference", reference_refinements}, {"target", target_refinements}};
   }
   return output;
 }

@@ -24,6 +24,9 @@ namespace rigcook::clone {
 struct CloneOptions {
   CorrespondenceOptions correspondence;
   double max_landmark_distance = 0.05;  // landmark snap limit, fraction of the bounding-box diagonal
+  // The coarser surface is subdivided (midpoints, so its shape is kept) while
+  // its mean edge is longer than this times the other's; 0 never refines.
+  double refine_ratio = 1.0;
   // Each landmark's closest surface point becomes a vertex (the face or edge
   // under it is split), so landmarks between vertices correspond exactly; off,
   // a landmark is its nearest vertex.

@@ -1,6 +1,5 @@
 #include "transfer_weights.h"
 
-#include <map>
 
 #include <nanoflann.hpp>
 
@@ -52,18 +51,20 @@ std::vector<Influences> ReferenceInfluences(const Scene& scene, const CharacterS
       influences[welded] = {primitive.joints[v], primitive.weights[v]};
     }
   }
-  // Inserted landmark vertices, from the corners they were placed between.
+  // Fill centres, from their holes' rims.
+  const int welded_count = static_cast<int>(reference.welded.V.rows());
+  for (size_t h = 0; h < reference.hole_rims.size(); ++h) {
+    InfluenceBlend blend;
+    for (int v : reference.hole_rims[h]) blend.Add(influences[v], 1.0);
+    influences[welded_count + h] = blend.Result();
+  }
+  // Vertices inserted since (subdivision midpoints, landmarks), in order: each
+  // from the corners it was placed between.
   for (const InsertedVertex& vertex : reference.inserted) {
     InfluenceBlend blend;
     for (int k = 0; k < 3; ++k) blend.Add(influences[vertex.corners[k]], vertex.barycentric[k]);
     influences[vertex.vertex] = blend.Result();
   }
-  // Fill centres: every fill face is (rim, rim, centre).
-  std::map<int, InfluenceBlend> centres;
-  for (Eigen::Index f = reference.fill_face_begin; f < reference.F.rows(); ++f) {
-    centres[reference.F(f, 2)].Add(influences[reference.F(f, 0)], 1.0);
-  }
-  for (const auto& [centre, blend] : centres) influences[centre] = blend.Result();
   return influences;
 }
 
