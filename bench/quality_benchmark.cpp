@@ -5,7 +5,7 @@
 //                                   [--variant-cell-size M] [--out DIR] [--boundary-smoothing N]
 //                                   [--silhouette-floor F] [--chi-weight W]
 //                                   [--cesium-cell-size M] [--no-real-assets] [--plane-weight W]
-//                                   [--landmark-fit-sigma S] [--landmark-fit-count K] [--exact-landmarks 0|1]
+//                                   [--refine-ratio R] [--cesium-silhouette-only] [--landmark-fit-sigma S] [--landmark-fit-count K] [--exact-landmarks 0|1]
 //                                   [--warp-reference 0|1] [--warp-stiffness S] [--guide-cut 0|1]
 //
 // The flags after --out set CloneOptions for trying settings; with the
@@ -55,6 +55,7 @@
 #include "rigcook/procedural/humanoid.h"
 #include "rigcook/scene_evaluation.h"
 #include "geometry/closest_point.h"
+#include "geometry/ray_caster.h"
 #include "remesh_surface.h"
 
 namespace {
@@ -502,6 +503,72 @@ rigcook::clone::LandmarkSet SilhouetteLandmarks(const Eigen::MatrixXd& positions
   return set;
 }
 
+// CesiumMan marked the way an artist would for the remesh case, from its own
+// skeleton (skin indices as PrintSkinJoints lists them: 0 hips, 2 chest, 7/8
+// shoulders, 9/10 elbows, 11/12 hips, 13/14 knees, 15/16 ankles): the
+// silhouette loop through the sides of the limbs and torso (rays from the
+// joints across the limb, in the body's coronal plane), then where rays from
+// every joint forward and backward leave the body. Points within min_gap_m of
+// a landmark already placed are skipped. Returns false (set untouched) when a
+// loop anchor cannot be found.
+bool MarkCesiumLandmarks(const rigcook::Skin& skin, const Eigen::MatrixXd& V, const std::vector<uint32_t>& indices,
+                         const BodyFrame& frame, double min_gap_m, rigcook::clone::LandmarkSet* set) {
+  Eigen::MatrixXi F(static_cast<Eigen::Index>(indices.size() / 3), 3);
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    for (int k = 0; k < 3; ++k) F(t, k) = static_cast<int>(indices[3 * static_cast<size_t>(t) + k]);
+  }
+  const rigcook::clone::RayCaster caster(V, F);
+  const std::vector<Eigen::Vector3d> joints = BindJointPositions(skin);
+  auto exit = [&](int joint, int axis, double sign) -> std::optional<Eigen::Vector3d> {
+    Eigen::Vector3d direction = Eigen::Vector3d::Zero();
+    direction[axis] = sign;
+    const std::optional<rigcook::clone::RayHit> hit = caster.Cast(joints[static_cast<size_t>(joint)], direction);
+    if (!hit || !hit->leaving) return std::nullopt;
+    return joints[static_cast<size_t>(joint)] + hit->distance * direction;
+  };
+  rigcook::clone::LandmarkSet marked = *set;
+  // The loop: {name, joint, axis, sign}, or an existing landmark when joint < 0.
+  struct Anchor {
+    std::string name;
+    int joint, axis;
+    double sign;
+  };
+  const int up = frame.up, left = frame.left;
+  const std::vector<Anchor> loop = {
+      {"head_top", -1, 0, 0},           {"l_shoulder_top", 7, up, 1},    {"l_elbow_top", 9, up, 1},
+      {"l_hand_tip", -1, 0, 0},         {"l_elbow_under", 9, up, -1},    {"l_shoulder_under", 7, up, -1},
+      {"l_chest_side", 2, left, 1},     {"l_hip_side", 0, left, 1},      {"l_knee_outer", 13, left, 1},
+      {"l_ankle_outer", 15, left, 1},   {"l_toe", -1, 0, 0},             {"l_ankle_inner", 15, left, -1},
+      {"l_knee_inner", 13, left, -1},   {"crotch", -1, 0, 0},            {"r_knee_inner", 14, left, 1},
+      {"r_ankle_inner", 16, left, 1},   {"r_toe", -1, 0, 0},             {"r_ankle_outer", 16, left, -1},
+      {"r_knee_outer", 14, left, -1},   {"r_hip_side", 0, left, -1},     {"r_chest_side", 2, left, -1},
+      {"r_shoulder_under", 8, up, -1},  {"r_elbow_under", 10, up, -1},   {"r_hand_tip", -1, 0, 0},
+      {"r_elbow_top", 10, up, 1},       {"r_shoulder_top", 8, up, 1}};
+  std::vector<std::string> names;
+  for (const Anchor& anchor : loop) {
+    names.push_back(anchor.name);
+    if (anchor.joint < 0) {
+      if (marked.IndexOf(anchor.name) < 0) return false;
+      continue;
+    }
+    const std::optional<Eigen::Vector3d> p = exit(anchor.joint, anchor.axis, anchor.sign);
+    if (!p) return false;
+    marked.landmarks.push_back({anchor.name, *p});
+  }
+  marked.cuts = {names};
+  for (size_t j = 0; j < joints.size(); ++j) {
+    for (const auto& [side, sign] : {std::pair<const char*, double>("front", 1.0), std::pair<const char*, double>("back", -1.0)}) {
+      const std::optional<Eigen::Vector3d> p = exit(static_cast<int>(j), frame.forward, sign);
+      if (!p) continue;
+      bool crowded = false;
+      for (const rigcook::clone::Landmark& landmark : marked.landmarks) crowded |= (landmark.position - *p).norm() < min_gap_m;
+      if (!crowded) marked.landmarks.push_back({"joint" + std::to_string(j) + "_" + side, *p});
+    }
+  }
+  *set = std::move(marked);
+  return true;
+}
+
 double BoxHeight(const Eigen::MatrixXd& positions, int up_axis) {
   return positions.col(up_axis).maxCoeff() - positions.col(up_axis).minCoeff();
 }
@@ -730,6 +797,7 @@ int main(int argc, char** argv) {
   clone_options.warp_reference_metric = Argument(argc, argv, "--warp-reference", "1") == "1";
   clone_options.correspondence.guide_reference_cut = Argument(argc, argv, "--guide-cut", "1") == "1";
   clone_options.warp_stiffness = std::stod(Argument(argc, argv, "--warp-stiffness", std::to_string(clone_options.warp_stiffness)));
+  clone_options.refine_ratio = std::stod(Argument(argc, argv, "--refine-ratio", std::to_string(clone_options.refine_ratio)));
   clone_options.exact_landmarks = Argument(argc, argv, "--exact-landmarks", "1") == "1";
   clone_options.landmark_fit_sigma =
       std::stod(Argument(argc, argv, "--landmark-fit-sigma", std::to_string(clone_options.landmark_fit_sigma)));
@@ -790,11 +858,21 @@ int main(int argc, char** argv) {
     cesium.up_axis = kCesiumFrame.up;
     const Eigen::MatrixXd cesium_positions = PositionsOf(cesium.scene.meshes[0].primitives[0]);
     cesium.landmarks = SilhouetteLandmarks(cesium_positions, kCesiumFrame, "cesium.landmarks.json");
+
     cesium.hip_height = HipHeight(BindJointPositions(cesium.scene.skins[0])[0], cesium_positions, cesium.up_axis);
     std::printf("\nCesiumMan: %zu vertices, %zu distinct positions, height %.4f m\n", static_cast<size_t>(cesium_positions.rows()),
                 DistinctPositions(cesium.scene.meshes[0].primitives[0]), BoxHeight(cesium_positions, cesium.up_axis));
     PrintSkinJoints(cesium.scene, "CesiumMan");
-    std::optional<CaseResult> remesh = CesiumRemeshCase(cesium, cesium_cell_size_m, clone_options);
+    // The remesh case marks the front and back of every joint too (the same
+    // positions on both sides: the remesh is the identity map); arnaud, a
+    // different character, gets the silhouette landmarks alone.
+    ReferenceCharacter marked = cesium;
+    if (!HasFlag(argc, argv, "--cesium-silhouette-only") &&
+        !MarkCesiumLandmarks(cesium.scene.skins[0], cesium_positions, cesium.scene.meshes[0].primitives[0].indices, kCesiumFrame,
+                             0.03, &marked.landmarks)) {
+      std::fprintf(stderr, "quality: CesiumMan's joint landmarks could not all be placed; the remesh case uses the silhouette six\n");
+    }
+    std::optional<CaseResult> remesh = CesiumRemeshCase(marked, cesium_cell_size_m, clone_options);
     if (remesh) results.push_back(*remesh);
     else std::printf("\ncesium_rem: FAILED (CloneRig error above)\n");
     if (!std::filesystem::exists(arnaud_path)) {
