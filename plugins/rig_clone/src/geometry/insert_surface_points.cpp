@@ -25,6 +25,10 @@ constexpr double kEdgeFraction = 0.01;
 // so that they do not change the surface's shape, and bounded per insertion.
 constexpr double kFlatCosine = 0.8660254037844387;
 constexpr int kMaxFlipsPerPoint = 64;
+// The faces indexed around an insertion: corners within this many of the
+// longest edge (of the faces points land on) of the point (its face's neighbours and a few rings
+// beyond for the flips; a flip whose far face lies outside is not made).
+constexpr double kNeighbourhoodEdges = 4;
 
 uint64_t Key(int a, int b) { return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b); }
 
@@ -36,7 +40,7 @@ class EditableMesh {
     faces_.reserve(static_cast<size_t>(F->rows()));
     for (Eigen::Index f = 0; f < F->rows(); ++f) faces_.push_back(F->row(f).transpose());
     kind_.resize(faces_.size(), 0);
-    for (size_t f = 0; f < faces_.size(); ++f) AddEdges(static_cast<int>(f));
+    for (size_t f = 0; f < faces_.size(); ++f) NoteEdgeLengths(static_cast<int>(f));
   }
 
   void WriteBack(Eigen::MatrixXd* V, Eigen::MatrixXi* F) const {
@@ -50,24 +54,41 @@ class EditableMesh {
   int ClosestFace(const Vector3d& p, Vector3d* barycentric) const {
     int best_face = -1;
     double best = std::numeric_limits<double>::max();
+    double reach2 = best;  // a face with a corner farther than this cannot hold a closer point
     for (size_t f = 0; f < faces_.size(); ++f) {
       if (kind_[f] != 0) continue;
       const Vector3d& a = vertices_[faces_[f][0]];
+      if ((p - a).squaredNorm() > reach2) continue;
       const Vector3d& b = vertices_[faces_[f][1]];
       const Vector3d& c = vertices_[faces_[f][2]];
-      // A face whose corners are all farther than the best distance plus its
-      // longest edge cannot hold a closer point.
-      const double reach = std::sqrt(best) + std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-      if ((p - a).norm() > reach) continue;
       const Vector3d w = ClosestPointBarycentric(p, a, b, c);
       const double distance = (w[0] * a + w[1] * b + w[2] * c - p).squaredNorm();
       if (distance < best) {
         best = distance;
         best_face = static_cast<int>(f);
         *barycentric = w;
+        const double reach = std::sqrt(best) + longest_edge_;
+        reach2 = reach * reach;
       }
     }
     return best_face;
+  }
+
+  // The directed-edge map of the faces with a corner within radius of p: the
+  // only ones an insertion at p can split or flip (its face, the faces across
+  // its edges, and a few rings for the flips), so the map stays small however
+  // large the mesh.
+  void IndexNeighbourhood(const Vector3d& p, double radius) {
+    edge_face_.clear();
+    const double radius2 = radius * radius;
+    for (size_t f = 0; f < faces_.size(); ++f) {
+      for (int k = 0; k < 3; ++k) {
+        if ((vertices_[faces_[f][k]] - p).squaredNorm() <= radius2) {
+          AddEdges(static_cast<int>(f));
+          break;
+        }
+      }
+    }
   }
 
   int Insert(const Vector3d& p, InsertedVertex* record, bool* inserted) {
@@ -78,6 +99,7 @@ class EditableMesh {
     const Vector3i face = faces_[f];
     const Vector3d corner[3] = {vertices_[face[0]], vertices_[face[1]], vertices_[face[2]]};
     const Vector3d q = w[0] * corner[0] + w[1] * corner[1] + w[2] * corner[2];
+    IndexNeighbourhood(q, kNeighbourhoodEdges * longest_edge_);
     const double scale = ((corner[1] - corner[0]).norm() + (corner[2] - corner[1]).norm() + (corner[0] - corner[2]).norm()) / 3;
     for (int k = 0; k < 3; ++k) {
       if ((q - corner[k]).norm() <= kCornerFraction * scale) return face[k];
@@ -115,6 +137,15 @@ class EditableMesh {
     return static_cast<int>(vertices_.size()) - 1;
   }
 
+  // The longest edge of the faces points are projected onto (kind 0).
+  void NoteEdgeLengths(int f) {
+    if (kind_[f] != 0) return;
+    const Vector3i& face = faces_[f];
+    for (int k = 0; k < 3; ++k) {
+      longest_edge_ = std::max(longest_edge_, (vertices_[face[k]] - vertices_[face[(k + 1) % 3]]).norm());
+    }
+  }
+
   void AddEdges(int f) {
     for (int k = 0; k < 3; ++k) edge_face_[Key(faces_[f][k], faces_[f][(k + 1) % 3])] = f;
   }
@@ -131,12 +162,14 @@ class EditableMesh {
     RemoveEdges(f);
     faces_[f] = face;
     AddEdges(f);
+    NoteEdgeLengths(f);
   }
   int AppendFace(const Vector3i& face, char kind) {
     faces_.push_back(face);
     kind_.push_back(kind);
     const int f = static_cast<int>(faces_.size()) - 1;
     AddEdges(f);
+    NoteEdgeLengths(f);
     return f;
   }
 
@@ -212,7 +245,8 @@ class EditableMesh {
   std::vector<Vector3d> vertices_;
   std::vector<Vector3i> faces_;
   std::vector<char>& kind_;
-  std::unordered_map<uint64_t, int> edge_face_;
+  std::unordered_map<uint64_t, int> edge_face_;  // of the faces around the current insertion
+  double longest_edge_ = 0;                       // of the faces of kind 0
 };
 
 }  // namespace
