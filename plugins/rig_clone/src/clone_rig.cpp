@@ -169,19 +169,24 @@ class DistanceToVertices {
  public:
   explicit DistanceToVertices(const Eigen::MatrixXd& V) : tree_(3, std::cref(V), 10) {}
 
+  // Over every stride-th point at most kSamples of them (the mean only
+  // decides whether the reference lies on the target).
   double Mean(const Eigen::MatrixXd& points) const {
+    const Eigen::Index stride = std::max<Eigen::Index>(1, points.rows() / kSamples);
     double sum = 0;
-    for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    Eigen::Index count = 0;
+    for (Eigen::Index i = 0; i < points.rows(); i += stride, ++count) {
       const Eigen::Vector3d query = points.row(i).transpose();
       Eigen::Index nearest = 0;
       double distance_squared = 0;
       tree_.query(query.data(), 1, &nearest, &distance_squared);
       sum += std::sqrt(distance_squared);
     }
-    return points.rows() > 0 ? sum / static_cast<double>(points.rows()) : 0.0;
+    return count > 0 ? sum / static_cast<double>(count) : 0.0;
   }
 
  private:
+  static constexpr Eigen::Index kSamples = 20000;
   nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd> tree_;
 };
 

@@ -125,6 +125,7 @@ std::vector<double> GuidedEdgeCosts(const MeshConnectivity& connectivity, const 
   std::unique_ptr<Tree> tree;
   if (!guide.empty()) tree = std::make_unique<Tree>(3, std::cref(middles), 10);
   constexpr size_t kCandidates = 8;
+  constexpr double kFarSegments = 4;
   Eigen::Index found[kCandidates];
   double found_distances[kCandidates];
   for (int e = 0; e < connectivity.edge_count(); ++e) {
@@ -133,6 +134,15 @@ std::vector<double> GuidedEdgeCosts(const MeshConnectivity& connectivity, const 
     const Eigen::Vector3d middle = 0.5 * (a + b);
     double nearest = 0;
     if (tree) {
+      // Far from the guide the nearest midpoint's distance is close enough
+      // (within half a segment): such edges are never on the path.
+      tree->query(middle.data(), 1, found, found_distances);
+      nearest = std::sqrt(found_distances[0]);
+      if (nearest > kFarSegments * scale) {
+        const double d = nearest / scale;
+        costs[static_cast<size_t>(e)] = (a - b).norm() * (floor + d * d);
+        continue;
+      }
       const size_t count = std::min(kCandidates, guide.size());
       tree->query(middle.data(), count, found, found_distances);
       nearest = std::numeric_limits<double>::max();
