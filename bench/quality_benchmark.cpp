@@ -29,6 +29,7 @@
 #include <cctype>
 #include <cstring>
 #include <limits>
+#include <fstream>
 #include <optional>
 #include <chrono>
 #include <cmath>
@@ -706,7 +707,7 @@ int SkinJointNamed(const Scene& scene, const std::string& name) {
 
 // CesiumMan cloned onto arnaud with its rig stripped; limb joints against the artist's.
 ArnaudResult CesiumOntoArnaudCase(const ReferenceCharacter& cesium, const Scene& arnaud,
-                                  const rigcook::clone::CloneOptions& clone_options) {
+                                  const rigcook::clone::CloneOptions& clone_options, const std::string& out) {
   ArnaudResult result;
   const rigcook::Primitive& skinned = arnaud.meshes[0].primitives[0];
   const Eigen::MatrixXd positions = PositionsOf(skinned);  // world space already: World * IBM is the identity
@@ -761,6 +762,27 @@ ArnaudResult CesiumOntoArnaudCase(const ReferenceCharacter& cesium, const Scene&
     joint.artist = artist[static_cast<size_t>(artist_joint)];
     joint.error_percent = 100 * (joint.cloned - joint.artist).norm() / result.height;
     result.joints.push_back(joint);
+  }
+  // The cloned arnaud posed at a few times of the first clip, as OBJ files
+  // to look at.
+  if (!cloned->animations.empty()) {
+    const rigcook::Animation& clip = cloned->animations[0];
+    float duration = 0;
+    for (const rigcook::Channel& channel : clip.channels) {
+      if (!channel.times.empty()) duration = std::max(duration, channel.times.back());
+    }
+    for (int k = 0; k <= 4; ++k) {
+      const float time_s = duration * static_cast<float>(k) / 4;
+      const std::vector<rigcook::Matrix4> world = rigcook::PoseWorldMatrices(*cloned, &clip, time_s);
+      const std::vector<rigcook::Float3> posed = rigcook::SkinPositions(*cloned, MeshNode(*cloned), 0, world);
+      std::string text;
+      for (const rigcook::Float3& p : posed) text += "v " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+      const std::vector<uint32_t>& faces = cloned->meshes[cloned->nodes[MeshNode(*cloned)].mesh].primitives[0].indices;
+      for (size_t t = 0; t + 2 < faces.size(); t += 3) {
+        text += "f " + std::to_string(faces[t] + 1) + " " + std::to_string(faces[t + 1] + 1) + " " + std::to_string(faces[t + 2] + 1) + "\n";
+      }
+      std::ofstream(out + "/cesium_on_arnaud.posed" + std::to_string(k) + ".obj") << text;
+    }
   }
   std::fprintf(stderr, "quality: cesium_on_arnaud done (%.0f ms)\n", 1e3 * result.clone_seconds);
   return result;
@@ -880,7 +902,7 @@ int main(int argc, char** argv) {
     } else {
       const Scene arnaud = *rigcook::ReadScene(registry, arnaud_path, {}, reporter);
       PrintSkinJoints(arnaud, "arnaud");
-      arnaud_result = CesiumOntoArnaudCase(cesium, arnaud, clone_options);
+      arnaud_result = CesiumOntoArnaudCase(cesium, arnaud, clone_options, out);
     }
   }
 
