@@ -101,6 +101,16 @@ std::vector<bool> BoundaryFlags(const Patch& patch) {
   return fixed;
 }
 
+// Vertices of a patch sharing a face with a boundary (fixed) vertex.
+std::vector<char> NextToBoundary(const Patch& patch, const std::vector<bool>& fixed) {
+  std::vector<char> next(static_cast<size_t>(patch.V.rows()), 0);
+  for (Eigen::Index f = 0; f < patch.F.rows(); ++f) {
+    if (!fixed[patch.F(f, 0)] && !fixed[patch.F(f, 1)] && !fixed[patch.F(f, 2)]) continue;
+    for (int k = 0; k < 3; ++k) next[patch.F(f, k)] = 1;
+  }
+  return next;
+}
+
 struct TracedSurface {
   std::vector<std::vector<int>> loops;
   std::vector<Patch> patches;
@@ -304,12 +314,20 @@ StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
     for (size_t v = 0; v < pair.target.mesh_vertex.size(); ++v) target_local[pair.target.mesh_vertex[v]] = static_cast<int>(v);
     std::vector<int> features;
     std::vector<Eigen::Vector2d> targets;
+    const std::vector<char> reference_at_cut = NextToBoundary(pair.reference, reference_fixed);
+    const std::vector<char> target_at_cut = NextToBoundary(pair.target, target_fixed);
     for (size_t i = 0; i < landmarks.names.size(); ++i) {
       const auto in_reference = reference_local.find(landmarks.reference_vertices[i]);
       const auto in_target = target_local.find(landmarks.target_vertices[i]);
       const bool reference_inside = in_reference != reference_local.end() && !reference_fixed[in_reference->second];
       const bool target_inside = in_target != target_local.end() && !target_fixed[in_target->second];
-      if (reference_inside && target_inside) {
+      if (reference_inside && target_inside &&
+          (reference_at_cut[in_reference->second] || target_at_cut[in_target->second])) {
+        // On the cut's edge the boundary correspondence already holds it, and
+        // the warp could not move it past the boundary vertex beside it.
+        host.Warn("", "landmark '" + landmarks.names[i] + "'",
+                  "lies next to a cut loop; not used for alignment");
+      } else if (reference_inside && target_inside) {
         features.push_back(in_target->second);
         targets.push_back(pair.reference_uv.row(in_reference->second).transpose());
         report.aligned_landmarks.push_back(landmarks.names[i]);
