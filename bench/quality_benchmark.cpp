@@ -30,6 +30,7 @@
 #include <cstring>
 #include <limits>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <chrono>
 #include <cmath>
@@ -504,6 +505,9 @@ rigcook::clone::LandmarkSet SilhouetteLandmarks(const Eigen::MatrixXd& positions
   return set;
 }
 
+// A joint's front or back mark must face the ray within about 60 degrees.
+constexpr double kMinFacing = 0.5;
+
 // CesiumMan marked the way an artist would for the remesh case, from its own
 // skeleton (skin indices as PrintSkinJoints lists them: 0 hips, 2 chest, 7/8
 // shoulders, 9/10 elbows, 11/12 hips, 13/14 knees, 15/16 ankles): the
@@ -520,11 +524,15 @@ bool MarkCesiumLandmarks(const rigcook::Skin& skin, const Eigen::MatrixXd& V, co
   }
   const rigcook::clone::RayCaster caster(V, F);
   const std::vector<Eigen::Vector3d> joints = BindJointPositions(skin);
-  auto exit = [&](int joint, int axis, double sign) -> std::optional<Eigen::Vector3d> {
+  // Where the ray leaves the body, unless it grazes the surface there (a
+  // point on the silhouette, too close to the cut to mark the inside).
+  auto exit = [&](int joint, int axis, double sign, double min_facing) -> std::optional<Eigen::Vector3d> {
     Eigen::Vector3d direction = Eigen::Vector3d::Zero();
     direction[axis] = sign;
     const std::optional<rigcook::clone::RayHit> hit = caster.Cast(joints[static_cast<size_t>(joint)], direction);
     if (!hit || !hit->leaving) return std::nullopt;
+    const Eigen::Vector3d a = V.row(F(hit->face, 0)), b = V.row(F(hit->face, 1)), c = V.row(F(hit->face, 2));
+    if (std::fabs((b - a).cross(c - a).normalized().dot(direction)) < min_facing) return std::nullopt;
     return joints[static_cast<size_t>(joint)] + hit->distance * direction;
   };
   rigcook::clone::LandmarkSet marked = *set;
@@ -552,14 +560,14 @@ bool MarkCesiumLandmarks(const rigcook::Skin& skin, const Eigen::MatrixXd& V, co
       if (marked.IndexOf(anchor.name) < 0) return false;
       continue;
     }
-    const std::optional<Eigen::Vector3d> p = exit(anchor.joint, anchor.axis, anchor.sign);
+    const std::optional<Eigen::Vector3d> p = exit(anchor.joint, anchor.axis, anchor.sign, 0.0);
     if (!p) return false;
     marked.landmarks.push_back({anchor.name, *p});
   }
   marked.cuts = {names};
   for (size_t j = 0; j < joints.size(); ++j) {
     for (const auto& [side, sign] : {std::pair<const char*, double>("front", 1.0), std::pair<const char*, double>("back", -1.0)}) {
-      const std::optional<Eigen::Vector3d> p = exit(static_cast<int>(j), frame.forward, sign);
+      const std::optional<Eigen::Vector3d> p = exit(static_cast<int>(j), frame.forward, sign, kMinFacing);
       if (!p) continue;
       bool crowded = false;
       for (const rigcook::clone::Landmark& landmark : marked.landmarks) crowded |= (landmark.position - *p).norm() < min_gap_m;
@@ -630,31 +638,42 @@ constexpr BodyFrame kCesiumFrame{2, 1, 0, 0.1, 0.02, 0.2, 0.9};
 // arnaud (Y up, facing +Z, its left on +X).
 constexpr BodyFrame kArnaudFrame{1, 0, 2, 0.1, 0.02, 0.3, 1.2};
 
-// CesiumMan remeshed by surface nets: the identity map onto a new topology.
-std::optional<CaseResult> CesiumRemeshCase(const ReferenceCharacter& cesium, double cell_size_m,
-                                           const rigcook::clone::CloneOptions& clone_options) {
+// CesiumMan moved by a smooth map (the identity, or a body warp) and remeshed
+// by surface nets onto a new topology. The target surface is the mesh of the
+// mapped vertices, so a point at barycentric weights w of mapped triangle t
+// has its pre-image at w in triangle t; joints and landmarks are mapped too.
+using PointMap = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
+
+std::optional<CaseResult> CesiumCase(const std::string& name, const ReferenceCharacter& cesium, const PointMap& map,
+                                     double cell_size_m, const rigcook::clone::CloneOptions& clone_options) {
   const rigcook::Primitive& body = cesium.scene.meshes[0].primitives[0];
-  const Eigen::MatrixXd V = PositionsOf(body);
+  const Eigen::MatrixXd original = PositionsOf(body);
+  Eigen::MatrixXd V(original.rows(), 3);
+  for (Eigen::Index v = 0; v < V.rows(); ++v) V.row(v) = map(original.row(v).transpose()).transpose();
   Eigen::MatrixXi F(static_cast<Eigen::Index>(body.triangle_count()), 3);
   for (size_t t = 0; t < body.triangle_count(); ++t) {
     for (int k = 0; k < 3; ++k) F(static_cast<Eigen::Index>(t), k) = static_cast<int>(body.indices[3 * t + k]);
   }
   const auto start = std::chrono::steady_clock::now();
   const rigcook::bench::RemeshedSurface remeshed = rigcook::bench::RemeshSurface(V, F, cell_size_m);
-  std::fprintf(stderr, "quality: cesium_remesh: %d vertices, %d triangles at %.1f cm cells (%.0f ms)\n",
+  std::fprintf(stderr, "quality: %s: %d vertices, %d triangles at %.1f cm cells (%.0f ms)\n", name.c_str(),
                static_cast<int>(remeshed.vertices.rows()), static_cast<int>(remeshed.triangles.rows()), 100 * cell_size_m,
                1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   std::vector<uint32_t> indices;
   for (Eigen::Index t = 0; t < remeshed.triangles.rows(); ++t) {
     for (int k = 0; k < 3; ++k) indices.push_back(static_cast<uint32_t>(remeshed.triangles(t, k)));
   }
-  const Scene target = StaticScene("cesium_man_remeshed", remeshed.vertices, indices);
+  const Scene target = StaticScene("cesium_man_" + name, remeshed.vertices, indices);
   CaseTruth truth;
   truth.height = BoxHeight(remeshed.vertices, cesium.up_axis);
-  truth.joints = BindJointPositions(cesium.scene.skins[0]);
-  truth.pre_images = remeshed.vertices;
+  for (const Eigen::Vector3d& joint : BindJointPositions(cesium.scene.skins[0])) truth.joints.push_back(map(joint));
+  truth.pre_images.resize(remeshed.vertices.rows(), 3);
   for (Eigen::Index v = 0; v < remeshed.vertices.rows(); ++v) {
     const int t = remeshed.source_triangle[static_cast<size_t>(v)];
+    truth.pre_images.row(v).setZero();
+    for (int k = 0; k < 3; ++k) {
+      truth.pre_images.row(v) += remeshed.barycentric(v, k) * original.row(body.indices[3 * static_cast<size_t>(t) + k]);
+    }
     std::map<uint32_t, float> blend;
     for (int k = 0; k < 3; ++k) {
       const uint32_t corner = body.indices[3 * static_cast<size_t>(t) + k];
@@ -670,10 +689,11 @@ std::optional<CaseResult> CesiumRemeshCase(const ReferenceCharacter& cesium, dou
     rigcook::ReduceInfluences(joints.data(), weights.data(), joints.size(), 0, &influences.joints, &influences.weights);
     truth.influences.push_back(influences);
   }
-  // The remesh is the identity map: the same landmark positions on both.
+  // The landmarks where the map puts them.
   rigcook::clone::LandmarkSet target_landmarks = cesium.landmarks;
-  target_landmarks.file = "cesium_remesh.landmarks.json";
-  return EvaluateCase("cesium_rem", cesium, target, target_landmarks, truth, clone_options);
+  target_landmarks.file = "cesium_" + name + ".landmarks.json";
+  for (rigcook::clone::Landmark& landmark : target_landmarks.landmarks) landmark.position = map(landmark.position);
+  return EvaluateCase("cesium_" + name, cesium, target, target_landmarks, truth, clone_options);
 }
 
 struct LimbJointError {
@@ -894,9 +914,22 @@ int main(int argc, char** argv) {
                              0.03, &marked.landmarks)) {
       std::fprintf(stderr, "quality: CesiumMan's joint landmarks could not all be placed; the remesh case uses the silhouette six\n");
     }
-    std::optional<CaseResult> remesh = CesiumRemeshCase(marked, cesium_cell_size_m, clone_options);
-    if (remesh) results.push_back(*remesh);
-    else std::printf("\ncesium_rem: FAILED (CloneRig error above)\n");
+    // The procedural body warps act in the humanoid's frame (Y up, facing +Z,
+    // 1.75 m tall): CesiumMan (Z up, facing +X) is carried there and back.
+    // Only their trunk stage (heights, widths and depths by height band): the
+    // arm stage stretches along x, an arm's length only in a T-pose, and would
+    // push CesiumMan's hanging hands into its thighs.
+    const double scale = 1.75 / BoxHeight(cesium_positions, cesium.up_axis);
+    const auto to_humanoid = [scale](const Eigen::Vector3d& p) { return Eigen::Vector3d(scale * p.y(), scale * p.z(), scale * p.x()); };
+    const auto from_humanoid = [scale](const Eigen::Vector3d& q) { return Eigen::Vector3d(q.z() / scale, q.x() / scale, q.y() / scale); };
+    for (const std::string& warp_name : {std::string("remesh"), std::string("tall_thin"), std::string("heavy"), std::string("child")}) {
+      procedural::BodyWarp warp = *procedural::MakeBodyWarp(warp_name);
+      if (warp.stages.size() == 2) warp.stages.erase(warp.stages.begin());  // arm stage, then trunk stage
+      const PointMap map = [&](const Eigen::Vector3d& p) { return from_humanoid(warp.Apply(to_humanoid(p))); };
+      std::optional<CaseResult> result = CesiumCase(warp_name, marked, map, cesium_cell_size_m, clone_options);
+      if (result) results.push_back(*result);
+      else std::printf("\ncesium_%s: FAILED (CloneRig error above)\n", warp_name.c_str());
+    }
     if (!std::filesystem::exists(arnaud_path)) {
       std::fprintf(stderr, "quality: %s is absent; skipping the CesiumMan onto arnaud case\n", arnaud_path.c_str());
     } else {
@@ -908,24 +941,24 @@ int main(int argc, char** argv) {
 
   std::printf("\nrig cloning quality (%% of target height; weights: mean 0.5*L1); humanoid reference %d vertices\n",
               static_cast<int>(reference_positions.rows()));
-  std::printf("%-11s %6s | %-33s | %-33s | %6s %6s | %s\n", "case", "verts", "rigcook: joint mean/max  weight", "baseline: joint mean/max  weight", "folds", "resid", "clone ms");
+  std::printf("%-16s %6s | %-33s | %-33s | %6s %6s | %s\n", "case", "verts", "rigcook: joint mean/max  weight", "baseline: joint mean/max  weight", "folds", "resid", "clone ms");
   for (const CaseResult& r : results) {
-    std::printf("%-11s %6d | %7.3f %7.3f %8.4f          | %7.3f %7.3f %8.4f          | %6d %6.0e | %.0f\n", r.name.c_str(), r.vertices,
+    std::printf("%-16s %6d | %7.3f %7.3f %8.4f          | %7.3f %7.3f %8.4f          | %6d %6.0e | %.0f\n", r.name.c_str(), r.vertices,
                 r.clone.joint_mean, r.clone.joint_max, r.clone.weight_mean, r.baseline.joint_mean, r.baseline.joint_max,
                 r.baseline.weight_mean, r.foldovers, r.residual, 1e3 * r.clone_seconds);
   }
   std::printf("\nanimated vertex error (%% of height), rigcook vs baseline\n");
-  std::printf("%-11s | %-26s | %-26s | %s\n", "case", "rigcook mean / p95 / max", "baseline mean / p95 / max", "ratio mean, p95");
+  std::printf("%-16s | %-26s | %-26s | %s\n", "case", "rigcook mean / p95 / max", "baseline mean / p95 / max", "ratio mean, p95");
   for (const CaseResult& r : results) {
-    std::printf("%-11s | %7.3f %7.3f %8.3f   | %7.3f %7.3f %8.3f   | %5.2fx %5.2fx\n", r.name.c_str(), r.clone.animated_mean,
+    std::printf("%-16s | %7.3f %7.3f %8.3f   | %7.3f %7.3f %8.3f   | %5.2fx %5.2fx\n", r.name.c_str(), r.clone.animated_mean,
                 r.clone.animated_p95, r.clone.animated_max, r.baseline.animated_mean, r.baseline.animated_p95,
                 r.baseline.animated_max, r.baseline.animated_mean / std::max(1e-12, r.clone.animated_mean),
                 r.baseline.animated_p95 / std::max(1e-12, r.clone.animated_p95));
   }
   std::printf("\ncorrespondence error against the known pre-images (%% of height)\n");
-  std::printf("%-11s | %s\n", "case", "mean / p95 / max");
+  std::printf("%-16s | %s\n", "case", "mean / p95 / max");
   for (const CaseResult& r : results) {
-    std::printf("%-11s | %7.3f %7.3f %8.3f\n", r.name.c_str(), r.correspondence_mean, r.correspondence_p95, r.correspondence_max);
+    std::printf("%-16s | %7.3f %7.3f %8.3f\n", r.name.c_str(), r.correspondence_mean, r.correspondence_p95, r.correspondence_max);
   }
   if (arnaud_result) PrintArnaud(*arnaud_result);
   std::printf("\nfiles in %s\n", out.c_str());
