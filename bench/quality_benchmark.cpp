@@ -5,7 +5,7 @@
 //                                   [--variant-cell-size M] [--out DIR] [--boundary-smoothing N]
 //                                   [--silhouette-floor F] [--chi-weight W]
 //                                   [--cesium-cell-size M] [--no-real-assets] [--plane-weight W]
-//                                   [--refine-ratio R] [--cesium-silhouette-only] [--landmark-fit-sigma S] [--landmark-fit-count K] [--exact-landmarks 0|1]
+//                                   [--refine-ratio R] [--refine-floor F] [--cesium-silhouette-only] [--landmark-fit-sigma S] [--landmark-fit-count K] [--exact-landmarks 0|1]
 //                                   [--warp-reference 0|1] [--warp-stiffness S] [--guide-cut 0|1]
 //
 // The flags after --out set CloneOptions for trying settings; with the
@@ -840,6 +840,7 @@ int main(int argc, char** argv) {
   clone_options.correspondence.guide_reference_cut = Argument(argc, argv, "--guide-cut", "1") == "1";
   clone_options.warp_stiffness = std::stod(Argument(argc, argv, "--warp-stiffness", std::to_string(clone_options.warp_stiffness)));
   clone_options.refine_ratio = std::stod(Argument(argc, argv, "--refine-ratio", std::to_string(clone_options.refine_ratio)));
+  clone_options.refine_floor = std::stod(Argument(argc, argv, "--refine-floor", std::to_string(clone_options.refine_floor)));
   clone_options.exact_landmarks = Argument(argc, argv, "--exact-landmarks", "1") == "1";
   clone_options.landmark_fit_sigma =
       std::stod(Argument(argc, argv, "--landmark-fit-sigma", std::to_string(clone_options.landmark_fit_sigma)));

@@ -210,7 +210,8 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
     CharacterSurface& coarse = reference_coarser ? reference_surface : target_surface;
     const double fine_edge = MeanEdgeLength(reference_coarser ? target_surface : reference_surface);
     int& refinements = reference_coarser ? reference_refinements : target_refinements;
-    while (refinements < kMaxRefinements && MeanEdgeLength(coarse) > options.refine_ratio * fine_edge) {
+    while (refinements < kMaxRefinements && MeanEdgeLength(coarse) > options.refine_ratio * fine_edge &&
+           MeanEdgeLength(coarse) > options.refine_floor * coarse.diagonal) {
       Refine(&coarse);
       ++refinements;
     }

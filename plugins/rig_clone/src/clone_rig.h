@@ -25,8 +25,14 @@ struct CloneOptions {
   CorrespondenceOptions correspondence;
   double max_landmark_distance = 0.05;  // landmark snap limit, fraction of the bounding-box diagonal
   // The coarser surface is subdivided (midpoints, so its shape is kept) while
-  // its mean edge is longer than this times the other's; 0 never refines.
+  // its mean edge is longer than refine_ratio times the other's and than
+  // refine_floor of its bounding-box diagonal; refine_ratio 0 never refines.
+  // Finer than the floor the two maps agree well within the quality targets:
+  // on a 93.5k-vertex target, refining the 10k reference a second time (to
+  // 160k) changed joint error from 0.085% to 0.088% of height and doubled the
+  // time.
   double refine_ratio = 1.0;
+  double refine_floor = 0.005;
   // Each landmark's closest surface point becomes a vertex (the face or edge
   // under it is split), so landmarks between vertices correspond exactly; off,
   // a landmark is its nearest vertex.
