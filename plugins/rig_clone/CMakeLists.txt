@@ -19,6 +19,7 @@ add_library(rigcook_rig_clone_core STATIC
   src/geometry/ray_caster.cpp
   src/geometry/relax_foldovers.cpp
   src/geometry/shortest_paths.cpp
+  src/geometry/stitch_boundaries.cpp
   src/geometry/subdivide_midpoints.cpp
   src/geometry/surface_topology.cpp
   src/geometry/weld_vertices.cpp)

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "geometry/mesh_connectivity.h"
+#include "geometry/stitch_boundaries.h"
 #include "geometry/surface_topology.h"
 
 namespace rigcook::clone {
@@ -10,6 +11,8 @@ namespace {
 
 // Welding merges positions closer than this fraction of the bounding-box diagonal.
 constexpr double kWeldFraction = 1e-6;
+// Open boundaries of separate parts closer than this fraction of the diagonal are stitched.
+constexpr double kStitchFraction = 0.01;
 
 // Appends a primitive's triangles and vertices (through `transform`).
 void Append(const Primitive& primitive, const Matrix4& transform, int node, int mesh, int index,
@@ -55,23 +58,47 @@ Status Finish(const std::vector<Eigen::Vector3d>& positions,
     return InvalidInput(file, "mesh", std::to_string(connectivity.non_manifold_edge_count()) +
                                           " non-manifold edges (an edge shared by 3 or more faces)");
   }
-  std::vector<int> part = FaceComponents(connectivity, welded.F, &surface->part_count);
+  // Parts whose open boundaries lie against each other become one surface
+  // through bridge strips (temporary fill, like the hole fans below).
+  int input_parts = 0;
+  const std::vector<int> input_part = FaceComponents(connectivity, welded.F, &input_parts);
+  StitchResult stitched;
+  if (input_parts > 1) stitched = StitchOpenBoundaries(welded.V, welded.F, input_part, kStitchFraction * surface->diagonal);
+  surface->stitched_seams = static_cast<int>(stitched.seams.size());
+  Eigen::MatrixXi all_F(welded.F.rows() + stitched.bridge_faces.rows(), 3);
+  all_F.topRows(welded.F.rows()) = welded.F;
+  all_F.bottomRows(stitched.bridge_faces.rows()) = stitched.bridge_faces;
+  const MeshConnectivity all_connectivity(welded_count, all_F);
+  if (all_connectivity.non_manifold_edge_count() > 0) {
+    // A strip never shares an edge with a part, but keep the guarantee cheap to check.
+    return InvalidInput(file, "mesh", "stitching the separate parts made non-manifold edges");
+  }
+  std::vector<int> part = FaceComponents(all_connectivity, all_F, &surface->part_count);
   std::vector<int> faces_per_part(surface->part_count, 0);
-  for (int p : part) ++faces_per_part[p];
+  for (int f = 0; f < welded.F.rows(); ++f) ++faces_per_part[part[f]];
   const int main_part = static_cast<int>(std::max_element(faces_per_part.begin(), faces_per_part.end()) -
                                          faces_per_part.begin());
+  if (!stitched.seams.empty()) {
+    double widest = 0;
+    for (const StitchedSeam& seam : stitched.seams) widest = std::max(widest, seam.gap);
+    host.Info(file, "mesh", std::to_string(stitched.seams.size()) +
+                                " seams between separate parts stitched temporarily for cutting (widest gap " +
+                                std::to_string(100 * widest / surface->diagonal) + "% of the diagonal)");
+  }
   if (surface->part_count > 1) {
     host.Warn(file, "mesh", std::to_string(surface->part_count - 1) +
                                 " separate parts besides the main body; they take their weights "
                                 "from the nearest point of the body");
   }
-  std::vector<Eigen::Vector3i> main_faces;
+  std::vector<Eigen::Vector3i> main_faces, bridges;
   surface->on_main_body.assign(welded_count, 0);
-  for (int f = 0; f < welded.F.rows(); ++f) {
+  for (Eigen::Index f = 0; f < all_F.rows(); ++f) {
     if (part[f] != main_part) continue;
-    main_faces.push_back(welded.F.row(f));
-    for (int k = 0; k < 3; ++k) surface->on_main_body[welded.F(f, k)] = 1;
+    (f < welded.F.rows() ? main_faces : bridges).push_back(all_F.row(f));
+    for (int k = 0; k < 3; ++k) surface->on_main_body[all_F(f, k)] = 1;
   }
+  const size_t real_face_count = main_faces.size();
+  main_faces.insert(main_faces.end(), bridges.begin(), bridges.end());
   Eigen::MatrixXi main_F(static_cast<Eigen::Index>(main_faces.size()), 3);
   for (size_t f = 0; f < main_faces.size(); ++f) main_F.row(static_cast<Eigen::Index>(f)) = main_faces[f];
   const MeshConnectivity main_connectivity(welded_count, main_F);
@@ -98,7 +125,7 @@ Status Finish(const std::vector<Eigen::Vector3d>& positions,
   if (!holes.empty()) {
     host.Info(file, "mesh", std::to_string(holes.size()) + " holes closed temporarily for cutting");
   }
-  surface->fill_face_begin = static_cast<int>(main_faces.size());
+  surface->fill_face_begin = static_cast<int>(real_face_count);
   surface->F.resize(static_cast<Eigen::Index>(main_faces.size() + fill.size()), 3);
   surface->F.topRows(main_F.rows()) = main_F;
   for (size_t f = 0; f < fill.size(); ++f) surface->F.row(main_F.rows() + static_cast<Eigen::Index>(f)) = fill[f];

@@ -1,8 +1,10 @@
 // The surface a character presents to the cloning pipeline: every primitive's
-// vertices in the character's bind space, welded into one mesh, its main body
-// (largest connected part) closed with temporary fill triangles so that the
-// cut patches can be disks, and the small separate parts (eyes, teeth) set
-// aside to take their weights from the main body afterwards.
+// vertices in the character's bind space, welded into one mesh; separate parts
+// whose open boundaries lie against each other stitched with temporary strips
+// (stitch_boundaries.h); its main body (largest connected part) closed with
+// temporary fill triangles so that the cut patches can be disks; and the small
+// separate parts (eyes, teeth) set aside to take their weights from the main
+// body afterwards.
 #pragma once
 
 #include <string>
@@ -42,7 +44,8 @@ struct CharacterSurface {
   int fill_face_begin = 0;                  // F rows from here on are temporary fill
   std::vector<InsertedVertex> inserted;     // rows of V after the fill centres, in order
   std::vector<char> on_main_body;          // per welded vertex
-  int part_count = 0;
+  int stitched_seams = 0;                  // boundary pairs of separate parts bridged by fill strips
+  int part_count = 0;                      // after stitching
   double diagonal = 0;                     // bounding-box diagonal
 };
 

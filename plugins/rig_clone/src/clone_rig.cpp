@@ -400,6 +400,7 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
                             {"nearest_vertices", weight_report.nearest_vertices}};
     (*report)["root_motion_scale"] = placement.root_motion_scale;
     (*report)["target_parts"] = target_surface.part_count;
+    (*report)["target_stitched_seams"] = target_surface.stitched_seams;
     (*report)["target_filled_holes"] = target_surface.filled_holes;
     (*report)["refinements"] = {{"reference", reference_refinements}, {"target", target_refinements}};
   }

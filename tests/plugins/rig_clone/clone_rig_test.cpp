@@ -280,5 +280,113 @@ TEST(CloneRig, ProceduralVariantsMeetTheJointTargets) {
   }
 }
 
+// A head modelled apart: the heavy variant cut at the neck into two
+// primitives, the head's rim pulled 1 mm into the neck hole so that welding
+// cannot join them. Stitching must make one body again, so every vertex is
+// interpolated and the rig comes out as it does on the whole body.
+Scene SplitAtHeight(const Scene& whole, double height) {
+  Scene split = whole;
+  const Primitive& body = whole.meshes[0].primitives[0];
+  Primitive parts[2];
+  std::vector<int> remap[2];
+  for (int p = 0; p < 2; ++p) remap[p].assign(body.vertex_count(), -1);
+  for (size_t t = 0; t < body.triangle_count(); ++t) {
+    double y = 0;
+    for (int k = 0; k < 3; ++k) y += body.positions[body.indices[3 * t + k]][1] / 3.0;
+    const int p = y > height ? 1 : 0;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = body.indices[3 * t + k];
+      if (remap[p][v] < 0) {
+        remap[p][v] = static_cast<int>(parts[p].positions.size());
+        parts[p].positions.push_back(body.positions[v]);
+        if (!body.normals.empty()) parts[p].normals.push_back(body.normals[v]);
+        if (!body.texcoords.empty()) parts[p].texcoords.push_back(body.texcoords[v]);
+      }
+      parts[p].indices.push_back(static_cast<uint32_t>(remap[p][v]));
+    }
+  }
+  // The head's vertices shared with the body (its rim) move 1 mm towards the neck's axis.
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  std::vector<size_t> rim;
+  for (size_t v = 0; v < body.vertex_count(); ++v) {
+    if (remap[0][v] >= 0 && remap[1][v] >= 0) {
+      rim.push_back(v);
+      centre += Eigen::Vector3d(body.positions[v][0], body.positions[v][1], body.positions[v][2]);
+    }
+  }
+  EXPECT_GT(rim.size(), 8u);
+  centre /= static_cast<double>(rim.size());
+  for (size_t v : rim) {
+    Float3& q = parts[1].positions[remap[1][v]];
+    Eigen::Vector3d inward(centre.x() - q[0], 0, centre.z() - q[2]);
+    inward = 0.001 * inward.normalized();
+    q = {static_cast<float>(q[0] + inward.x()), q[1], static_cast<float>(q[2] + inward.z())};
+  }
+  for (Primitive& part : parts) part.material = body.material;
+  split.meshes[0].primitives = {parts[0], parts[1]};
+  return split;
+}
+
+TEST(CloneRig, AHeadModelledApartIsStitchedToTheBody) {
+  procedural::HumanoidFilesOptions files;
+  files.reference_meshing.cell_size_m = 0.025;
+  files.variant_meshing.cell_size_m = 0.03;
+  files.variants = {"heavy"};
+  const std::string folder = testing::ScratchPath("humanoids_split");
+  std::string error;
+  ASSERT_TRUE(procedural::WriteHumanoidFiles(files, folder, &error)) << error;
+  Loaded loaded;
+  const Scene reference = loaded.Read(folder + "/reference.gltf");
+  const Scene whole = loaded.Read(folder + "/heavy.obj");
+  ASSERT_EQ(whole.meshes.size(), 1u);
+  ASSERT_EQ(whole.meshes[0].primitives.size(), 1u);
+  const json truth = json::parse(testing::ReadFileBytes(folder + "/heavy.truth.json"));
+  const std::vector<double> neck = truth["joints"].at("neck").get<std::vector<double>>();
+  const std::vector<double> head = truth["joints"].at("head").get<std::vector<double>>();
+  const Scene split = SplitAtHeight(whole, 0.5 * (neck[1] + head[1]));
+  StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");
+  StatusOr<LandmarkSet> target_landmarks = ReadLandmarks(folder + "/heavy.landmarks.json");
+  ASSERT_TRUE(reference_landmarks.ok() && target_landmarks.ok());
+
+  plugin::Host host(nullptr);
+  json whole_report, split_report;
+  StatusOr<Scene> from_whole = CloneRig(reference, whole, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &whole_report);
+  StatusOr<Scene> from_split = CloneRig(reference, split, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &split_report);
+  ASSERT_TRUE(from_whole.ok()) << from_whole.status().message();
+  ASSERT_TRUE(from_split.ok()) << from_split.status().message();
+  EXPECT_EQ(split_report["target_stitched_seams"], 1) << split_report.dump(2);
+  EXPECT_EQ(split_report["target_parts"], 1);
+  EXPECT_EQ(split_report["target_filled_holes"], 0) << "the neck hole and the head's rim close each other";
+  EXPECT_EQ(split_report["weights"]["nearest_vertices"], 0) << "the head is interpolated, not copied";
+  EXPECT_EQ(split_report["foldovers"], 0);
+  ASSERT_TRUE(from_split->Validate().ok());
+  ASSERT_EQ(from_split->meshes[0].primitives.size(), 2u) << "the target's own primitives are kept";
+
+  // The rig agrees with the whole body's to within 0.1% of the height.
+  const JointScore whole_score = ScoreJoints(*from_whole, truth);
+  const JointScore split_score = ScoreJoints(*from_split, truth);
+  std::printf("joint error mean/max %% of height: whole %.3f/%.3f, split %.3f/%.3f\n", whole_score.mean,
+              whole_score.max, split_score.mean, split_score.max);
+  EXPECT_LT(split_score.mean, whole_score.mean + 0.1);
+  EXPECT_LT(split_score.max, whole_score.max + 0.1);
+  // Head weights: the head vertices come back with the head joint dominant.
+  const Skin& skin = from_split->skins[0];
+  int head_joint = -1;
+  for (size_t j = 0; j < skin.joints.size(); ++j) {
+    if (from_split->nodes[skin.joints[j]].name == "head") head_joint = static_cast<int>(j);
+  }
+  ASSERT_GE(head_joint, 0);
+  const Primitive& head_part = from_split->meshes[0].primitives[1];
+  int head_dominated = 0;
+  for (size_t v = 0; v < head_part.vertex_count(); ++v) {
+    if (head_part.positions[v][1] < head[1]) continue;  // above the head joint: all head
+    ++head_dominated;
+    EXPECT_EQ(head_part.joints[v][0] == head_joint ? 1 : 0, 1) << "vertex " << v;
+  }
+  EXPECT_GT(head_dominated, 20);
+  const std::string output = testing::OutputPath("humanoid_heavy_split_head.glb");
+  ASSERT_TRUE(WriteSceneAtomically(loaded.registry, *from_split, output, {}, loaded.reporter).ok());
+}
+
 }  // namespace
 }  // namespace rigcook::clone
