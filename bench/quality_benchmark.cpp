@@ -6,7 +6,7 @@
 //                                   [--silhouette-floor F] [--chi-weight W]
 //                                   [--cesium-cell-size M] [--no-real-assets] [--plane-weight W]
 //                                   [--refine-ratio R] [--refine-floor F] [--cesium-silhouette-only] [--landmark-fit-sigma S] [--landmark-fit-count K] [--exact-landmarks 0|1]
-//                                   [--warp-reference 0|1] [--warp-stiffness S] [--guide-cut 0|1]
+//                                   [--warp-reference 0|1] [--warp-stiffness S] [--guide-cut 0|1] [--project-boundary 0|1]
 //
 // The flags after --out set CloneOptions for trying settings; with the
 // environment variable RIGCOOK_QUALITY_DEBUG set, per-joint offsets and the
@@ -215,6 +215,14 @@ Scores Score(const Scene& rigged, const Scene& truth_scene, const CaseTruth& tru
           d[k] = (moved[v][k] - world[root][12 + k]) - (expected[v][k] - truth_world[root][12 + k]);
         }
         errors.push_back(100 * d.norm() / truth.height);
+        if (std::getenv("RIGCOOK_QUALITY_DEBUG") && errors.back() > 2.0) {
+          std::fprintf(stderr, "debug animated vertex %zu at (%.3f %.3f %.3f) clip %zu step %d error %.2f%%; cloned", v,
+                       cloned.positions[v][0], cloned.positions[v][1], cloned.positions[v][2], a, step, errors.back());
+          for (int k = 0; k < 4; ++k) std::fprintf(stderr, " %d:%.2f", cloned.joints[v][k], cloned.weights[v][k]);
+          std::fprintf(stderr, " exact");
+          for (int k = 0; k < 4; ++k) std::fprintf(stderr, " %d:%.2f", exact.joints[v][k], exact.weights[v][k]);
+          std::fprintf(stderr, "\n");
+        }
       }
     }
   }
@@ -421,6 +429,9 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
     return std::nullopt;
   }
   result.foldovers = report["foldovers"].get<int>();
+  if (std::getenv("RIGCOOK_QUALITY_DEBUG")) {
+    std::fprintf(stderr, "debug %s reference_warp %s\n", name.c_str(), report.value("reference_warp", Json()).dump().c_str());
+  }
   result.residual = report["max_landmark_residual"].get<double>();
   // The correspondence alone, against the known pre-images.
   std::vector<double> errors;
@@ -838,6 +849,7 @@ int main(int argc, char** argv) {
       std::stod(Argument(argc, argv, "--silhouette-floor", std::to_string(clone_options.correspondence.silhouette_floor)));
   clone_options.warp_reference_metric = Argument(argc, argv, "--warp-reference", "1") == "1";
   clone_options.correspondence.guide_reference_cut = Argument(argc, argv, "--guide-cut", "1") == "1";
+  clone_options.correspondence.project_reference_boundary = Argument(argc, argv, "--project-boundary", "1") == "1";
   clone_options.warp_stiffness = std::stod(Argument(argc, argv, "--warp-stiffness", std::to_string(clone_options.warp_stiffness)));
   clone_options.refine_ratio = std::stod(Argument(argc, argv, "--refine-ratio", std::to_string(clone_options.refine_ratio)));
   clone_options.refine_floor = std::stod(Argument(argc, argv, "--refine-floor", std::to_string(clone_options.refine_floor)));

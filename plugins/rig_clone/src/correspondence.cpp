@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <map>
+#include <cmath>
 
 #include <Eigen/SVD>
 
@@ -71,6 +73,84 @@ std::vector<double> AnchorFractions(const Patch& patch, const Eigen::MatrixXd& s
     fractions.push_back(cumulative[offset] / cumulative[boundary]);
   }
   return fractions;
+}
+
+// The reference's boundary placed by projection onto the target's: when the
+// reference lies on the target (warped into its space), each reference
+// boundary vertex takes the circle angle of its closest point on the target's
+// boundary between the same two anchors, so both boundaries agree where they
+// lie, not only in proportion of length (arc length slides along a path whose
+// zigzag differs between the two meshes). Angles are kept strictly increasing
+// between anchors; a segment where projection cannot keep them so keeps its
+// arc-length placement. Returns the number of segments that fell back.
+int ProjectBoundaryOntoTarget(const Patch& reference, const std::vector<int>& reference_slots, const Patch& target,
+                              const std::vector<int>& target_slots, const Eigen::MatrixXd& target_placed,
+                              Eigen::MatrixXd* reference_placed) {
+  const Eigen::Index n = reference.boundary.size(), m = target.boundary.size();
+  const int anchors = static_cast<int>(reference_slots.size());
+  if (anchors == 0 || n == 0 || m == 0) return 0;
+  // Unwrapped target angles along the loop from its first anchor.
+  std::vector<double> target_angle(static_cast<size_t>(m) + 1);
+  const Eigen::Index target_start = target_slots[0];
+  double previous = std::atan2(target_placed(target_start, 1), target_placed(target_start, 0));
+  target_angle[0] = previous;
+  for (Eigen::Index i = 1; i <= m; ++i) {
+    const Eigen::Index slot = (target_start + i) % m;
+    double angle = std::atan2(target_placed(slot, 1), target_placed(slot, 0));
+    while (angle <= previous - M_PI) angle += 2 * M_PI;
+    while (angle > previous + M_PI) angle -= 2 * M_PI;
+    target_angle[static_cast<size_t>(i)] = angle;
+    previous = angle;
+  }
+  auto offset_in_target = [&](int slot) { return ((slot - target_start) % m + m) % m; };
+  int fell_back = 0;
+  std::vector<double> angles;
+  for (int k = 0; k < anchors; ++k) {
+    const bool last = k + 1 == anchors;
+    const Eigen::Index r_begin = reference_slots[k];
+    Eigen::Index r_steps = ((reference_slots[last ? 0 : k + 1] - r_begin) % n + n) % n;
+    if (r_steps == 0) r_steps = n;
+    const Eigen::Index t_begin = offset_in_target(target_slots[k]);
+    Eigen::Index t_end = last ? m : offset_in_target(target_slots[k + 1]);
+    if (t_end <= t_begin) t_end += m;
+    if (t_end > m) return fell_back;  // anchors out of order: keep the arc-length placement
+    const double start_angle = target_angle[static_cast<size_t>(t_begin)];
+    const double end_angle = target_angle[static_cast<size_t>(t_end)];
+    const double span = end_angle - start_angle;
+    if (!(span > 0)) {
+      ++fell_back;
+      continue;
+    }
+    const double gap = 1e-4 * span / static_cast<double>(r_steps);
+    angles.assign(static_cast<size_t>(r_steps), start_angle);
+    bool ok = true;
+    for (Eigen::Index step = 1; step < r_steps && ok; ++step) {
+      const Eigen::Vector3d p = reference.V.row(reference.boundary[(r_begin + step) % n]).transpose();
+      double best = std::numeric_limits<double>::infinity(), best_angle = start_angle;
+      for (Eigen::Index j = t_begin; j < t_end; ++j) {
+        const Eigen::Vector3d a = target.V.row(target.boundary[(target_start + j) % m]).transpose();
+        const Eigen::Vector3d b = target.V.row(target.boundary[(target_start + j + 1) % m]).transpose();
+        const Eigen::Vector3d ab = b - a;
+        const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+        const double d = (a + t * ab - p).squaredNorm();
+        if (d < best) {
+          best = d;
+          best_angle = target_angle[static_cast<size_t>(j)] + t * (target_angle[static_cast<size_t>(j + 1)] - target_angle[static_cast<size_t>(j)]);
+        }
+      }
+      angles[static_cast<size_t>(step)] = std::max(best_angle, angles[static_cast<size_t>(step - 1)] + gap);
+      ok = angles[static_cast<size_t>(step)] < end_angle - gap;
+    }
+    if (!ok) {
+      ++fell_back;
+      continue;
+    }
+    for (Eigen::Index step = 1; step < r_steps; ++step) {
+      const double angle = angles[static_cast<size_t>(step)];
+      reference_placed->row((r_begin + step) % n) << std::cos(angle), std::sin(angle);
+    }
+  }
+  return fell_back;
 }
 
 // Patch positions with the boundary loop smoothed along itself (anchors held):
@@ -280,10 +360,14 @@ StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
     for (size_t k = 0; k < reference_fractions.size(); ++k) {
       angles.push_back(M_PI * (reference_fractions[k] + target_fractions[k]));
     }
-    const Eigen::MatrixXd reference_boundary =
+    Eigen::MatrixXd reference_boundary =
         PlaceBoundaryOnCircle(reference_smoothed, pair.reference.boundary, reference_slots, angles);
     const Eigen::MatrixXd target_boundary =
         PlaceBoundaryOnCircle(target_smoothed, pair.target.boundary, target_slots, angles);
+    if (options.reference_in_target_space && options.project_reference_boundary) {
+      ProjectBoundaryOntoTarget(pair.reference, reference_slots, pair.target, target_slots, target_boundary,
+                                &reference_boundary);
+    }
     RIGCOOK_ASSIGN_OR_RETURN(auto reference_solver,
                              ConformalMapSolver::Create(pair.reference.V, pair.reference.F,
                                                         pair.reference.boundary, options.conformal));

@@ -36,6 +36,9 @@ struct CorrespondenceOptions {
   // onto its landmarks); then its cut can follow the target's.
   bool reference_in_target_space = false;
   bool guide_reference_cut = true;
+  // With the reference in the target's space: its boundary takes the angles of
+  // its closest points on the target's boundary, rather than its own arc length.
+  bool project_reference_boundary = true;
 };
 
 // What happened to one pair of patches, for the report.
