@@ -410,6 +410,33 @@ bool HasFlag(int argc, char** argv, const std::string& flag) {
 // Clones the reference onto a target with known truth and scores the clone,
 // the correspondence and the closest-point baseline. Returns nullopt (after
 // printing the clone's error) when cloning fails.
+// Every case's clone is cooked to OUT/NAME.cooked.glb (Draco, the output
+// contract) and read back, as `rigcook clone` would write it, so that each
+// case's file can be validated (scripts/validate_gltf.mjs) and loaded.
+struct CookedFiles {
+  rigcook::PluginRegistry* registry = nullptr;
+  std::string folder;
+  int written = 0, failed = 0;
+};
+CookedFiles g_cooked;
+
+void CookAndReadBack(const std::string& name, const Scene& cloned) {
+  if (!g_cooked.registry) return;
+  rigcook::Reporter reporter;
+  const std::string path = g_cooked.folder + "/" + name + ".cooked.glb";
+  rigcook::Status written = rigcook::WriteSceneAtomically(*g_cooked.registry, cloned, path, {}, reporter);
+  rigcook::StatusOr<Scene> back = written.ok() ? rigcook::ReadScene(*g_cooked.registry, path, {}, reporter)
+                                               : rigcook::StatusOr<Scene>(written);
+  if (!back.ok() || !back->source.draco_compressed || back->skins.size() != cloned.skins.size() ||
+      back->animations.size() != cloned.animations.size()) {
+    std::fprintf(stderr, "quality: %s: the cooked file %s did not write and read back: %s\n", name.c_str(), path.c_str(),
+                 back.ok() ? "skins, clips or compression differ" : back.status().message().c_str());
+    ++g_cooked.failed;
+    return;
+  }
+  ++g_cooked.written;
+}
+
 std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceCharacter& reference, const Scene& target,
                                        const rigcook::clone::LandmarkSet& target_landmarks, const CaseTruth& truth,
                                        const rigcook::clone::CloneOptions& clone_options) {
@@ -428,6 +455,7 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
     std::fprintf(stderr, "quality: %s: CloneRig failed: %s\n", name.c_str(), cloned.status().message().c_str());
     return std::nullopt;
   }
+  CookAndReadBack(name, *cloned);
   result.foldovers = report["foldovers"].get<int>();
   if (std::getenv("RIGCOOK_QUALITY_DEBUG")) {
     std::fprintf(stderr, "debug %s reference_warp %s\n", name.c_str(), report.value("reference_warp", Json()).dump().c_str());
@@ -769,6 +797,7 @@ ArnaudResult CesiumOntoArnaudCase(const ReferenceCharacter& cesium, const Scene&
     std::fprintf(stderr, "quality: cesium_on_arnaud: CloneRig failed: %s\n", result.error.c_str());
     return result;
   }
+  CookAndReadBack("cesium_on_arnaud", *cloned);
   result.ok = true;
   result.foldovers = report["foldovers"].get<int>();
   result.residual = report["max_landmark_residual"].get<double>();
@@ -879,6 +908,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   rigcook::PluginRegistry registry = rigcook::PluginRegistry::Discover({RIGCOOK_BENCH_PLUGIN_DIR});
+  g_cooked.registry = &registry;
+  g_cooked.folder = out;
   rigcook::Reporter reporter;
   ReferenceCharacter humanoid;
   humanoid.scene = *rigcook::ReadScene(registry, out + "/reference.gltf", {}, reporter);
@@ -974,6 +1005,7 @@ int main(int argc, char** argv) {
     std::printf("%-16s | %7.3f %7.3f %8.3f\n", r.name.c_str(), r.correspondence_mean, r.correspondence_p95, r.correspondence_max);
   }
   if (arnaud_result) PrintArnaud(*arnaud_result);
-  std::printf("\nfiles in %s\n", out.c_str());
-  return 0;
+  std::printf("\ncooked files written and read back: %d, failed: %d\n", g_cooked.written, g_cooked.failed);
+  std::printf("files in %s\n", out.c_str());
+  return g_cooked.failed == 0 ? 0 : 1;
 }

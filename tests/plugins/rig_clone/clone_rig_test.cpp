@@ -277,6 +277,9 @@ TEST(CloneRig, ProceduralVariantsMeetTheJointTargets) {
       EXPECT_LT(score.mean, 0.25);
     }
     EXPECT_LT(score.max, 0.75);
+    // Each case's cooked file goes to the validator with the other test outputs.
+    EXPECT_TRUE(WriteSceneAtomically(loaded.registry, *cloned, testing::OutputPath("quality_" + name + ".glb"), {},
+                                     loaded.reporter).ok());
   }
 }
 
