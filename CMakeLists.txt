@@ -28,6 +28,7 @@ set(RIGCOOK_PLUGIN_OUTPUT_DIR "${RIGCOOK_OUTPUT_DIR}/plugins")
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RigcookWarnings)
 include(RigcookPlugin)
+include(RigcookRuntimeLinks)
 
 find_package(TinyGLTF REQUIRED)
 find_package(draco REQUIRED)
@@ -40,6 +41,7 @@ find_package(embree 3 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(Threads REQUIRED)
 
+add_subdirectory(runtime)
 add_subdirectory(importer)
 add_subdirectory(plugins)
 
@@ -56,3 +58,7 @@ if(RIGCOOK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# Cook time and run time stay apart: nothing that plays cooked files may link
+# the importer, the plugins, Eigen or OpenMesh.
+rigcook_check_runtime_links(rigcook_runtime)

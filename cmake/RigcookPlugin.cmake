@@ -14,6 +14,7 @@ function(rigcook_add_plugin)
   cmake_parse_arguments(PLUGIN "" "NAME;DESCRIPTION" "KINDS;EXTENSIONS;SOURCES;LIBRARIES" ${ARGN})
   set(target rigcook_plugin_${PLUGIN_NAME})
   add_library(${target} MODULE ${PLUGIN_SOURCES})
+  set_property(GLOBAL APPEND PROPERTY RIGCOOK_PLUGIN_TARGETS ${target})
   set(plugin_dir "${RIGCOOK_PLUGIN_OUTPUT_DIR}/${PLUGIN_NAME}")
   set_target_properties(${target} PROPERTIES
     OUTPUT_NAME "rigcook_${PLUGIN_NAME}"

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs what building, testing and the demo need on Debian 12: the Debian
-# packages below and the Khronos glTF validator (npm, pinned) in tools/.
+# packages below (chromium runs three.js, the outside client cooked files are
+# checked with), and two pinned npm packages in tools/: the Khronos glTF
+# validator and three.js.
 # Idempotent: when everything is present it only checks, in about a second.
 set -euo pipefail
 
@@ -13,11 +15,14 @@ apt_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libnanoflann-dev libtbb-dev libmeshoptimizer-dev libembree-dev
   libglfw3-dev libepoxy-dev libpng-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
+  chromium
 )
 
 validator_package="gltf-validator"
 validator_version="2.0.0-dev.3.10"
 validator_prefix="${repo_root}/tools/gltf-validator"
+threejs_version="0.171.0"
+threejs_prefix="${repo_root}/tools/threejs"
 
 log() { printf 'setup: %s\n' "$*"; }
 die() { printf 'setup: error: %s\n' "$*" >&2; exit 1; }
@@ -78,26 +83,29 @@ install_apt_packages() {
   fi
 }
 
-installed_validator_version() {
-  local manifest="${validator_prefix}/node_modules/${validator_package}/package.json"
+# The version of npm package $2 installed under prefix $1, or nothing.
+installed_npm_version() {
+  local manifest="$1/node_modules/$2/package.json"
   [[ -f "${manifest}" ]] || return 0
   node -e 'process.stdout.write(String(require(process.argv[1]).version))' "${manifest}" 2>/dev/null || true
 }
 
-install_validator() {
+# Installs npm package $2 at version $3 under prefix $1 unless it is there.
+install_npm_package() {
+  local prefix="$1" package="$2" version="$3"
   command -v node >/dev/null 2>&1 || die "node is not on PATH after installing nodejs"
   command -v npm >/dev/null 2>&1 || die "npm is not on PATH after installing npm"
-  if [[ "$(installed_validator_version)" == "${validator_version}" ]]; then
-    log "${validator_package}@${validator_version} present in tools/gltf-validator"
+  if [[ "$(installed_npm_version "${prefix}" "${package}")" == "${version}" ]]; then
+    log "${package}@${version} present in ${prefix#"${repo_root}/"}"
     return
   fi
-  log "installing ${validator_package}@${validator_version} into tools/gltf-validator"
-  mkdir -p "${validator_prefix}"
-  npm install --prefix "${validator_prefix}" --no-audit --no-fund \
-    "${validator_package}@${validator_version}"
-  [[ "$(installed_validator_version)" == "${validator_version}" ]] ||
-    die "npm finished but ${validator_package}@${validator_version} is not in ${validator_prefix}/node_modules"
+  log "installing ${package}@${version} into ${prefix#"${repo_root}/"}"
+  mkdir -p "${prefix}"
+  npm install --prefix "${prefix}" --no-audit --no-fund "${package}@${version}"
+  [[ "$(installed_npm_version "${prefix}" "${package}")" == "${version}" ]] ||
+    die "npm finished but ${package}@${version} is not in ${prefix}/node_modules"
 }
 
 install_apt_packages
-install_validator
+install_npm_package "${validator_prefix}" "${validator_package}" "${validator_version}"
+install_npm_package "${threejs_prefix}" three "${threejs_version}"

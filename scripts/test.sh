@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # Builds (scripts/build.sh), runs every test with ctest, then validates every
 # .glb and .gltf file the tests wrote under build/test-output with the Khronos
-# glTF-Validator (scripts/validate_gltf.mjs). Folders named "scratch" hold
-# deliberately broken files and are not validated.
+# glTF-Validator (scripts/validate_gltf.mjs) and loads and plays every skinned
+# .glb in three.js in headless Chromium (scripts/check_threejs.mjs). Folders
+# named "scratch" hold deliberately broken files and are not checked.
 #
 # Exit status is non-zero when the build fails, a test fails, a written file
-# has validator errors, or the tests wrote no .glb at all. The last line is
+# has validator errors or does not play in three.js, or the tests wrote no .glb
+# at all. The last line is
 #   test.sh: N passed, M failed[, K skipped]
-# counting ctest's tests plus one per validated file (and one failure each for
-# a failed build or a missing .glb).
+# counting ctest's tests plus one per validated file and one per skinned .glb
+# played in three.js (and one failure each for a failed build or a missing .glb).
 #   RIGCOOK_JOBS  parallel build and test jobs (default 2)
 set -euo pipefail
 
@@ -128,6 +130,34 @@ validate_written_files() {
   fi
 }
 
+# Every skinned .glb the tests cooked, in three.js (the output contract's
+# outside client). Static files (convert's outputs) have no clip to play.
+play_cooked_files_in_threejs() {
+  local files=() file
+  while IFS= read -r -d '' file; do
+    if grep -q '"skins"' <(head -c 65536 "${file}" | tr -d '\000'); then
+      files+=("${file}")
+    fi
+  done < <(find "${test_output_dir}" -type d -name scratch -prune -o -type f -name '*.glb' -print0 | sort -z)
+  if [[ ${#files[@]} -eq 0 ]]; then
+    echo "test.sh: error: the tests cooked no skinned .glb to play in three.js" >&2
+    failed=$((failed + 1))
+    return
+  fi
+  echo "test.sh: playing ${#files[@]} skinned .glb files in three.js"
+  local output status=0
+  output="$(node scripts/check_threejs.mjs "${files[@]}")" || status=$?
+  printf '%s\n' "${output}"
+  local played
+  played="$(grep -c ': three.js: loads and plays: ' <<<"${output}" || true)"
+  passed=$(( passed + played ))
+  failed=$(( failed + ${#files[@]} - played ))
+  if [[ ${status} -ne 0 && ${played} -eq ${#files[@]} ]]; then
+    echo "test.sh: error: the three.js check failed (exit status ${status})" >&2
+    failed=$((failed + 1))
+  fi
+}
+
 [[ "${jobs}" =~ ^[1-9][0-9]*$ ]] || {
   echo "test.sh: error: RIGCOOK_JOBS must be a positive integer, got '${jobs}'" >&2
   exit 2
@@ -135,4 +165,5 @@ validate_written_files() {
 run_build
 run_ctest
 validate_written_files
+play_cooked_files_in_threejs
 finish

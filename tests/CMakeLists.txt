@@ -32,6 +32,7 @@ function(rigcook_add_test)
     PROPERTIES ENVIRONMENT "RIGCOOK_TEST_OUTPUT_DIR=${RIGCOOK_TEST_OUTPUT_DIR}/${TEST_NAME}")
 endfunction()
 
+add_subdirectory(runtime)
 add_subdirectory(importer)
 add_subdirectory(plugins)
 add_subdirectory(sample_project)

@@ -1,0 +1,54 @@
+#include "cooked_files.h"
+
+#include <gtest/gtest.h>
+
+#include "rigcook/pipeline.h"
+#include "rigcook/procedural/humanoid.h"
+#include "support/test_support.h"
+
+namespace rigcook::testing {
+namespace {
+
+std::string Cook(const std::string& source, const std::string& name) {
+  PluginRegistry registry = PluginRegistry::Discover({PluginDirectory()});
+  Reporter reporter;
+  StatusOr<Scene> scene = ReadScene(registry, source, {}, reporter);
+  if (!scene.ok()) {
+    ADD_FAILURE() << source << ": " << scene.status().message();
+    return {};
+  }
+  const std::string output = OutputPath(name);
+  const Status written = WriteSceneAtomically(registry, *scene, output, {}, reporter);
+  if (!written.ok()) {
+    ADD_FAILURE() << output << ": " << written.message();
+    return {};
+  }
+  return output;
+}
+
+}  // namespace
+
+const std::string& CookedHumanoid() {
+  static const std::string path = [] {
+    procedural::HumanoidFilesOptions files;
+    files.reference_meshing.cell_size_m = 0.03;
+    files.variants = {};
+    const std::string folder = ScratchPath("humanoid_source");
+    std::string error;
+    if (!procedural::WriteHumanoidFiles(files, folder, &error)) {
+      ADD_FAILURE() << error;
+      return std::string();
+    }
+    return Cook(folder + "/reference.gltf", "humanoid_reference.glb");
+  }();
+  return path;
+}
+
+std::optional<std::string> CookedCesiumMan() {
+  const std::optional<std::string> source = SharedAsset("khronos/cesium_man.gltf");
+  if (!source) return std::nullopt;
+  static const std::string path = Cook(*source, "cesium_man.glb");
+  return path;
+}
+
+}  // namespace rigcook::testing
