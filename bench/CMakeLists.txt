@@ -23,3 +23,12 @@ target_compile_definitions(rigcook_bench_quality PRIVATE
   RIGCOOK_BENCH_SHARED_DIR="${RIGCOOK_BENCH_SHARED_DIR}"
   RIGCOOK_BENCH_PLUGIN_DIR="${RIGCOOK_PLUGIN_OUTPUT_DIR}")
 rigcook_set_warnings(rigcook_bench_quality)
+
+# The runtime's speed. The importer is linked only to cook the synthetic
+# characters the benchmark plays.
+add_executable(rigcook_bench_runtime runtime_benchmark.cpp synthetic_character.cpp)
+target_link_libraries(rigcook_bench_runtime PRIVATE rigcook_runtime rigcook_importer benchmark::benchmark)
+target_compile_definitions(rigcook_bench_runtime PRIVATE
+  RIGCOOK_BENCH_SHARED_DIR="${RIGCOOK_BENCH_SHARED_DIR}"
+  RIGCOOK_BENCH_PLUGIN_DIR="${RIGCOOK_PLUGIN_OUTPUT_DIR}")
+rigcook_set_warnings(rigcook_bench_runtime)

@@ -6,8 +6,9 @@
 //
 // scripts/setup.sh installs three.js in tools/threejs and Debian's chromium
 // (or set CHROMIUM to a browser binary). A file passes when three.js decodes
-// it, finds a skinned mesh and a clip, and the clip played to 40% of its
-// length moves the skinned vertices while every one stays finite. Prints one
+// it and finds a skinned mesh, and its clips, each played to a quarter, half,
+// three quarters and the end of its length, keep every skinned vertex finite
+// and move some vertex (a file without clips only has to load). Prints one
 // line per file and a total line. Exit status: 0 when every file passes, 1
 // when any fails or the browser cannot run, 2 on usage.
 
@@ -72,30 +73,36 @@ async function check(index) {
   const meshes = [];
   gltf.scene.traverse((object) => { if (object.isSkinnedMesh) meshes.push(object); });
   if (meshes.length === 0) throw new Error('no skinned mesh');
-  if (gltf.animations.length === 0) throw new Error('no animation');
   for (const mesh of meshes) {
     const attributes = mesh.geometry.attributes;
     if (!attributes.skinIndex || !attributes.skinWeight) throw new Error('a skinned mesh without JOINTS_0/WEIGHTS_0');
   }
   gltf.scene.updateMatrixWorld(true);
   const bind = skinnedPositions(meshes);
-  const clip = gltf.animations[0];
-  const mixer = new THREE.AnimationMixer(gltf.scene);
-  mixer.clipAction(clip).play();
-  mixer.update(0.4 * clip.duration);
-  gltf.scene.updateMatrixWorld(true);
-  const posed = skinnedPositions(meshes);
+  // Every clip at a quarter, half, three quarters and the end of its length.
   let moved = 0;
-  const low = [Infinity, Infinity, Infinity], high = [-Infinity, -Infinity, -Infinity];
-  for (let i = 0; i < posed.length; ++i) {
-    if (!Number.isFinite(posed[i])) throw new Error('a skinned position is not finite');
-    moved = Math.max(moved, Math.abs(posed[i] - bind[i]));
+  for (const clip of gltf.animations) {
+    const mixer = new THREE.AnimationMixer(gltf.scene);
+    mixer.clipAction(clip).play();
+    for (const fraction of [0.25, 0.5, 0.75, 1.0]) {
+      mixer.setTime(fraction * clip.duration);
+      gltf.scene.updateMatrixWorld(true);
+      const posed = skinnedPositions(meshes);
+      for (let i = 0; i < posed.length; ++i) {
+        if (!Number.isFinite(posed[i])) throw new Error("clip '" + clip.name + "': a skinned position is not finite");
+        moved = Math.max(moved, Math.abs(posed[i] - bind[i]));
+      }
+    }
+    mixer.stopAllAction();
+    mixer.uncacheRoot(gltf.scene);
   }
+  const low = [Infinity, Infinity, Infinity], high = [-Infinity, -Infinity, -Infinity];
   for (let i = 0; i < bind.length; ++i) { low[i % 3] = Math.min(low[i % 3], bind[i]); high[i % 3] = Math.max(high[i % 3], bind[i]); }
   const bones = meshes[0].skeleton.bones.length;
-  return { ok: moved > 0, vertices: bind.length / 3, bones, clips: gltf.animations.length, clip: clip.name,
-           duration: clip.duration, moved, size: Math.max(high[0] - low[0], high[1] - low[1], high[2] - low[2]),
-           error: moved > 0 ? undefined : 'playing the first clip moves no vertex' };
+  const playsSomething = gltf.animations.length === 0 || moved > 0;
+  return { ok: playsSomething, vertices: bind.length / 3, bones, clips: gltf.animations.length, moved,
+           size: Math.max(high[0] - low[0], high[1] - low[1], high[2] - low[2]),
+           error: playsSomething ? undefined : 'no clip moves any vertex' };
 }
 for (let index = 0; index < ${files.length}; ++index) {
   let result;
@@ -182,8 +189,7 @@ files.forEach((file, index) => {
     console.log(`${file}: three.js: failed: ${result.error}`);
   } else {
     console.log(`${file}: three.js: loads and plays: ${result.vertices} vertices, ${result.bones} joints, ` +
-      `${result.clips} clips; '${result.clip}' at 40% of ${result.duration.toFixed(2)} s moves vertices by up to ` +
-      `${result.moved.toFixed(3)} (bind pose ${result.size.toFixed(3)} across)`);
+      `${result.clips} clips moving vertices by up to ${result.moved.toFixed(3)} (bind pose ${result.size.toFixed(3)} across)`);
   }
 });
 if (outcome !== 'done' && browserLog) console.error(browserLog.split('\n').slice(-20).join('\n'));
