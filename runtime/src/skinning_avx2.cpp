@@ -12,7 +12,16 @@
 
 namespace rigcook::runtime::detail {
 
-__attribute__((target("avx2,fma"))) void SkinAvx2(const Float4x4* palette, const SkinVertex* in, SkinnedVertex* out, size_t count) {
+namespace {
+
+// (x x x x | y y y y), by two broadcast loads.
+__attribute__((target("avx2,fma"))) inline __m256 Pair(const float* x, const float* y) {
+  return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_broadcast_ss(x)), _mm_broadcast_ss(y), 1);
+}
+
+// One vertex at a time: the columns blended two per register.
+__attribute__((target("avx2,fma"))) void SkinAvx2Single(const Float4x4* palette, const SkinVertex* in, SkinnedVertex* out,
+                                                         size_t count) {
   const __m128 weight_scale = _mm_set1_ps(1.0f / 65535.0f);
   const __m128 normal_scale = _mm_set1_ps(1.0f / 511.0f);
   const __m128 pack_scale = _mm_set1_ps(511.0f);
@@ -66,6 +75,84 @@ __attribute__((target("avx2,fma"))) void SkinAvx2(const Float4x4* palette, const
     q = _mm_or_si128(q, _mm_shuffle_epi32(q, _MM_SHUFFLE(2, 3, 0, 1)));  // every lane: x | y | z
     _mm_store_ps(out[i].position, _mm_blend_ps(position, _mm_castsi128_ps(q), 0x8));
   }
+}
+
+}  // namespace
+
+// Two vertices at a time. Each vertex's four influences are blended as above,
+// then the two blended matrices are regrouped column by column, (A.c0 | B.c0)
+// and so on, so that the transform, the renormalization and the packing run
+// once for both, eight lanes wide. Weights, positions and normal bits reach
+// all lanes by broadcast loads rather than shuffles, to keep the shuffle port
+// free.
+__attribute__((target("avx2,fma"))) void SkinAvx2(const Float4x4* palette, const SkinVertex* in, SkinnedVertex* out,
+                                                   size_t count) {
+  const __m256 weight_scale = _mm256_set1_ps(1.0f / 65535.0f);
+  const __m256 normal_scale = _mm256_set1_ps(1.0f / 511.0f);
+  const __m256 pack_scale = _mm256_set1_ps(511.0f);
+  const __m256 one = _mm256_set1_ps(1.0f), minus_one = _mm256_set1_ps(-1.0f), zero = _mm256_setzero_ps();
+  const __m256i ten_bits = _mm256_set1_epi32(0x3ff);
+  const __m256i unpack_left = _mm256_set_epi32(0, 2, 12, 22, 0, 2, 12, 22);
+  const __m256i pack_left = _mm256_set_epi32(0, 20, 10, 0, 0, 20, 10, 0);
+  alignas(32) float weights[8];
+  size_t i = 0;
+  for (; i + 2 <= count; i += 2) {
+    const SkinVertex& a = in[i];
+    const SkinVertex& b = in[i + 1];
+    const __m128i weights16 = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.weights)),
+                                                 _mm_loadl_epi64(reinterpret_cast<const __m128i*>(b.weights)));
+    _mm256_store_ps(weights, _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepu16_epi32(weights16)), weight_scale));
+    __m256 a01, a23, b01, b23;
+    {
+      const float* m0 = palette[a.joints[0]].m;
+      const float* m1 = palette[a.joints[1]].m;
+      const float* m2 = palette[a.joints[2]].m;
+      const float* m3 = palette[a.joints[3]].m;
+      const __m256 w0 = _mm256_broadcast_ss(weights + 0), w1 = _mm256_broadcast_ss(weights + 1);
+      const __m256 w2 = _mm256_broadcast_ss(weights + 2), w3 = _mm256_broadcast_ss(weights + 3);
+      a01 = _mm256_fmadd_ps(w3, _mm256_load_ps(m3), _mm256_fmadd_ps(w2, _mm256_load_ps(m2),
+            _mm256_fmadd_ps(w1, _mm256_load_ps(m1), _mm256_mul_ps(w0, _mm256_load_ps(m0)))));
+      a23 = _mm256_fmadd_ps(w3, _mm256_load_ps(m3 + 8), _mm256_fmadd_ps(w2, _mm256_load_ps(m2 + 8),
+            _mm256_fmadd_ps(w1, _mm256_load_ps(m1 + 8), _mm256_mul_ps(w0, _mm256_load_ps(m0 + 8)))));
+    }
+    {
+      const float* m0 = palette[b.joints[0]].m;
+      const float* m1 = palette[b.joints[1]].m;
+      const float* m2 = palette[b.joints[2]].m;
+      const float* m3 = palette[b.joints[3]].m;
+      const __m256 w0 = _mm256_broadcast_ss(weights + 4), w1 = _mm256_broadcast_ss(weights + 5);
+      const __m256 w2 = _mm256_broadcast_ss(weights + 6), w3 = _mm256_broadcast_ss(weights + 7);
+      b01 = _mm256_fmadd_ps(w3, _mm256_load_ps(m3), _mm256_fmadd_ps(w2, _mm256_load_ps(m2),
+            _mm256_fmadd_ps(w1, _mm256_load_ps(m1), _mm256_mul_ps(w0, _mm256_load_ps(m0)))));
+      b23 = _mm256_fmadd_ps(w3, _mm256_load_ps(m3 + 8), _mm256_fmadd_ps(w2, _mm256_load_ps(m2 + 8),
+            _mm256_fmadd_ps(w1, _mm256_load_ps(m1 + 8), _mm256_mul_ps(w0, _mm256_load_ps(m0 + 8)))));
+    }
+    const __m256 c0 = _mm256_permute2f128_ps(a01, b01, 0x20);  // (A.c0 | B.c0)
+    const __m256 c1 = _mm256_permute2f128_ps(a01, b01, 0x31);
+    const __m256 c2 = _mm256_permute2f128_ps(a23, b23, 0x20);
+    const __m256 c3 = _mm256_permute2f128_ps(a23, b23, 0x31);
+
+    const __m256 position = _mm256_fmadd_ps(
+        c2, Pair(a.position + 2, b.position + 2),
+        _mm256_fmadd_ps(c1, Pair(a.position + 1, b.position + 1), _mm256_fmadd_ps(c0, Pair(a.position, b.position), c3)));
+
+    const __m256i bits = _mm256_inserti128_si256(_mm256_castsi128_si256(_mm_set1_epi32(static_cast<int32_t>(a.normal))),
+                                                 _mm_set1_epi32(static_cast<int32_t>(b.normal)), 1);
+    const __m256i fields = _mm256_srai_epi32(_mm256_sllv_epi32(bits, unpack_left), 22);
+    const __m256 n = _mm256_max_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(fields), normal_scale), minus_one);
+    __m256 normal = _mm256_fmadd_ps(c2, _mm256_permute_ps(n, 0xaa),
+                                    _mm256_fmadd_ps(c1, _mm256_permute_ps(n, 0x55), _mm256_mul_ps(c0, _mm256_permute_ps(n, 0x00))));
+    __m256 length_squared = _mm256_mul_ps(normal, normal);  // w lanes are 0
+    length_squared = _mm256_add_ps(length_squared, _mm256_permute_ps(length_squared, 0xb1));
+    length_squared = _mm256_add_ps(length_squared, _mm256_permute_ps(length_squared, 0x4e));
+    const __m256 inverse = _mm256_and_ps(_mm256_rsqrt_ps(length_squared), _mm256_cmp_ps(length_squared, zero, _CMP_GT_OQ));
+    normal = _mm256_min_ps(_mm256_max_ps(_mm256_mul_ps(normal, inverse), minus_one), one);
+    __m256i q = _mm256_sllv_epi32(_mm256_and_si256(_mm256_cvtps_epi32(_mm256_mul_ps(normal, pack_scale)), ten_bits), pack_left);
+    q = _mm256_or_si256(q, _mm256_shuffle_epi32(q, _MM_SHUFFLE(1, 0, 3, 2)));
+    q = _mm256_or_si256(q, _mm256_shuffle_epi32(q, _MM_SHUFFLE(2, 3, 0, 1)));
+    _mm256_storeu_ps(out[i].position, _mm256_blend_ps(position, _mm256_castsi256_ps(q), 0x88));
+  }
+  if (i < count) SkinAvx2Single(palette, in + i, out + i, count - i);
 }
 
 }  // namespace rigcook::runtime::detail
