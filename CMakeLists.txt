@@ -3,7 +3,7 @@ project(rigcook VERSION 0.1.0 LANGUAGES C CXX)
 
 # rigcook: clones a reference character's rig onto static meshes at import time
 # and cooks Draco-compressed skinned glTF. Build order: runtime -> importer ->
-# plugins -> tests -> sample_project.
+# plugins -> sample_project -> tests.
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -29,6 +29,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RigcookWarnings)
 include(RigcookPlugin)
 include(RigcookRuntimeLinks)
+include(RigcookCook)
 
 find_package(TinyGLTF REQUIRED)
 find_package(draco REQUIRED)
@@ -45,14 +46,15 @@ add_subdirectory(runtime)
 add_subdirectory(importer)
 add_subdirectory(plugins)
 
+# The sample's procedural characters also feed the tests and benchmarks, and
+# the tests run its crowd, so it comes before them.
+if(RIGCOOK_BUILD_SAMPLE OR RIGCOOK_BUILD_TESTS OR RIGCOOK_BUILD_BENCHMARKS)
+  add_subdirectory(sample_project)
+endif()
 if(RIGCOOK_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
-endif()
-# The sample's procedural characters also feed the tests and benchmarks.
-if(RIGCOOK_BUILD_SAMPLE OR RIGCOOK_BUILD_TESTS OR RIGCOOK_BUILD_BENCHMARKS)
-  add_subdirectory(sample_project)
 endif()
 if(RIGCOOK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
@@ -62,3 +64,6 @@ endif()
 # Cook time and run time stay apart: nothing that plays cooked files may link
 # the importer, the plugins, Eigen or OpenMesh.
 rigcook_check_runtime_links(rigcook_runtime)
+if(TARGET rigcook-crowd)
+  rigcook_check_runtime_links(rigcook-crowd)
+endif()

@@ -1,22 +1,24 @@
 #!/usr/bin/env bash
-# The demo: builds rigcook (installing what is missing), generates a skinned,
-# animated test character, cooks it into a Draco-compressed GLB, then clones a
-# procedural reference character's rig onto static body variants, prints the
-# summaries and checks every output with the Khronos glTF-Validator.
-# Output: out/demo/.
+# The demo: sets up and builds rigcook (installing what is missing); the build
+# generates the sample's procedural reference character and six body variants
+# and cooks each variant (rigcook_cook: the reference's rig cloned onto it,
+# Draco-compressed skinned GLB). The demo then checks the cooked variants with
+# the Khronos glTF-Validator and in three.js, and renders the crowd headless
+# (rigcook-crowd through EGL): PNG frames and a contact sheet in out/demo/crowd.
+#   RIGCOOK_DEMO_COUNT   crowd instances (default 200)
+#   RIGCOOK_DEMO_FRAMES  frames to render (default 8)
 set -euo pipefail
 
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "${repo_root}"
 
 demo_dir="out/demo"
-source_character="${demo_dir}/character.gltf"
-cooked_character="${demo_dir}/character.glb"
+crowd_dir="${demo_dir}/crowd"
+cooked_dir="build/sample_project/cooked"
+crowd="build/bin/rigcook-crowd"
 rigcook_cli="build/bin/rigcook"
-make_character="build/bin/rigcook-make-character"
-make_humanoids="build/bin/rigcook-make-humanoids"
-humanoid_dir="${demo_dir}/humanoids"
-variants=(heavy child long_arms)
+count="${RIGCOOK_DEMO_COUNT:-200}"
+frames="${RIGCOOK_DEMO_FRAMES:-8}"
 
 log() { printf '\ndemo: %s\n' "$*"; }
 
@@ -38,48 +40,27 @@ run_step() {
   fi
 }
 
-require_file() {
-  [[ -s "$1" ]] || fail "$2 did not write $1"
-}
-
-run_step "building rigcook" bash scripts/build.sh
-for tool in "${rigcook_cli}" "${make_character}" "${make_humanoids}"; do
+run_step "setting up and building rigcook (the build cooks the sample's variants)" bash scripts/build.sh
+for tool in "${rigcook_cli}" "${crowd}"; do
   [[ -x "${tool}" ]] || fail "the build finished but ${tool} is missing"
 done
+cooked=()
+while IFS= read -r -d '' file; do cooked+=("${file}"); done < <(find "${cooked_dir}" -name '*.glb' -print0 | sort -z)
+[[ ${#cooked[@]} -gt 0 ]] || fail "the build cooked nothing into ${cooked_dir}"
 
-rm -rf "${demo_dir}"
-mkdir -p "${demo_dir}"
+run_step "inspecting a cooked variant" "${rigcook_cli}" inspect "${cooked[0]}"
+run_step "validating the ${#cooked[@]} cooked variants with the Khronos glTF-Validator" \
+  node scripts/validate_gltf.mjs "${cooked[@]}"
+run_step "loading and playing them in three.js (headless Chromium)" node scripts/check_threejs.mjs "${cooked[@]}"
 
-run_step "generating a skinned, animated test character" \
-  "${make_character}" "${source_character}"
-require_file "${source_character}" "${make_character}"
-
-run_step "cooking it into a Draco-compressed GLB" \
-  "${rigcook_cli}" convert "${source_character}" "${cooked_character}"
-require_file "${cooked_character}" "rigcook convert"
-
-run_step "inspecting the cooked file" "${rigcook_cli}" inspect "${cooked_character}"
-
-run_step "validating the cooked file with the Khronos glTF-Validator" \
-  node scripts/validate_gltf.mjs "${cooked_character}"
-
-run_step "generating a rigged reference humanoid and static body variants" \
-  "${make_humanoids}" "${humanoid_dir}" --variants "$(IFS=,; echo "${variants[*]}")"
-cloned=()
-for variant in "${variants[@]}"; do
-  output="${demo_dir}/${variant}.glb"
-  run_step "cloning the reference's rig onto ${variant}" \
-    "${rigcook_cli}" clone --reference "${humanoid_dir}/reference.gltf" \
-    --target "${humanoid_dir}/${variant}.obj" --out "${output}" --report "${demo_dir}/${variant}.report.json"
-  require_file "${output}" "rigcook clone"
-  cloned+=("${output}")
-done
-run_step "inspecting a cloned character" "${rigcook_cli}" inspect "${cloned[0]}"
-run_step "validating the cloned characters" node scripts/validate_gltf.mjs "${cloned[@]}"
+rm -rf "${crowd_dir}"
+run_step "rendering a crowd of ${count} headless, ${frames} frames" \
+  "${crowd}" --headless --count "${count}" --frames "${frames}" --out "${crowd_dir}"
+[[ -s "${crowd_dir}/contact_sheet.png" ]] || fail "rigcook-crowd did not write ${crowd_dir}/contact_sheet.png"
 
 log "done"
-echo "  source character: ${repo_root}/${source_character}"
-echo "  cooked character: ${repo_root}/${cooked_character}"
-for output in "${cloned[@]}"; do
-  echo "  cloned character: ${repo_root}/${output} (report: ${repo_root}/${output%.glb}.report.json)"
+for file in "${cooked[@]}"; do
+  echo "  cooked variant: ${repo_root}/${file} (report: ${repo_root}/${file%.glb}.report.json)"
 done
+echo "  crowd frames:   ${repo_root}/${crowd_dir}/frame_*.png"
+echo "  contact sheet:  ${repo_root}/${crowd_dir}/contact_sheet.png"

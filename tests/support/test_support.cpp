@@ -75,10 +75,10 @@ std::string ShellQuote(const std::string& text) {
   return quoted + "'";
 }
 
-CommandResult RunCli(const std::string& arguments) {
+CommandResult RunProgram(const std::string& program, const std::string& arguments) {
   CommandResult result;
-  const std::string stderr_path = ScratchPath("cli-stderr.txt");
-  const std::string command = ShellQuote(CliPath()) + " " + arguments + " 2>" + ShellQuote(stderr_path);
+  const std::string stderr_path = ScratchPath("command-stderr.txt");
+  const std::string command = ShellQuote(program) + " " + arguments + " 2>" + ShellQuote(stderr_path);
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return result;
   result.standard_output = ReadAll(pipe);
@@ -87,6 +87,8 @@ CommandResult RunCli(const std::string& arguments) {
   result.standard_error = ReadFileBytes(stderr_path);
   return result;
 }
+
+CommandResult RunCli(const std::string& arguments) { return RunProgram(CliPath(), arguments); }
 
 bool FileExists(const std::string& path) { return std::filesystem::exists(path); }
 

@@ -27,6 +27,8 @@ struct CommandResult {
 };
 // Runs the rigcook CLI with the given arguments (each shell-quoted here).
 CommandResult RunCli(const std::string& arguments);
+// Runs any program the same way (arguments already quoted).
+CommandResult RunProgram(const std::string& program, const std::string& arguments);
 std::string ShellQuote(const std::string& text);
 
 bool FileExists(const std::string& path);

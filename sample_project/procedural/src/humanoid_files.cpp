@@ -437,11 +437,13 @@ bool WriteHumanoidFiles(const HumanoidFilesOptions& options, const std::string& 
   if (code || !std::filesystem::is_directory(folder)) {
     return Fail(error, "humanoids: cannot create the output folder '" + out_dir + "'");
   }
-  const HumanoidCharacter reference = MakeHumanoidReference(options.reference_meshing);
-  if (!WriteGltf(MakeHumanoidModel(reference), folder / "reference.gltf", error) ||
-      !WriteAtomically(folder / "reference.landmarks.json", HumanoidLandmarksJson(reference),
-                       error)) {
-    return false;
+  if (options.write_reference) {
+    const HumanoidCharacter reference = MakeHumanoidReference(options.reference_meshing);
+    if (!WriteGltf(MakeHumanoidModel(reference), folder / "reference.gltf", error) ||
+        !WriteAtomically(folder / "reference.landmarks.json", HumanoidLandmarksJson(reference),
+                         error)) {
+      return false;
+    }
   }
   for (const BodyWarp& warp : warps) {
     const HumanoidCharacter variant = MakeHumanoidVariant(warp, options.variant_meshing);

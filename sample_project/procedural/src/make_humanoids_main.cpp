@@ -3,7 +3,7 @@
 // truth) into one folder.
 //
 //   rigcook-make-humanoids OUT_DIR [--reference-cell-size M] [--variants a,b,c]
-//                          [--variant-cell-size M]
+//                          [--variant-cell-size M] [--no-reference]
 //
 // Exit status 0 on success; otherwise one error line on stderr and status 1.
 #include <cstdio>
@@ -22,15 +22,16 @@ std::string Usage() {
   std::string presets;
   for (const std::string& name : hp::BodyWarpNames())
     presets += (presets.empty() ? "" : ",") + name;
-  char text[1400];
+  char text[1500];
   std::snprintf(
       text, sizeof(text),
       "usage: rigcook-make-humanoids OUT_DIR [--reference-cell-size M] [--variants a,b,c]\n"
-      "                              [--variant-cell-size M]\n"
+      "                              [--variant-cell-size M] [--no-reference]\n"
       "  --reference-cell-size M  surface-nets cell of the reference, metres (default %g)\n"
       "  --variants a,b,c         body variants to write (default all; an empty list\n"
       "                           writes none), from: %s\n"
       "  --variant-cell-size M    surface-nets cell of the variants, metres (default %g)\n"
+      "  --no-reference           write the variants only\n"
       "Cell sizes range from %g m (about 140k vertices) to %g m (about 900); the\n"
       "meshes are closed genus-0 manifolds up to 4 cm (reference) and 3.5 cm (variants).\n"
       "Writes OUT_DIR/reference.gltf, reference.landmarks.json and per variant\n"
@@ -73,6 +74,10 @@ bool ParseArguments(int argc, char** argv, Arguments& arguments, std::string* er
     const std::string argument = argv[i];
     if (argument == "--help" || argument == "-h") {
       arguments.help = true;
+      continue;
+    }
+    if (argument == "--no-reference") {
+      arguments.options.write_reference = false;
       continue;
     }
     if (argument == "--reference-cell-size" || argument == "--variant-cell-size" ||
@@ -130,7 +135,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (!hp::WriteHumanoidFiles(arguments.options, arguments.out_dir, &error)) return Fail(error);
-  std::printf("wrote %s/reference.gltf and reference.landmarks.json\n", arguments.out_dir.c_str());
+  if (arguments.options.write_reference) {
+    std::printf("wrote %s/reference.gltf and reference.landmarks.json\n", arguments.out_dir.c_str());
+  }
   for (const std::string& name : arguments.options.variants) {
     std::printf("wrote %s/%s.obj, .landmarks.json and .truth.json\n", arguments.out_dir.c_str(),
                 name.c_str());

@@ -311,10 +311,12 @@ struct HumanoidFilesOptions {
   MeshingOptions reference_meshing;
   std::vector<std::string> variants = BodyWarpNames();  // preset names
   MeshingOptions variant_meshing = {kDefaultVariantCellSize_m, kDefaultVariantGridOffset_m};
+  bool write_reference = true;  // false: the variants only
 };
 
 // Writes into out_dir (created when missing): reference.gltf (embedded base64
-// buffer, written with tinygltf), reference.landmarks.json, and per variant
+// buffer, written with tinygltf) and reference.landmarks.json unless
+// write_reference is false, and per variant
 // NAME.obj, NAME.landmarks.json, NAME.truth.json. Each file is written beside
 // its final path and renamed, so it is complete or absent. Returns false and
 // sets *error (when not null) for an unknown variant name, a cell size out of

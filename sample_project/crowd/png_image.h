@@ -1,0 +1,23 @@
+// RGBA8 images for the crowd's headless frames: PNG writing (libpng) and a
+// contact sheet of several frames.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rigcook::sample {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgba;  // width * height * 4, top row first
+};
+
+// Writes the image as an 8-bit RGB PNG, to a temporary file renamed into place.
+bool WritePng(const Image& image, const std::string& path, std::string* error);
+
+// The frames side by side in rows of `columns`, each shrunk by `shrink` (box
+// filter), with a 4-pixel dark border.
+Image ContactSheet(const std::vector<Image>& frames, int columns, int shrink);
+
+}  // namespace rigcook::sample
