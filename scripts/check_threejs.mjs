@@ -175,8 +175,15 @@ const outcome = await Promise.race([
   new Promise((resolve) => setTimeout(() => resolve('timeout'), timeoutMs)),
 ]);
 chromium.kill('SIGKILL');
+// Chromium's helper processes may still be writing into the profile: wait for
+// the browser to go, then remove the profile, retrying while it empties.
+await Promise.race([exited, new Promise((resolve) => setTimeout(resolve, 5000))]);
 server.close();
-rmSync(profile, { recursive: true, force: true });
+try {
+  rmSync(profile, { recursive: true, force: true, maxRetries: 10, retryDelay: 200 });
+} catch (error) {
+  console.error(`check_threejs: could not remove the browser profile ${profile}: ${error.message}`);
+}
 
 let failed = 0;
 files.forEach((file, index) => {
