@@ -87,8 +87,14 @@ Status Finish(const std::vector<Eigen::Vector3d>& positions,
   }
   if (surface->part_count > 1) {
     host.Warn(file, "mesh", std::to_string(surface->part_count - 1) +
-                                " separate parts besides the main body; they take their weights "
-                                "from the nearest point of the body");
+                                " separate parts besides the main body; those with landmarks take their "
+                                "weights from the reference warped onto them, the others from the nearest "
+                                "weighted vertex");
+  }
+  surface->main_part = main_part;
+  surface->part_of_vertex.assign(welded_count, -1);
+  for (Eigen::Index f = 0; f < all_F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) surface->part_of_vertex[all_F(f, k)] = part[f];
   }
   std::vector<Eigen::Vector3i> main_faces, bridges;
   surface->on_main_body.assign(welded_count, 0);

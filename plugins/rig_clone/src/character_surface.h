@@ -44,6 +44,8 @@ struct CharacterSurface {
   int fill_face_begin = 0;                  // F rows from here on are temporary fill
   std::vector<InsertedVertex> inserted;     // rows of V after the fill centres, in order
   std::vector<char> on_main_body;          // per welded vertex
+  std::vector<int> part_of_vertex;         // per welded vertex: its part (after stitching), -1 if in no face
+  int main_part = -1;
   int stitched_seams = 0;                  // boundary pairs of separate parts bridged by fill strips
   int part_count = 0;                      // after stitching
   double diagonal = 0;                     // bounding-box diagonal

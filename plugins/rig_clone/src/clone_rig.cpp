@@ -38,18 +38,54 @@ StatusOr<int> ChooseSkin(const Scene& scene) {
   return InvalidInput(scene.source.path, "reference", "has no skinned mesh to take the rig from");
 }
 
-// Nearest main-body vertex of a surface for each landmark.
-StatusOr<std::vector<int>> Snap(const LandmarkSet& landmarks, const CharacterSurface& surface,
-                                double max_distance) {
+// Nearest main-body vertex of a surface for each landmark. A landmark must lie
+// within max_distance of the surface (any part of it); one that lies on a
+// separate part is snapped to the body's nearest vertex all the same, with a
+// note, so that a loop through it can still be cut on the body.
+StatusOr<std::vector<int>> Snap(const LandmarkSet& landmarks, const CharacterSurface& surface, double max_distance,
+                                plugin::Host& host) {
+  RIGCOOK_RETURN_IF_ERROR(SnapLandmarks(landmarks, surface.welded.V, max_distance).status());
   std::vector<int> candidates;
   for (int v = 0; v < static_cast<int>(surface.on_main_body.size()); ++v) {
     if (surface.on_main_body[v]) candidates.push_back(v);
   }
   Eigen::MatrixXd V(static_cast<Eigen::Index>(candidates.size()), 3);
   for (size_t i = 0; i < candidates.size(); ++i) V.row(static_cast<Eigen::Index>(i)) = surface.V.row(candidates[i]);
-  RIGCOOK_ASSIGN_OR_RETURN(std::vector<int> snapped, SnapLandmarks(landmarks, V, max_distance));
-  for (int& v : snapped) v = candidates[v];
+  RIGCOOK_ASSIGN_OR_RETURN(std::vector<int> snapped,
+                           SnapLandmarks(landmarks, V, std::numeric_limits<double>::infinity()));
+  for (size_t i = 0; i < snapped.size(); ++i) {
+    const double distance = (V.row(snapped[i]).transpose() - landmarks.landmarks[i].position).norm();
+    if (distance > max_distance) {
+      host.Warn(landmarks.file, "landmark \"" + landmarks.landmarks[i].name + "\"",
+                "lies on a separate part, " + std::to_string(distance) +
+                    " from the main body; the body's correspondence uses the body's nearest point");
+    }
+    snapped[i] = candidates[static_cast<size_t>(snapped[i])];
+  }
   return snapped;
+}
+
+// A separate part needs this many landmarks of its own to be mapped through
+// the warped reference rather than take the nearest weighted vertex's weights.
+constexpr int kLandmarksForSeparatePart = 3;
+
+// Per part of the target: how many of its landmarks lie closer to that part
+// than to any other (0 for the main body, which the correspondence covers).
+std::vector<int> LandmarksPerSeparatePart(const LandmarkSet& landmarks, const CharacterSurface& surface,
+                                          double max_distance) {
+  std::vector<int> count(static_cast<size_t>(std::max(surface.part_count, 0)), 0);
+  if (surface.part_count <= 1) return count;
+  const Eigen::MatrixXd& V = surface.welded.V;
+  const nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd> tree(3, std::cref(V), 10);
+  for (const Landmark& landmark : landmarks.landmarks) {
+    Eigen::Index nearest = 0;
+    double distance_squared = 0;
+    tree.query(landmark.position.data(), 1, &nearest, &distance_squared);
+    const int part = surface.part_of_vertex[static_cast<size_t>(nearest)];
+    if (part < 0 || part == surface.main_part || std::sqrt(distance_squared) > max_distance) continue;
+    ++count[static_cast<size_t>(part)];
+  }
+  return count;
 }
 
 // Rows of V at the given vertices.
@@ -225,7 +261,7 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   for (const Landmark& landmark : reference_landmarks.landmarks) landmarks.names.push_back(landmark.name);
   RIGCOOK_ASSIGN_OR_RETURN(
       landmarks.reference_vertices,
-      Snap(reference_landmarks, reference_surface, options.max_landmark_distance * reference_surface.diagonal));
+      Snap(reference_landmarks, reference_surface, options.max_landmark_distance * reference_surface.diagonal, host));
   // The target's landmarks in the reference's order.
   LandmarkSet ordered_target = target_landmarks;
   ordered_target.landmarks.clear();
@@ -234,7 +270,7 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   }
   RIGCOOK_ASSIGN_OR_RETURN(
       landmarks.target_vertices,
-      Snap(ordered_target, target_surface, options.max_landmark_distance * target_surface.diagonal));
+      Snap(ordered_target, target_surface, options.max_landmark_distance * target_surface.diagonal, host));
   if (options.exact_landmarks) {
     std::vector<Eigen::Vector3d> reference_points, target_points;
     for (const Landmark& landmark : reference_landmarks.landmarks) reference_points.push_back(landmark.position);
@@ -315,10 +351,37 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   timings["transfer_joints"] = Since(start);
 
   start = Clock::now();
+  // Separate parts with landmarks of their own are mapped through the
+  // reference warped onto the landmarks as given (not as snapped to the body).
+  SeparatePartMapping part_mapping;
+  Eigen::MatrixXd part_warped_reference;
+  const std::vector<int> landmarks_per_part = LandmarksPerSeparatePart(
+      ordered_target, target_surface, options.max_landmark_distance * target_surface.diagonal);
+  part_mapping.mapped_part.assign(landmarks_per_part.size(), 0);
+  int mapped_parts = 0;
+  for (size_t part = 0; part < landmarks_per_part.size(); ++part) {
+    if (landmarks_per_part[part] >= kLandmarksForSeparatePart) part_mapping.mapped_part[part] = 1, ++mapped_parts;
+  }
+  if (mapped_parts > 0) {
+    Eigen::MatrixXd from(static_cast<Eigen::Index>(landmarks.names.size()), 3), to(from.rows(), 3);
+    for (size_t i = 0; i < landmarks.names.size(); ++i) {
+      from.row(static_cast<Eigen::Index>(i)) = reference_landmarks.landmarks[i].position.transpose();
+      to.row(static_cast<Eigen::Index>(i)) = ordered_target.landmarks[i].position.transpose();
+    }
+    if (const std::optional<LandmarkWarp> part_warp = LandmarkWarp::Fit(from, to, options.warp_stiffness * target_surface.diagonal)) {
+      part_warped_reference = part_warp->Apply(reference_surface.V);
+    } else {
+      part_warped_reference = Transformed(reference_surface.V, BestSimilarity(from, to));
+    }
+    part_mapping.warped_reference_V = &part_warped_reference;
+    host.Info(target_landmarks.file, "mesh", std::to_string(mapped_parts) +
+                                                 " separate parts carry landmarks; their weights come from the "
+                                                 "reference warped onto the landmarks");
+  }
   WeightTransferReport weight_report;
   const std::vector<Influences> weights =
       TransferWeights(ReferenceInfluences(reference, reference_surface), reference_surface, *correspondence,
-                      target_surface, &weight_report);
+                      target_surface, &part_mapping, &weight_report);
   timings["transfer_weights"] = Since(start);
 
   start = Clock::now();
@@ -397,6 +460,7 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
     (*report)["joints"] = joint_list;
     (*report)["joints_outside_target"] = outside;
     (*report)["weights"] = {{"interpolated_vertices", weight_report.interpolated_vertices},
+                            {"warped_part_vertices", weight_report.warped_part_vertices},
                             {"nearest_vertices", weight_report.nearest_vertices}};
     (*report)["root_motion_scale"] = placement.root_motion_scale;
     (*report)["target_parts"] = target_surface.part_count;

@@ -1,8 +1,12 @@
 // Binding weights transfer (paper section 5.2): a target vertex takes the
 // barycentric blend of the weights of the reference triangle it corresponds
-// to, cut to the four largest influences and renormalized. Vertices off the
-// target's main body (eyes, teeth, buttons) take the weights of the nearest
-// main-body vertex, so no vertex is left unweighted.
+// to, cut to the four largest influences and renormalized.
+//
+// Vertices off the target's main body: a separate part that carries landmarks
+// of its own (a head modelled apart and not resting in a neck hole) takes, per
+// vertex, the weights at the closest point of the reference surface warped
+// onto the target's landmarks; the other parts (eyes, teeth, buttons) take the
+// weights of the nearest vertex weighted so far. No vertex is left unweighted.
 #pragma once
 
 #include <vector>
@@ -25,14 +29,21 @@ std::vector<Influences> ReferenceInfluences(const Scene& scene, const CharacterS
 
 struct WeightTransferReport {
   int interpolated_vertices = 0;  // from the correspondence
-  int nearest_vertices = 0;       // from the nearest main-body vertex
+  int warped_part_vertices = 0;   // on separate parts with landmarks, from the warped reference
+  int nearest_vertices = 0;       // from the nearest weighted vertex
 };
 
-// Influences per target welded vertex (rows of target.welded.V).
+// The separate target parts mapped through the warped reference.
+struct SeparatePartMapping {
+  const Eigen::MatrixXd* warped_reference_V = nullptr;  // rows of reference.V, in the target's space
+  std::vector<char> mapped_part;                        // per target part: 1 to map it
+};
+
+// Influences per target welded vertex (rows of target.welded.V). `parts` may be null.
 std::vector<Influences> TransferWeights(const std::vector<Influences>& reference_influences,
                                         const CharacterSurface& reference,
                                         const SurfaceCorrespondence& correspondence,
-                                        const CharacterSurface& target,
+                                        const CharacterSurface& target, const SeparatePartMapping* parts,
                                         WeightTransferReport* report);
 
 }  // namespace rigcook::clone

@@ -284,10 +284,12 @@ TEST(CloneRig, ProceduralVariantsMeetTheJointTargets) {
 }
 
 // A head modelled apart: the heavy variant cut at the neck into two
-// primitives, the head's rim pulled 1 mm into the neck hole so that welding
-// cannot join them. Stitching must make one body again, so every vertex is
-// interpolated and the rig comes out as it does on the whole body.
-Scene SplitAtHeight(const Scene& whole, double height) {
+// primitives. `rim_inward_m` pulls the head's rim towards the neck's axis
+// (so that welding cannot join it, yet it rests in the neck hole);
+// `lift_m` raises the whole head. head_vertex_of_part gets, per vertex of the
+// head primitive, its vertex in the whole body.
+Scene SplitAtHeight(const Scene& whole, double height, double rim_inward_m, double lift_m,
+                    std::vector<uint32_t>* head_vertex_of_part = nullptr) {
   Scene split = whole;
   const Primitive& body = whole.meshes[0].primitives[0];
   Primitive parts[2];
@@ -304,11 +306,12 @@ Scene SplitAtHeight(const Scene& whole, double height) {
         parts[p].positions.push_back(body.positions[v]);
         if (!body.normals.empty()) parts[p].normals.push_back(body.normals[v]);
         if (!body.texcoords.empty()) parts[p].texcoords.push_back(body.texcoords[v]);
+        if (p == 1 && head_vertex_of_part) head_vertex_of_part->push_back(v);
       }
       parts[p].indices.push_back(static_cast<uint32_t>(remap[p][v]));
     }
   }
-  // The head's vertices shared with the body (its rim) move 1 mm towards the neck's axis.
+  // The head's vertices shared with the body (its rim) move towards the neck's axis.
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   std::vector<size_t> rim;
   for (size_t v = 0; v < body.vertex_count(); ++v) {
@@ -322,12 +325,32 @@ Scene SplitAtHeight(const Scene& whole, double height) {
   for (size_t v : rim) {
     Float3& q = parts[1].positions[remap[1][v]];
     Eigen::Vector3d inward(centre.x() - q[0], 0, centre.z() - q[2]);
-    inward = 0.001 * inward.normalized();
+    inward = rim_inward_m * inward.normalized();
     q = {static_cast<float>(q[0] + inward.x()), q[1], static_cast<float>(q[2] + inward.z())};
   }
+  for (Float3& q : parts[1].positions) q[1] += static_cast<float>(lift_m);
   for (Primitive& part : parts) part.material = body.material;
   split.meshes[0].primitives = {parts[0], parts[1]};
   return split;
+}
+
+// Mean over the head part's vertices of 0.5 * L1 between its weights and the
+// whole body's clone at the same vertex (joints matched by index: one skin).
+double HeadWeightDifference(const Scene& whole_clone, const Scene& split_clone, const std::vector<uint32_t>& head_vertex_of_part) {
+  const Primitive& whole = whole_clone.meshes[0].primitives[0];
+  const Primitive& head = split_clone.meshes[0].primitives[1];
+  double sum = 0;
+  for (size_t v = 0; v < head.vertex_count(); ++v) {
+    std::map<int, double> difference;
+    for (int k = 0; k < 4; ++k) {
+      difference[head.joints[v][k]] += head.weights[v][k];
+      difference[whole.joints[head_vertex_of_part[v]][k]] -= whole.weights[head_vertex_of_part[v]][k];
+    }
+    double l1 = 0;
+    for (const auto& entry : difference) l1 += std::fabs(entry.second);
+    sum += 0.5 * l1;
+  }
+  return head.vertex_count() ? sum / static_cast<double>(head.vertex_count()) : 1.0;
 }
 
 TEST(CloneRig, AHeadModelledApartIsStitchedToTheBody) {
@@ -346,7 +369,7 @@ TEST(CloneRig, AHeadModelledApartIsStitchedToTheBody) {
   const json truth = json::parse(testing::ReadFileBytes(folder + "/heavy.truth.json"));
   const std::vector<double> neck = truth["joints"].at("neck").get<std::vector<double>>();
   const std::vector<double> head = truth["joints"].at("head").get<std::vector<double>>();
-  const Scene split = SplitAtHeight(whole, 0.5 * (neck[1] + head[1]));
+  const Scene split = SplitAtHeight(whole, 0.5 * (neck[1] + head[1]), 0.001, 0.0);
   StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");
   StatusOr<LandmarkSet> target_landmarks = ReadLandmarks(folder + "/heavy.landmarks.json");
   ASSERT_TRUE(reference_landmarks.ok() && target_landmarks.ok());
@@ -388,6 +411,55 @@ TEST(CloneRig, AHeadModelledApartIsStitchedToTheBody) {
   }
   EXPECT_GT(head_dominated, 20);
   const std::string output = testing::OutputPath("humanoid_heavy_split_head.glb");
+  ASSERT_TRUE(WriteSceneAtomically(loaded.registry, *from_split, output, {}, loaded.reporter).ok());
+}
+
+// The same head lifted 6 cm off the neck: no seam to stitch, so the head is a
+// separate part. It carries landmarks of its own (head top, nose, back of the
+// head, the neck's sides), so its weights come from the reference warped onto
+// them, and match the whole body's clone.
+TEST(CloneRig, ASeparateHeadWithItsOwnLandmarksTakesTheReferencesHeadWeights) {
+  procedural::HumanoidFilesOptions files;
+  files.reference_meshing.cell_size_m = 0.025;
+  files.variant_meshing.cell_size_m = 0.03;
+  files.variants = {"heavy"};
+  const std::string folder = testing::ScratchPath("humanoids_lifted_head");
+  std::string error;
+  ASSERT_TRUE(procedural::WriteHumanoidFiles(files, folder, &error)) << error;
+  Loaded loaded;
+  const Scene reference = loaded.Read(folder + "/reference.gltf");
+  const Scene whole = loaded.Read(folder + "/heavy.obj");
+  const json truth = json::parse(testing::ReadFileBytes(folder + "/heavy.truth.json"));
+  const double cut = 0.5 * (truth["joints"].at("neck")[1].get<double>() + truth["joints"].at("head")[1].get<double>());
+  const double lift = 0.06;
+  std::vector<uint32_t> head_vertex_of_part;
+  const Scene split = SplitAtHeight(whole, cut, 0.0, lift, &head_vertex_of_part);
+  StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");
+  StatusOr<LandmarkSet> target_landmarks = ReadLandmarks(folder + "/heavy.landmarks.json");
+  ASSERT_TRUE(reference_landmarks.ok() && target_landmarks.ok());
+  LandmarkSet lifted = *target_landmarks;
+  int on_head = 0;
+  for (Landmark& landmark : lifted.landmarks) {
+    if (landmark.position.y() > cut) landmark.position.y() += lift, ++on_head;
+  }
+  ASSERT_GE(on_head, 3);
+
+  plugin::Host host(nullptr);
+  json whole_report, split_report;
+  StatusOr<Scene> from_whole = CloneRig(reference, whole, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &whole_report);
+  StatusOr<Scene> from_split = CloneRig(reference, split, *reference_landmarks, lifted, CloneOptions{}, host, &split_report);
+  ASSERT_TRUE(from_whole.ok()) << from_whole.status().message();
+  ASSERT_TRUE(from_split.ok()) << from_split.status().message();
+  EXPECT_EQ(split_report["target_stitched_seams"], 0) << "6 cm is too far to stitch";
+  EXPECT_EQ(split_report["target_parts"], 2);
+  EXPECT_EQ(split_report["weights"]["warped_part_vertices"].get<size_t>(), from_split->meshes[0].primitives[1].vertex_count());
+  EXPECT_EQ(split_report["weights"]["nearest_vertices"], 0);
+  EXPECT_EQ(split_report["foldovers"], 0);
+  ASSERT_TRUE(from_split->Validate().ok());
+  const double difference = HeadWeightDifference(*from_whole, *from_split, head_vertex_of_part);
+  std::printf("separate head: mean weight difference to the whole body's clone %.4f\n", difference);
+  EXPECT_LT(difference, 0.05);
+  const std::string output = testing::OutputPath("humanoid_heavy_separate_head.glb");
   ASSERT_TRUE(WriteSceneAtomically(loaded.registry, *from_split, output, {}, loaded.reporter).ok());
 }
 
