@@ -41,6 +41,7 @@ find_package(CLI11 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)
 
 add_subdirectory(runtime)
 add_subdirectory(importer)

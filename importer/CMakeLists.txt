@@ -21,10 +21,11 @@ rigcook_set_warnings(rigcook_plugin_sdk)
 # The host: plugin discovery and loading, the pipeline steps.
 add_library(rigcook_importer STATIC
   src/plugin_host.cpp
-  src/pipeline.cpp)
+  src/pipeline.cpp
+  src/cook.cpp)
 target_link_libraries(rigcook_importer
-  PUBLIC rigcook_scene
-  PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  PUBLIC rigcook_scene Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json OpenSSL::Crypto ${CMAKE_DL_LIBS})
 rigcook_set_warnings(rigcook_importer)
 
 add_executable(rigcook cli/main.cpp cli/inspect.cpp)

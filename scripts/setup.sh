@@ -13,7 +13,7 @@ apt_packages=(
   libtinygltf-dev libdraco-dev libeigen3-dev libopenmesh-dev nlohmann-json3-dev
   libstb-dev libtinyobjloader-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libnanoflann-dev libtbb-dev libmeshoptimizer-dev libembree-dev
+  libnanoflann-dev libtbb-dev libmeshoptimizer-dev libembree-dev libssl-dev
   libglfw3-dev libepoxy-dev libpng-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   chromium
 )

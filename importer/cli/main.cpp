@@ -8,8 +8,13 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <algorithm>
 
 #include "inspect.h"
+#include "rigcook/cook.h"
+#include "rigcook/file_io.h"
 #include "rigcook/pipeline.h"
 #include "rigcook/plugin_host.h"
 
@@ -49,19 +54,37 @@ rigcook::PluginRegistry Discover(const GlobalOptions& global) {
   return registry;
 }
 
+// Draco quantization in bits, as convert and clone take it.
+struct QuantizationOptions {
+  int position_bits = 14, normal_bits = 10, texcoord_bits = 12, generic_bits = 12;
+
+  void AddTo(CLI::App* command) {
+    command->add_option("--position-bits", position_bits, "Draco position quantization")
+        ->check(CLI::Range(1, 30))->capture_default_str();
+    command->add_option("--normal-bits", normal_bits, "Draco normal quantization")
+        ->check(CLI::Range(1, 30))->capture_default_str();
+    command->add_option("--texcoord-bits", texcoord_bits, "Draco texcoord quantization")
+        ->check(CLI::Range(1, 30))->capture_default_str();
+    command->add_option("--generic-bits", generic_bits, "Draco quantization of skin weights")
+        ->check(CLI::Range(2, 30))->capture_default_str();
+  }
+  rigcook::Options WriterOptions() const {
+    return {{"draco.position_bits", std::to_string(position_bits)},
+            {"draco.normal_bits", std::to_string(normal_bits)},
+            {"draco.texcoord_bits", std::to_string(texcoord_bits)},
+            {"draco.generic_bits", std::to_string(generic_bits)}};
+  }
+};
+
 struct ConvertOptions {
   std::string input, output;
-  int position_bits = 14, normal_bits = 10, texcoord_bits = 12, generic_bits = 12;
+  QuantizationOptions quantization;
 };
 
 int RunConvert(const GlobalOptions& global, const ConvertOptions& options) {
   rigcook::PluginRegistry registry = Discover(global);
   rigcook::Reporter reporter = MakeReporter(global);
-  const rigcook::Options writer_options = {
-      {"draco.position_bits", std::to_string(options.position_bits)},
-      {"draco.normal_bits", std::to_string(options.normal_bits)},
-      {"draco.texcoord_bits", std::to_string(options.texcoord_bits)},
-      {"draco.generic_bits", std::to_string(options.generic_bits)}};
+  const rigcook::Options writer_options = options.quantization.WriterOptions();
   const rigcook::Status status =
       rigcook::Convert(registry, options.input, options.output, {}, writer_options, reporter);
   if (!status.ok()) return Fail(status);
@@ -101,6 +124,7 @@ int RunPlugins(const GlobalOptions& global) {
 
 struct CloneOptions {
   std::string reference, target, reference_landmarks, target_landmarks, out, report;
+  QuantizationOptions quantization;
 };
 
 int RunClone(const GlobalOptions& global, const CloneOptions& options) {
@@ -113,13 +137,72 @@ int RunClone(const GlobalOptions& global, const CloneOptions& options) {
   request.target_landmarks = options.target_landmarks;
   request.output = options.out;
   request.report = options.report;
+  request.writer_options = options.quantization.WriterOptions();
   const rigcook::Status status = rigcook::Clone(registry, request, reporter);
   if (!status.ok()) return Fail(status);
   return EXIT_SUCCESS;
 }
 
-int RunCook(const std::string& manifest) {
-  return Fail(rigcook::Unsupported(manifest, "", "manifest cooking is not available yet"));
+struct CookCommandOptions {
+  std::string manifest;
+  int jobs = 0;
+  bool force = false;
+  std::string cache;
+  std::string plan;
+};
+
+// Progress: a bar redrawn in place on a terminal, one line per variant otherwise.
+void ReportProgress(const rigcook::VariantResult& result, size_t done, size_t total, bool terminal) {
+  static const char* kOutcome[] = {"cooked", "skipped", "from cache", "FAILED"};
+  const char* outcome = kOutcome[static_cast<int>(result.outcome)];
+  if (terminal) {
+    const int width = 30;
+    const int filled = static_cast<int>(width * done / std::max<size_t>(1, total));
+    std::fprintf(stderr, "\rcook [%.*s%*s] %zu/%zu %-24.24s %-10s", filled, "==============================",
+                 width - filled, "", done, total, result.name.c_str(), outcome);
+    if (done == total) std::fprintf(stderr, "\n");
+  } else {
+    std::fprintf(stderr, "cook: %zu/%zu %s %s (%.2f s)\n", done, total, result.name.c_str(), outcome, result.seconds);
+  }
+  std::fflush(stderr);
+}
+
+int RunCook(const GlobalOptions& global, const CookCommandOptions& options) {
+  rigcook::PluginRegistry registry = Discover(global);
+  rigcook::Reporter reporter = MakeReporter(global);
+  if (!options.plan.empty()) {
+    char self[4096] = {0};
+    const ssize_t length = readlink("/proc/self/exe", self, sizeof(self) - 1);
+    rigcook::StatusOr<std::string> plan =
+        rigcook::CookPlan(registry, options.manifest, length > 0 ? std::string(self, static_cast<size_t>(length)) : "rigcook", reporter);
+    if (!plan.ok()) return Fail(plan.status());
+    const rigcook::Status written = rigcook::WriteFileBytes(options.plan, plan->data(), plan->size());
+    if (!written.ok()) return Fail(written);
+    return EXIT_SUCCESS;
+  }
+  rigcook::CookOptions cook;
+  cook.jobs = options.jobs;
+  cook.force = options.force;
+  cook.cache_dir = options.cache;
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  if (!global.quiet) {
+    cook.on_variant = [terminal](const rigcook::VariantResult& result, size_t done, size_t total) {
+      ReportProgress(result, done, total, terminal);
+    };
+  }
+  rigcook::StatusOr<rigcook::CookSummary> summary = rigcook::CookManifest(registry, options.manifest, cook, reporter);
+  if (!summary.ok()) return Fail(summary.status());
+  for (const rigcook::VariantResult& result : summary->variants) {
+    if (result.outcome == rigcook::CookOutcome::kFailed) {
+      std::fprintf(stderr, "rigcook: error: variant %s: %s\n", result.name.c_str(), result.error.c_str());
+    }
+  }
+  if (!global.quiet) {
+    std::printf("cook: %zu variants: %zu cooked, %zu unchanged, %zu from the cache, %zu failed in %.2f s (%d jobs); summary %s\n",
+                summary->variants.size(), summary->cooked.size(), summary->skipped.size(), summary->from_cache.size(),
+                summary->failed.size(), summary->wall_seconds, summary->jobs, summary->summary_path.c_str());
+  }
+  return summary->failed.empty() ? EXIT_SUCCESS : kExitFailure;
 }
 
 }  // namespace
@@ -139,14 +222,7 @@ int main(int argc, char** argv) {
   CLI::App* convert_command = app.add_subcommand("convert", "Re-encode any supported input as Draco GLB");
   convert_command->add_option("IN", convert.input, "Input file (.gltf, .glb, .obj)")->required();
   convert_command->add_option("OUT", convert.output, "Output .glb")->required();
-  convert_command->add_option("--position-bits", convert.position_bits, "Draco position quantization")
-      ->check(CLI::Range(1, 30))->capture_default_str();
-  convert_command->add_option("--normal-bits", convert.normal_bits, "Draco normal quantization")
-      ->check(CLI::Range(1, 30))->capture_default_str();
-  convert_command->add_option("--texcoord-bits", convert.texcoord_bits, "Draco texcoord quantization")
-      ->check(CLI::Range(1, 30))->capture_default_str();
-  convert_command->add_option("--generic-bits", convert.generic_bits, "Draco quantization of skin weights")
-      ->check(CLI::Range(2, 30))->capture_default_str();
+  convert.quantization.AddTo(convert_command);
 
   std::string inspect_path;
   CLI::App* inspect_command = app.add_subcommand("inspect", "One-screen summary of a file");
@@ -162,14 +238,17 @@ int main(int argc, char** argv) {
   clone_command->add_option("--target-landmarks", clone.target_landmarks, "Target landmarks JSON");
   clone_command->add_option("--out", clone.out, "Output .glb")->required();
   clone_command->add_option("--report", clone.report, "Write a JSON report here");
+  clone.quantization.AddTo(clone_command);
 
-  std::string manifest;
-  int jobs = 0;
-  bool force = false;
-  CLI::App* cook_command = app.add_subcommand("cook", "Cook every variant of a manifest");
-  cook_command->add_option("MANIFEST", manifest, "Cook manifest JSON")->required();
-  cook_command->add_option("--jobs", jobs, "Parallel jobs (default: all cores)");
-  cook_command->add_flag("--force", force, "Cook even unchanged variants");
+  CookCommandOptions cook;
+  CLI::App* cook_command = app.add_subcommand("cook", "Cook every variant of a manifest (unchanged ones are skipped)");
+  cook_command->add_option("MANIFEST", cook.manifest, "Cook manifest JSON")->required();
+  cook_command->add_option("--jobs", cook.jobs, "Parallel jobs (default: all cores)")->check(CLI::Range(1, 1024));
+  cook_command->add_flag("--force", cook.force, "Cook even unchanged variants");
+  cook_command->add_option("--cache", cook.cache,
+                           "Shared content-addressed cache folder: outputs are taken from it and stored in it by key");
+  cook_command->add_option("--plan", cook.plan,
+                           "Write each variant's hermetic rigcook clone command, inputs, outputs and key as JSON, and cook nothing");
 
   try {
     app.parse(argc, argv);
@@ -181,6 +260,6 @@ int main(int argc, char** argv) {
   if (*inspect_command) return RunInspect(global, inspect_path);
   if (*plugins_command) return RunPlugins(global);
   if (*clone_command) return RunClone(global, clone);
-  if (*cook_command) return RunCook(manifest);
+  if (*cook_command) return RunCook(global, cook);
   return kExitUsage;
 }

@@ -74,7 +74,10 @@ std::string DefaultLandmarksPath(const std::string& asset) {
   return (std::filesystem::path(asset).replace_extension(".landmarks.json")).string();
 }
 
-Status Clone(PluginRegistry& registry, const CloneRequest& request, Reporter& reporter) {
+namespace {
+
+// Fills in the default landmarks files; fails when one is missing.
+StatusOr<CloneRequest> ResolveLandmarks(const CloneRequest& request) {
   CloneRequest resolved = request;
   for (auto [landmarks, asset, flag] :
        {std::tuple{&resolved.reference_landmarks, &request.reference, "--reference-landmarks"},
@@ -87,23 +90,42 @@ Status Clone(PluginRegistry& registry, const CloneRequest& request, Reporter& re
                                   " beside the asset");
     }
   }
-  const std::vector<std::string> inputs = {request.reference, request.target, resolved.reference_landmarks,
+  return resolved;
+}
+
+Status CheckCloneOutputs(PluginRegistry& registry, const CloneRequest& resolved) {
+  const std::vector<std::string> inputs = {resolved.reference, resolved.target, resolved.reference_landmarks,
                                            resolved.target_landmarks};
-  RIGCOOK_RETURN_IF_ERROR(CheckOutputPath(request.output, inputs));
-  if (!request.report.empty()) RIGCOOK_RETURN_IF_ERROR(CheckOutputPath(request.report, inputs));
-  RIGCOOK_RETURN_IF_ERROR(registry.WriterFor(request.output).status());
+  RIGCOOK_RETURN_IF_ERROR(CheckOutputPath(resolved.output, inputs));
+  if (!resolved.report.empty()) RIGCOOK_RETURN_IF_ERROR(CheckOutputPath(resolved.report, inputs));
+  RIGCOOK_RETURN_IF_ERROR(registry.WriterFor(resolved.output).status());
+  return registry.Processor("rig_clone").status();
+}
+
+}  // namespace
+
+Status Clone(PluginRegistry& registry, const CloneRequest& request, Reporter& reporter) {
+  RIGCOOK_ASSIGN_OR_RETURN(const CloneRequest resolved, ResolveLandmarks(request));
+  RIGCOOK_RETURN_IF_ERROR(CheckCloneOutputs(registry, resolved));
+  RIGCOOK_ASSIGN_OR_RETURN(Scene reference, ReadScene(registry, resolved.reference, {}, reporter));
+  return CloneWithReference(registry, reference, resolved, reporter);
+}
+
+Status CloneWithReference(PluginRegistry& registry, const Scene& reference, const CloneRequest& request,
+                          Reporter& reporter) {
+  RIGCOOK_ASSIGN_OR_RETURN(const CloneRequest resolved, ResolveLandmarks(request));
+  RIGCOOK_RETURN_IF_ERROR(CheckCloneOutputs(registry, resolved));
   RIGCOOK_ASSIGN_OR_RETURN(LoadedPlugin * processor, registry.Processor("rig_clone"));
-  RIGCOOK_ASSIGN_OR_RETURN(Scene reference, ReadScene(registry, request.reference, {}, reporter));
-  RIGCOOK_ASSIGN_OR_RETURN(Scene target, ReadScene(registry, request.target, {}, reporter));
+  RIGCOOK_ASSIGN_OR_RETURN(Scene target, ReadScene(registry, resolved.target, {}, reporter));
 
   Options options = {{"reference_landmarks", resolved.reference_landmarks},
                      {"target_landmarks", resolved.target_landmarks}};
-  const std::string report_draft = request.report.empty() ? std::string() : TemporaryPathFor(request.report);
+  const std::string report_draft = resolved.report.empty() ? std::string() : TemporaryPathFor(resolved.report);
   if (!report_draft.empty()) options["report"] = report_draft;
   StatusOr<Scene> cloned = CallProcess(*processor, {&reference, &target}, options, reporter);
   Status status = cloned.status();
   if (status.ok()) status = cloned->Validate();
-  if (status.ok()) status = WriteSceneAtomically(registry, *cloned, request.output, request.writer_options, reporter);
+  if (status.ok()) status = WriteSceneAtomically(registry, *cloned, resolved.output, resolved.writer_options, reporter);
   if (status.ok() && !report_draft.empty()) {
     // The plugin wrote its findings; add every warning of the whole run.
     StatusOr<std::vector<uint8_t>> bytes = ReadFileBytes(report_draft);
@@ -112,11 +134,11 @@ Status Clone(PluginRegistry& registry, const CloneRequest& request, Reporter& re
       nlohmann::json report = nlohmann::json::parse(bytes->begin(), bytes->end(), nullptr, false);
       if (!report.is_object()) report = nlohmann::json::object();
       report["warnings"] = reporter.warnings();
-      report["output"] = request.output;
+      report["output"] = resolved.output;
       const std::string text = report.dump(2) + "\n";
       status = WriteFileBytes(report_draft, text.data(), text.size());
-      if (status.ok() && std::rename(report_draft.c_str(), request.report.c_str()) != 0) {
-        status = IoError(request.report, "cannot rename the finished report into place");
+      if (status.ok() && std::rename(report_draft.c_str(), resolved.report.c_str()) != 0) {
+        status = IoError(resolved.report, "cannot rename the finished report into place");
       }
     }
   }

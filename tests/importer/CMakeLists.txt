@@ -21,3 +21,6 @@ add_dependencies(importer_test rigcook_test_wrong_abi_plugin)
 rigcook_add_test(NAME cli_test SOURCES cli_test.cpp LIBRARIES nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE RIGCOOK_TEST_PLUGIN_DIR="${RIGCOOK_TEST_PLUGIN_DIR}")
 add_dependencies(cli_test rigcook_test_wrong_abi_plugin)
+
+rigcook_add_test(NAME cook_test SOURCES cook_test.cpp
+  LIBRARIES rigcook_importer rigcook_procedural nlohmann_json::nlohmann_json)

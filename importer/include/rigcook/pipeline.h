@@ -44,4 +44,9 @@ std::string DefaultLandmarksPath(const std::string& asset);
 
 Status Clone(PluginRegistry& registry, const CloneRequest& request, Reporter& reporter);
 
+// The same with the reference already read (a cook reads it once for all its
+// variants); request.reference still names its file, for messages and checks.
+Status CloneWithReference(PluginRegistry& registry, const Scene& reference, const CloneRequest& request,
+                          Reporter& reporter);
+
 }  // namespace rigcook

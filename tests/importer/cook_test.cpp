@@ -1,0 +1,209 @@
+// rigcook cook: manifests, incremental and parallel cooking, the shared cache,
+// the hermetic plan, and failures that stay with their variant.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "rigcook/cook.h"
+#include "rigcook/procedural/humanoid.h"
+#include "support/test_support.h"
+
+namespace rigcook {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// The procedural reference and three variants, coarse so the cooks are quick.
+const std::string& Assets() {
+  static const std::string folder = [] {
+    procedural::HumanoidFilesOptions files;
+    files.reference_meshing.cell_size_m = 0.04;
+    files.variant_meshing.cell_size_m = 0.035;
+    files.variants = {"heavy", "child", "long_arms"};
+    const std::string out = testing::ScratchPath("cook_assets");
+    std::string error;
+    EXPECT_TRUE(procedural::WriteHumanoidFiles(files, out, &error)) << error;
+    return out;
+  }();
+  return folder;
+}
+
+// A manifest in `folder` cooking the variants into folder/cooked.
+std::string WriteManifest(const std::string& folder, const std::vector<std::string>& variants,
+                          const std::string& output_dir = "cooked") {
+  fs::create_directories(folder);
+  json manifest = {{"reference", {{"asset", Assets() + "/reference.gltf"}, {"landmarks", Assets() + "/reference.landmarks.json"}}},
+                   {"output_dir", output_dir},
+                   {"options", {{"draco", {{"position_bits", 14}, {"generic_bits", 12}}}}}};
+  json list = json::array();
+  for (const std::string& name : variants) list.push_back({{"name", name}, {"asset", Assets() + "/" + name + ".obj"}});
+  manifest["variants"] = list;
+  const std::string path = folder + "/manifest.json";
+  testing::WriteFileBytes(path, manifest.dump(2));
+  return path;
+}
+
+StatusOr<CookSummary> Cook(const std::string& manifest, CookOptions options = {}) {
+  PluginRegistry registry = PluginRegistry::Discover({testing::PluginDirectory()});
+  Reporter reporter;
+  return CookManifest(registry, manifest, options, reporter);
+}
+
+TEST(CookManifest, CooksThenSkipsWhatIsUnchanged) {
+  const std::string folder = testing::OutputPath("incremental");
+  const std::string manifest = WriteManifest(folder, {"heavy", "child", "long_arms"});
+  StatusOr<CookSummary> first = Cook(manifest);
+  ASSERT_TRUE(first.ok()) << first.status().message();
+  EXPECT_EQ(first->cooked.size(), 3u);
+  EXPECT_TRUE(first->failed.empty());
+  for (const char* name : {"heavy", "child", "long_arms"}) {
+    EXPECT_TRUE(testing::FileExists(folder + "/cooked/" + std::string(name) + ".glb"));
+    EXPECT_TRUE(testing::FileExists(folder + "/cooked/" + std::string(name) + ".report.json"));
+  }
+  const json summary = json::parse(testing::ReadFileBytes(folder + "/cooked/cook_summary.json"));
+  EXPECT_EQ(summary["cooked"].size(), 3u);
+  EXPECT_GT(summary["stage_seconds"]["conformal_map"].get<double>(), 0.0) << "per-stage times are summed";
+
+  StatusOr<CookSummary> again = Cook(manifest);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->skipped.size(), 3u) << "nothing changed";
+  EXPECT_TRUE(again->cooked.empty());
+
+  // A changed landmarks file re-cooks that variant only.
+  const std::string landmarks = Assets() + "/child.landmarks.json";
+  const std::string original = testing::ReadFileBytes(landmarks);
+  testing::WriteFileBytes(landmarks, original + "\n");
+  StatusOr<CookSummary> changed = Cook(manifest);
+  testing::WriteFileBytes(landmarks, original);
+  ASSERT_TRUE(changed.ok());
+  EXPECT_EQ(changed->cooked, std::vector<std::string>{"child"});
+  EXPECT_EQ(changed->skipped.size(), 2u);
+
+  // A deleted or edited output is cooked again; --force cooks everything.
+  fs::remove(folder + "/cooked/heavy.glb");
+  testing::WriteFileBytes(folder + "/cooked/long_arms.glb", "edited by hand");
+  StatusOr<CookSummary> repaired = Cook(manifest);
+  ASSERT_TRUE(repaired.ok());
+  EXPECT_EQ(repaired->cooked.size(), 3u) << "child's record is for the original landmarks; heavy and long_arms lost their outputs";
+  CookOptions force;
+  force.force = true;
+  StatusOr<CookSummary> forced = Cook(manifest, force);
+  ASSERT_TRUE(forced.ok());
+  EXPECT_EQ(forced->cooked.size(), 3u);
+}
+
+TEST(CookManifest, OutputsAreByteIdenticalAcrossJobCounts) {
+  const std::string one = testing::ScratchPath("jobs1");
+  const std::string three = testing::ScratchPath("jobs3");
+  CookOptions serial, parallel;
+  serial.jobs = 1;
+  parallel.jobs = 3;
+  ASSERT_TRUE(Cook(WriteManifest(one, {"heavy", "child", "long_arms"}), serial).ok());
+  ASSERT_TRUE(Cook(WriteManifest(three, {"heavy", "child", "long_arms"}), parallel).ok());
+  for (const char* name : {"heavy", "child", "long_arms"}) {
+    const std::string a = testing::ReadFileBytes(one + "/cooked/" + std::string(name) + ".glb");
+    const std::string b = testing::ReadFileBytes(three + "/cooked/" + std::string(name) + ".glb");
+    ASSERT_FALSE(a.empty());
+    EXPECT_EQ(a, b) << name;
+  }
+}
+
+TEST(CookManifest, AFailingVariantDoesNotStopTheOthers) {
+  const std::string folder = testing::OutputPath("with_failure");
+  fs::create_directories(folder);
+  json manifest = json::parse(testing::ReadFileBytes(WriteManifest(folder, {"heavy", "child"})));
+  manifest["variants"].push_back({{"name", "missing"}, {"asset", folder + "/missing.obj"}});
+  manifest["variants"].push_back({{"name", "not_a_mesh"}, {"asset", folder + "/manifest.json"}});
+  testing::WriteFileBytes(folder + "/manifest.json", manifest.dump());
+  StatusOr<CookSummary> summary = Cook(folder + "/manifest.json");
+  ASSERT_TRUE(summary.ok()) << summary.status().message();
+  EXPECT_EQ(summary->cooked.size(), 2u);
+  EXPECT_EQ(summary->failed, (std::vector<std::string>{"missing", "not_a_mesh"}));
+  EXPECT_FALSE(testing::FileExists(folder + "/cooked/missing.glb"));
+  const testing::CommandResult cli = testing::RunCli("-q cook " + testing::ShellQuote(folder + "/manifest.json"));
+  EXPECT_EQ(cli.exit_code, 1);
+  EXPECT_NE(cli.standard_error.find("variant missing"), std::string::npos) << cli.standard_error;
+  EXPECT_NE(cli.standard_error.find("missing.obj"), std::string::npos) << cli.standard_error;
+}
+
+TEST(CookManifest, ASharedCacheServesAnotherOutputFolder) {
+  const std::string cache = testing::ScratchPath("shared_cache");
+  CookOptions options;
+  options.cache_dir = cache;
+  const std::string first = testing::ScratchPath("machine_a");
+  StatusOr<CookSummary> cooked = Cook(WriteManifest(first, {"heavy", "child"}), options);
+  ASSERT_TRUE(cooked.ok());
+  EXPECT_EQ(cooked->cooked.size(), 2u);
+  size_t entries = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(cache)) entries += entry.path().extension() == ".glb" ? 1 : 0;
+  EXPECT_EQ(entries, 2u);
+  const std::string second = testing::ScratchPath("machine_b");
+  StatusOr<CookSummary> served = Cook(WriteManifest(second, {"heavy", "child"}), options);
+  ASSERT_TRUE(served.ok());
+  EXPECT_EQ(served->from_cache.size(), 2u);
+  EXPECT_TRUE(served->cooked.empty());
+  EXPECT_EQ(testing::ReadFileBytes(first + "/cooked/heavy.glb"), testing::ReadFileBytes(second + "/cooked/heavy.glb"));
+  EXPECT_TRUE(testing::FileExists(second + "/cooked/heavy.report.json"));
+}
+
+TEST(CookManifest, ThePlanNamesOneHermeticCommandPerVariant) {
+  const std::string folder = testing::ScratchPath("plan");
+  const std::string manifest = WriteManifest(folder, {"heavy"});
+  const testing::CommandResult planned =
+      testing::RunCli("cook " + testing::ShellQuote(manifest) + " --plan " + testing::ShellQuote(folder + "/plan.json"));
+  ASSERT_EQ(planned.exit_code, 0) << planned.standard_error;
+  const json plan = json::parse(testing::ReadFileBytes(folder + "/plan.json"));
+  ASSERT_EQ(plan["steps"].size(), 1u);
+  const json& step = plan["steps"][0];
+  EXPECT_EQ(step["name"], "heavy");
+  EXPECT_EQ(step["key"].get<std::string>().size(), 64u);
+  EXPECT_FALSE(testing::FileExists(folder + "/cooked/heavy.glb")) << "--plan cooks nothing";
+  // Running the step's command by hand gives the bytes the cook gives.
+  std::string arguments;
+  for (size_t i = 1; i < step["command"].size(); ++i) arguments += " " + testing::ShellQuote(step["command"][i].get<std::string>());
+  fs::create_directories(folder + "/cooked");
+  const testing::CommandResult ran = testing::RunCli(arguments);
+  ASSERT_EQ(ran.exit_code, 0) << ran.standard_error;
+  const std::string by_hand = testing::ReadFileBytes(folder + "/cooked/heavy.glb");
+  fs::remove(folder + "/cooked/heavy.glb");
+  ASSERT_TRUE(Cook(manifest).ok());
+  EXPECT_EQ(by_hand, testing::ReadFileBytes(folder + "/cooked/heavy.glb"));
+}
+
+TEST(CookManifest, BadManifestsAreClearErrors) {
+  struct Case {
+    const char* what;
+    json manifest;
+    const char* expected;
+  };
+  const json reference = {{"asset", Assets() + "/reference.gltf"}};
+  const json variant = {{"name", "heavy"}, {"asset", Assets() + "/heavy.obj"}};
+  const std::vector<Case> cases = {
+      {"no reference", {{"variants", {variant}}}, "reference"},
+      {"a variant named twice", {{"reference", reference}, {"variants", {variant, variant}}}, "names a variant twice"},
+      {"an unsafe name", {{"reference", reference}, {"variants", {{{"name", "../up"}, {"asset", "x.obj"}}}}}, "not a plain file name"},
+      {"variants not an array", {{"reference", reference}, {"variants", "heavy"}}, "variants"},
+      {"bits out of range",
+       {{"reference", reference}, {"variants", {variant}}, {"options", {{"draco", {{"position_bits", 40}}}}}},
+       "options.draco.position_bits"},
+      {"an asset that is a number", {{"reference", {{"asset", 7}}}, {"variants", {variant}}}, "reference.asset"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = testing::ScratchPath(std::string("bad_manifest_") + std::to_string(&c - cases.data()) + ".json");
+    testing::WriteFileBytes(path, c.manifest.dump());
+    StatusOr<CookSummary> summary = Cook(path);
+    ASSERT_FALSE(summary.ok()) << c.what;
+    EXPECT_NE(summary.status().message().find(c.expected), std::string::npos) << c.what << ": " << summary.status().message();
+    EXPECT_NE(summary.status().message().find(path), std::string::npos) << c.what << ": the message names the file";
+  }
+  const std::string not_json = testing::ScratchPath("not_json.json");
+  testing::WriteFileBytes(not_json, "{ this is not json");
+  EXPECT_FALSE(Cook(not_json).ok());
+}
+
+}  // namespace
+}  // namespace rigcook
