@@ -32,6 +32,13 @@ const std::string& Assets() {
   return folder;
 }
 
+// A fresh folder (emptied: tests may run again over an old output folder).
+std::string Fresh(const std::string& folder) {
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  return folder;
+}
+
 // A manifest in `folder` cooking the variants into folder/cooked.
 std::string WriteManifest(const std::string& folder, const std::vector<std::string>& variants,
                           const std::string& output_dir = "cooked") {
@@ -54,7 +61,7 @@ StatusOr<CookSummary> Cook(const std::string& manifest, CookOptions options = {}
 }
 
 TEST(CookManifest, CooksThenSkipsWhatIsUnchanged) {
-  const std::string folder = testing::OutputPath("incremental");
+  const std::string folder = Fresh(testing::OutputPath("incremental"));
   const std::string manifest = WriteManifest(folder, {"heavy", "child", "long_arms"});
   StatusOr<CookSummary> first = Cook(manifest);
   ASSERT_TRUE(first.ok()) << first.status().message();
@@ -97,8 +104,8 @@ TEST(CookManifest, CooksThenSkipsWhatIsUnchanged) {
 }
 
 TEST(CookManifest, OutputsAreByteIdenticalAcrossJobCounts) {
-  const std::string one = testing::ScratchPath("jobs1");
-  const std::string three = testing::ScratchPath("jobs3");
+  const std::string one = Fresh(testing::ScratchPath("jobs1"));
+  const std::string three = Fresh(testing::ScratchPath("jobs3"));
   CookOptions serial, parallel;
   serial.jobs = 1;
   parallel.jobs = 3;
@@ -113,7 +120,7 @@ TEST(CookManifest, OutputsAreByteIdenticalAcrossJobCounts) {
 }
 
 TEST(CookManifest, AFailingVariantDoesNotStopTheOthers) {
-  const std::string folder = testing::OutputPath("with_failure");
+  const std::string folder = Fresh(testing::OutputPath("with_failure"));
   fs::create_directories(folder);
   json manifest = json::parse(testing::ReadFileBytes(WriteManifest(folder, {"heavy", "child"})));
   manifest["variants"].push_back({{"name", "missing"}, {"asset", folder + "/missing.obj"}});
@@ -131,17 +138,17 @@ TEST(CookManifest, AFailingVariantDoesNotStopTheOthers) {
 }
 
 TEST(CookManifest, ASharedCacheServesAnotherOutputFolder) {
-  const std::string cache = testing::ScratchPath("shared_cache");
+  const std::string cache = Fresh(testing::ScratchPath("shared_cache"));
   CookOptions options;
   options.cache_dir = cache;
-  const std::string first = testing::ScratchPath("machine_a");
+  const std::string first = Fresh(testing::ScratchPath("machine_a"));
   StatusOr<CookSummary> cooked = Cook(WriteManifest(first, {"heavy", "child"}), options);
   ASSERT_TRUE(cooked.ok());
   EXPECT_EQ(cooked->cooked.size(), 2u);
   size_t entries = 0;
   for (const auto& entry : fs::recursive_directory_iterator(cache)) entries += entry.path().extension() == ".glb" ? 1 : 0;
   EXPECT_EQ(entries, 2u);
-  const std::string second = testing::ScratchPath("machine_b");
+  const std::string second = Fresh(testing::ScratchPath("machine_b"));
   StatusOr<CookSummary> served = Cook(WriteManifest(second, {"heavy", "child"}), options);
   ASSERT_TRUE(served.ok());
   EXPECT_EQ(served->from_cache.size(), 2u);
@@ -151,7 +158,7 @@ TEST(CookManifest, ASharedCacheServesAnotherOutputFolder) {
 }
 
 TEST(CookManifest, ThePlanNamesOneHermeticCommandPerVariant) {
-  const std::string folder = testing::ScratchPath("plan");
+  const std::string folder = Fresh(testing::ScratchPath("plan"));
   const std::string manifest = WriteManifest(folder, {"heavy"});
   const testing::CommandResult planned =
       testing::RunCli("cook " + testing::ShellQuote(manifest) + " --plan " + testing::ShellQuote(folder + "/plan.json"));
