@@ -32,3 +32,10 @@ target_compile_definitions(rigcook_bench_runtime PRIVATE
   RIGCOOK_BENCH_SHARED_DIR="${RIGCOOK_BENCH_SHARED_DIR}"
   RIGCOOK_BENCH_PLUGIN_DIR="${RIGCOOK_PLUGIN_OUTPUT_DIR}")
 rigcook_set_warnings(rigcook_bench_runtime)
+
+# rigcook cook at scale: the whole commands, timed as a user runs them.
+add_executable(rigcook_bench_cook cook_benchmark.cpp)
+target_link_libraries(rigcook_bench_cook PRIVATE rigcook_procedural nlohmann_json::nlohmann_json)
+target_compile_definitions(rigcook_bench_cook PRIVATE RIGCOOK_BENCH_CLI="$<TARGET_FILE:rigcook>")
+add_dependencies(rigcook_bench_cook rigcook)
+rigcook_set_warnings(rigcook_bench_cook)
