@@ -33,3 +33,18 @@ target_include_directories(rigcook PRIVATE cli)
 target_link_libraries(rigcook PRIVATE rigcook_importer CLI11::CLI11)
 target_compile_definitions(rigcook PRIVATE RIGCOOK_VERSION="${PROJECT_VERSION}")
 rigcook_set_warnings(rigcook)
+
+# The engine import hook: librigcook.so, a plain C API (include/rigcook/rigcook.h).
+# Only the rigcook_* functions are exported; the C++ inside, and the static
+# libraries it is built from, stay hidden.
+add_library(rigcook_c SHARED src/c_api.cpp)
+target_link_libraries(rigcook_c PRIVATE rigcook_importer)
+target_include_directories(rigcook_c PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_compile_definitions(rigcook_c PRIVATE RIGCOOK_C_API_BUILD RIGCOOK_VERSION="${PROJECT_VERSION}")
+target_link_options(rigcook_c PRIVATE "LINKER:--exclude-libs,ALL")
+set_target_properties(rigcook_c PROPERTIES
+  OUTPUT_NAME rigcook
+  C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  LIBRARY_OUTPUT_DIRECTORY "${RIGCOOK_OUTPUT_DIR}"
+  VERSION ${PROJECT_VERSION} SOVERSION 0)
+rigcook_set_warnings(rigcook_c)

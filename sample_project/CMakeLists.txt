@@ -36,6 +36,14 @@ rigcook_cook(rigcook_sample_cook ALL
   VARIANTS ${RIGCOOK_SAMPLE_VARIANTS}
   OUTPUT_DIR "${RIGCOOK_SAMPLE_COOKED_DIR}")
 
+# ---- an editor integration of the C import hook: watches a folder and cooks
+# each mesh that arrives (plain C, linked against librigcook.so).
+add_executable(rigcook-editor-watch editor/watch_folder.c)
+target_link_libraries(rigcook-editor-watch PRIVATE rigcook_c)
+set_target_properties(rigcook-editor-watch PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+target_compile_options(rigcook-editor-watch PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(rigcook-editor-watch PRIVATE _POSIX_C_SOURCE=200809L)
+
 # ---- the crowd: links the runtime, never the importer.
 find_package(glfw3 3.3 REQUIRED)
 find_package(PNG REQUIRED)

@@ -24,3 +24,13 @@ add_dependencies(cli_test rigcook_test_wrong_abi_plugin)
 
 rigcook_add_test(NAME cook_test SOURCES cook_test.cpp
   LIBRARIES rigcook_importer rigcook_procedural nlohmann_json::nlohmann_json)
+
+# The C import hook and its editor integration example.
+rigcook_add_test(NAME c_api_test SOURCES c_api_test.cpp
+  LIBRARIES rigcook_c rigcook_procedural nlohmann_json::nlohmann_json)
+if(TARGET rigcook-editor-watch)
+  add_dependencies(c_api_test rigcook-editor-watch)
+  target_compile_definitions(c_api_test PRIVATE RIGCOOK_EDITOR_WATCH="$<TARGET_FILE:rigcook-editor-watch>")
+else()
+  target_compile_definitions(c_api_test PRIVATE RIGCOOK_EDITOR_WATCH="")
+endif()
