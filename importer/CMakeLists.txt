@@ -28,9 +28,10 @@ target_link_libraries(rigcook_importer
   PRIVATE nlohmann_json::nlohmann_json OpenSSL::Crypto ${CMAKE_DL_LIBS})
 rigcook_set_warnings(rigcook_importer)
 
-add_executable(rigcook cli/main.cpp cli/inspect.cpp)
+add_executable(rigcook cli/main.cpp cli/inspect.cpp cli/preview.cpp)
 target_include_directories(rigcook PRIVATE cli)
-target_link_libraries(rigcook PRIVATE rigcook_importer CLI11::CLI11)
+# The previews play cooked files with the runtime and draw them with runtime/gl.
+target_link_libraries(rigcook PRIVATE rigcook_importer rigcook_runtime rigcook_runtime_gl CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(rigcook PRIVATE RIGCOOK_VERSION="${PROJECT_VERSION}")
 rigcook_set_warnings(rigcook)
 

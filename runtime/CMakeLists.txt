@@ -23,3 +23,4 @@ target_link_libraries(rigcook_runtime
 # the runtime, so they never preempt a plugin's libraries.
 target_link_options(rigcook_runtime INTERFACE "LINKER:--exclude-libs,libdraco.a")
 rigcook_set_warnings(rigcook_runtime)
+add_subdirectory(gl)

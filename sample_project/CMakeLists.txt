@@ -45,16 +45,10 @@ target_compile_options(rigcook-editor-watch PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(rigcook-editor-watch PRIVATE _POSIX_C_SOURCE=200809L)
 
 # ---- the crowd: links the runtime, never the importer.
-find_package(glfw3 3.3 REQUIRED)
-find_package(PNG REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 add_executable(rigcook-crowd
   crowd/crowd_main.cpp
-  crowd/gl_context.cpp
-  crowd/crowd_renderer.cpp
-  crowd/png_image.cpp)
-target_link_libraries(rigcook-crowd PRIVATE rigcook_runtime glfw PkgConfig::EPOXY PNG::PNG CLI11::CLI11)
+  crowd/crowd_renderer.cpp)
+target_link_libraries(rigcook-crowd PRIVATE rigcook_runtime rigcook_runtime_gl CLI11::CLI11)
 target_compile_definitions(rigcook-crowd PRIVATE RIGCOOK_SAMPLE_COOKED_DIR="${RIGCOOK_SAMPLE_COOKED_DIR}")
 add_dependencies(rigcook-crowd rigcook_sample_cook)
 rigcook_set_warnings(rigcook-crowd)

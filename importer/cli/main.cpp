@@ -12,7 +12,12 @@
 
 #include <algorithm>
 
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
 #include "inspect.h"
+#include "preview.h"
 #include "rigcook/cook.h"
 #include "rigcook/file_io.h"
 #include "rigcook/pipeline.h"
@@ -149,7 +154,49 @@ struct CookCommandOptions {
   bool force = false;
   std::string cache;
   std::string plan;
+  bool previews = false;
 };
+
+int RunPreview(const std::string& glb, const std::string& png, const rigcook::cli::PreviewOptions& options) {
+  const std::string error = rigcook::cli::RenderPreview(glb, png, options);
+  if (!error.empty()) return Fail(rigcook::InvalidInput(glb, "preview", error));
+  return EXIT_SUCCESS;
+}
+
+// Renders a preview beside each cooked (or unchanged) variant whose preview is
+// missing or older than its .glb, and links them from the cook summary.
+rigcook::Status AddPreviews(const rigcook::CookSummary& summary, bool quiet) {
+  namespace fs = std::filesystem;
+  RIGCOOK_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, rigcook::ReadFileBytes(summary.summary_path));
+  nlohmann::json json = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
+  if (!json.is_object() || !json.contains("variants")) return rigcook::Internal(summary.summary_path + ": unreadable summary");
+  nlohmann::json previews = nlohmann::json::array();
+  int rendered = 0;
+  for (size_t i = 0; i < summary.variants.size(); ++i) {
+    const rigcook::VariantResult& result = summary.variants[i];
+    if (result.outcome == rigcook::CookOutcome::kFailed) continue;
+    const std::string preview = (fs::path(result.output).parent_path() / (result.name + ".preview.png")).string();
+    std::error_code code;
+    const bool fresh = fs::exists(preview, code) && fs::last_write_time(preview, code) >= fs::last_write_time(result.output, code);
+    if (!fresh) {
+      const std::string error = rigcook::cli::RenderPreview(result.output, preview, {});
+      if (!error.empty()) return rigcook::InvalidInput(result.output, "preview", error);
+      ++rendered;
+    }
+    json["variants"][i]["preview"] = preview;
+    previews.push_back(preview);
+  }
+  json["previews"] = previews;
+  const std::string text = json.dump(2) + "\n";
+  const std::string temporary = summary.summary_path + ".tmp-previews";
+  RIGCOOK_RETURN_IF_ERROR(rigcook::WriteFileBytes(temporary, text.data(), text.size()));
+  if (std::rename(temporary.c_str(), summary.summary_path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    return rigcook::IoError(summary.summary_path, "cannot rename into place");
+  }
+  if (!quiet) std::printf("cook: %d previews rendered, %zu linked from %s\n", rendered, previews.size(), summary.summary_path.c_str());
+  return rigcook::Status::Ok();
+}
 
 // Progress: a bar redrawn in place on a terminal, one line per variant otherwise.
 void ReportProgress(const rigcook::VariantResult& result, size_t done, size_t total, bool terminal) {
@@ -197,6 +244,10 @@ int RunCook(const GlobalOptions& global, const CookCommandOptions& options) {
       std::fprintf(stderr, "rigcook: error: variant %s: %s\n", result.name.c_str(), result.error.c_str());
     }
   }
+  if (options.previews) {
+    const rigcook::Status previewed = AddPreviews(*summary, global.quiet);
+    if (!previewed.ok()) return Fail(previewed);
+  }
   if (!global.quiet) {
     std::printf("cook: %zu variants: %zu cooked, %zu unchanged, %zu from the cache, %zu failed in %.2f s (%d jobs); summary %s\n",
                 summary->variants.size(), summary->cooked.size(), summary->skipped.size(), summary->from_cache.size(),
@@ -224,6 +275,16 @@ int main(int argc, char** argv) {
   convert_command->add_option("OUT", convert.output, "Output .glb")->required();
   convert.quantization.AddTo(convert_command);
 
+  std::string preview_input, preview_png;
+  rigcook::cli::PreviewOptions preview;
+  CLI::App* preview_command = app.add_subcommand(
+      "preview", "Render a cooked .glb headless: bind pose and skeleton, strongest-joint heat map, frames of the first clip");
+  preview_command->add_option("GLB", preview_input, "Cooked .glb")->required();
+  preview_command->add_option("--png", preview_png, "Output PNG")->required();
+  preview_command->add_option("--frames", preview.frames, "Frames of the first clip")->check(CLI::Range(0, 64))->capture_default_str();
+  preview_command->add_option("--panel-width", preview.panel_width, "Pixels per panel")->check(CLI::Range(32, 4096))->capture_default_str();
+  preview_command->add_option("--panel-height", preview.panel_height, "Pixels per panel")->check(CLI::Range(32, 4096))->capture_default_str();
+
   std::string inspect_path;
   CLI::App* inspect_command = app.add_subcommand("inspect", "One-screen summary of a file");
   inspect_command->add_option("FILE", inspect_path, "File to inspect")->required();
@@ -247,6 +308,8 @@ int main(int argc, char** argv) {
   cook_command->add_flag("--force", cook.force, "Cook even unchanged variants");
   cook_command->add_option("--cache", cook.cache,
                            "Shared content-addressed cache folder: outputs are taken from it and stored in it by key");
+  cook_command->add_flag("--previews", cook.previews,
+                         "Render NAME.preview.png beside each cooked variant (headless EGL) and link it from the summary");
   cook_command->add_option("--plan", cook.plan,
                            "Write each variant's hermetic rigcook clone command, inputs, outputs and key as JSON, and cook nothing");
 
@@ -261,5 +324,6 @@ int main(int argc, char** argv) {
   if (*plugins_command) return RunPlugins(global);
   if (*clone_command) return RunClone(global, clone);
   if (*cook_command) return RunCook(global, cook);
+  if (*preview_command) return RunPreview(preview_input, preview_png, preview);
   return kExitUsage;
 }

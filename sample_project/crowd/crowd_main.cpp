@@ -23,8 +23,8 @@
 #include <vector>
 
 #include "crowd_renderer.h"
-#include "gl_context.h"
-#include "png_image.h"
+#include "rigcook/gl/gl_context.h"
+#include "rigcook/gl/png_image.h"
 #include "rigcook/runtime/character.h"
 #include "rigcook/runtime/crowd.h"
 
@@ -32,6 +32,7 @@ namespace {
 
 namespace rt = rigcook::runtime;
 namespace sample = rigcook::sample;
+namespace gl = rigcook::gl;
 using Clock = std::chrono::steady_clock;
 
 struct Options {
@@ -159,9 +160,9 @@ int main(int argc, char** argv) {
   const int threads = options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   rt::WorkerPool pool(threads);
 
-  std::unique_ptr<sample::GlContext> gl =
-      options.headless ? sample::GlContext::CreateHeadless(&error)
-                       : sample::GlContext::CreateWindow(options.width, options.height, "rigcook crowd", &error);
+  std::unique_ptr<gl::GlContext> gl =
+      options.headless ? gl::GlContext::CreateHeadless(&error)
+                       : gl::GlContext::CreateWindow(options.width, options.height, "rigcook crowd", &error);
   if (!gl) return Fail(error);
   sample::CrowdRenderer renderer;
   if (!renderer.Initialize(crowd, options.headless ? options.width : 0, options.headless ? options.height : 0, &error)) {
@@ -175,8 +176,8 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(options.out, code);
     if (code) return Fail(options.out + ": cannot create the folder");
   }
-  std::vector<sample::Image> frames;
-  sample::Image image;
+  std::vector<gl::Image> frames;
+  gl::Image image;
   const auto start = Clock::now();
   double update_total = 0, skinning_total = 0, draw_total = 0;
   int frame = 0;
@@ -199,7 +200,7 @@ int main(int argc, char** argv) {
       renderer.ReadPixels(&image);
       char name[64];
       std::snprintf(name, sizeof(name), "frame_%04d.png", frame);
-      if (!sample::WritePng(image, (std::filesystem::path(options.out) / name).string(), &error)) return Fail(error);
+      if (!gl::WritePng(image, (std::filesystem::path(options.out) / name).string(), &error)) return Fail(error);
       frames.push_back(image);
     } else if (frame % 60 == 59) {
       std::printf("frames %d-%d: update %.2f ms, skinning %.2f ms, draw %.1f ms (means)\n", frame - 59, frame,
@@ -211,9 +212,9 @@ int main(int argc, char** argv) {
                 skinning_total / frame, draw_total / frame);
   }
   if (options.headless && !frames.empty()) {
-    const sample::Image sheet = sample::ContactSheet(frames, std::min(4, static_cast<int>(frames.size())), 2);
+    const gl::Image sheet = gl::ContactSheet(frames, std::min(4, static_cast<int>(frames.size())), 2);
     const std::string sheet_path = (std::filesystem::path(options.out) / "contact_sheet.png").string();
-    if (!sample::WritePng(sheet, sheet_path, &error)) return Fail(error);
+    if (!gl::WritePng(sheet, sheet_path, &error)) return Fail(error);
     std::printf("rigcook-crowd: frames in %s (contact sheet %s)\n", options.out.c_str(), sheet_path.c_str());
   }
   return 0;

@@ -269,7 +269,7 @@ void CrowdRenderer::Draw(const runtime::Crowd& crowd, const Camera& camera, int 
   glBindVertexArray(0);
 }
 
-void CrowdRenderer::ReadPixels(Image* image) const {
+void CrowdRenderer::ReadPixels(gl::Image* image) const {
   image->width = offscreen_width_;
   image->height = offscreen_height_;
   image->rgba.resize(static_cast<size_t>(offscreen_width_) * offscreen_height_ * 4);

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "png_image.h"
+#include "rigcook/gl/png_image.h"
 #include "rigcook/runtime/crowd.h"
 
 namespace rigcook::sample {
@@ -31,7 +31,7 @@ class CrowdRenderer {
   // Uploads the crowd's skinned vertices and draws them, with per-instance tints.
   void Draw(const runtime::Crowd& crowd, const Camera& camera, int width, int height, bool characters = true);
   // Headless: the last frame, top row first, into `image` (sized once).
-  void ReadPixels(Image* image) const;
+  void ReadPixels(gl::Image* image) const;
 
  private:
   unsigned program_ = 0, ground_program_ = 0;

@@ -212,5 +212,38 @@ TEST(CookManifest, BadManifestsAreClearErrors) {
   EXPECT_FALSE(Cook(not_json).ok());
 }
 
+// Big-endian 32 bits at `at`.
+uint32_t BigEndian(const std::string& bytes, size_t at) {
+  return (uint32_t(uint8_t(bytes[at])) << 24) | (uint32_t(uint8_t(bytes[at + 1])) << 16) |
+         (uint32_t(uint8_t(bytes[at + 2])) << 8) | uint32_t(uint8_t(bytes[at + 3]));
+}
+
+TEST(CookManifest, PreviewsAreRenderedAndLinkedFromTheSummary) {
+  const std::string folder = Fresh(testing::ScratchPath("previews"));
+  const std::string manifest = WriteManifest(folder, {"heavy", "child"});
+  const testing::CommandResult cooked = testing::RunCli("-q cook " + testing::ShellQuote(manifest) + " --previews");
+  ASSERT_EQ(cooked.exit_code, 0) << cooked.standard_error;
+  const json summary = json::parse(testing::ReadFileBytes(folder + "/cooked/cook_summary.json"));
+  ASSERT_EQ(summary["previews"].size(), 2u);
+  for (const json& variant : summary["variants"]) {
+    const std::string png = testing::ReadFileBytes(variant["preview"].get<std::string>());
+    ASSERT_GT(png.size(), 1000u);
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+    EXPECT_EQ(BigEndian(png, 16), 8u * 300u) << "bind pose, heat map and six frames side by side";
+    EXPECT_EQ(BigEndian(png, 20), 300u);
+  }
+  // The preview subcommand alone, and its clear error on a file that is not cooked.
+  const std::string single = folder + "/single.png";
+  const testing::CommandResult preview = testing::RunCli("preview " + testing::ShellQuote(folder + "/cooked/heavy.glb") +
+                                                         " --png " + testing::ShellQuote(single) + " --frames 2");
+  ASSERT_EQ(preview.exit_code, 0) << preview.standard_error;
+  EXPECT_EQ(BigEndian(testing::ReadFileBytes(single), 16), 4u * 300u);
+  const testing::CommandResult refused =
+      testing::RunCli("preview " + testing::ShellQuote(manifest) + " --png " + testing::ShellQuote(folder + "/no.png"));
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_NE(refused.standard_error.find("manifest.json"), std::string::npos) << refused.standard_error;
+  EXPECT_FALSE(testing::FileExists(folder + "/no.png"));
+}
+
 }  // namespace
 }  // namespace rigcook

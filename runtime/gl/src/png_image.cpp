@@ -1,4 +1,4 @@
-#include "png_image.h"
+#include "rigcook/gl/png_image.h"
 
 #include <png.h>
 
@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 
-namespace rigcook::sample {
+namespace rigcook::gl {
 
 bool WritePng(const Image& image, const std::string& path, std::string* error) {
   const std::string temporary = path + ".tmp-png";
@@ -76,4 +76,4 @@ Image ContactSheet(const std::vector<Image>& frames, int columns, int shrink) {
   return sheet;
 }
 
-}  // namespace rigcook::sample
+}  // namespace rigcook::gl

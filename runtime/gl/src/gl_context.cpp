@@ -1,4 +1,4 @@
-#include "gl_context.h"
+#include "rigcook/gl/gl_context.h"
 
 #include <cstring>
 
@@ -7,7 +7,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-namespace rigcook::sample {
+namespace rigcook::gl {
 
 std::unique_ptr<GlContext> GlContext::CreateHeadless(std::string* error) {
   // A client extension: asked of EGL_NO_DISPLAY, before any display exists.
@@ -114,4 +114,4 @@ std::string GlContext::Describe() const {
   return std::string(renderer ? renderer : "?") + ", OpenGL " + (version ? version : "?");
 }
 
-}  // namespace rigcook::sample
+}  // namespace rigcook::gl

@@ -1,6 +1,7 @@
-// An OpenGL 3.3 core context: a GLFW window when a display exists, or a
-// surfaceless EGL context (Mesa's llvmpipe works) for headless rendering into
-// a framebuffer object. GL functions come from libepoxy either way.
+// rigcook/gl/gl_context.h: an OpenGL 3.3 core context: a GLFW window when a
+// display exists, or a surfaceless EGL context (Mesa's llvmpipe works) for
+// headless rendering into a framebuffer object. GL functions come from
+// libepoxy either way.
 #pragma once
 
 #include <memory>
@@ -8,7 +9,7 @@
 
 struct GLFWwindow;
 
-namespace rigcook::sample {
+namespace rigcook::gl {
 
 class GlContext {
  public:
@@ -33,4 +34,4 @@ class GlContext {
   void* egl_context_ = nullptr;
 };
 
-}  // namespace rigcook::sample
+}  // namespace rigcook::gl

@@ -1,12 +1,12 @@
-// RGBA8 images for the crowd's headless frames: PNG writing (libpng) and a
-// contact sheet of several frames.
+// rigcook/gl/png_image.h: RGBA8 images rendered headless: PNG writing
+// (libpng) and a contact sheet of several frames.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-namespace rigcook::sample {
+namespace rigcook::gl {
 
 struct Image {
   int width = 0, height = 0;
@@ -20,4 +20,4 @@ bool WritePng(const Image& image, const std::string& path, std::string* error);
 // filter), with a 4-pixel dark border.
 Image ContactSheet(const std::vector<Image>& frames, int columns, int shrink);
 
-}  // namespace rigcook::sample
+}  // namespace rigcook::gl
