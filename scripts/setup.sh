@@ -15,7 +15,7 @@ apt_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libnanoflann-dev libtbb-dev libmeshoptimizer-dev libembree-dev libssl-dev
   libglfw3-dev libepoxy-dev libpng-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
-  chromium
+  chromium clang libclang-rt-14-dev
 )
 
 validator_package="gltf-validator"

@@ -3,14 +3,17 @@
 # .glb and .gltf file the tests wrote under build/test-output with the Khronos
 # glTF-Validator (scripts/validate_gltf.mjs) and loads and plays every skinned
 # .glb in three.js in headless Chromium (scripts/check_threejs.mjs). Folders
-# named "scratch" hold deliberately broken files and are not checked.
+# named "scratch" hold deliberately broken files and are not checked. Last, a
+# short fuzz run of every parser (scripts/fuzz.sh, RIGCOOK_FUZZ_SECONDS per
+# target, default 15; 0 skips it).
 #
 # Exit status is non-zero when the build fails, a test fails, a written file
 # has validator errors or does not play in three.js, or the tests wrote no .glb
 # at all. The last line is
 #   test.sh: N passed, M failed[, K skipped]
-# counting ctest's tests plus one per validated file and one per skinned .glb
-# played in three.js (and one failure each for a failed build or a missing .glb).
+# counting ctest's tests plus one per validated file, one per skinned .glb
+# played in three.js and one per fuzz target that found nothing (and one
+# failure each for a failed build or a missing .glb).
 #   RIGCOOK_JOBS  parallel build and test jobs (default 2)
 set -euo pipefail
 
@@ -158,6 +161,25 @@ play_cooked_files_in_threejs() {
   fi
 }
 
+run_fuzzers() {
+  local seconds="${RIGCOOK_FUZZ_SECONDS:-15}"
+  if [[ "${seconds}" == "0" ]]; then
+    echo "test.sh: fuzzing skipped (RIGCOOK_FUZZ_SECONDS=0)"
+    return
+  fi
+  echo "test.sh: fuzzing every parser for ${seconds} s each"
+  local output status=0
+  output="$(bash scripts/fuzz.sh "${seconds}" 2>&1)" || status=$?
+  printf '%s\n' "${output}"
+  local clean
+  clean="$(grep -cE '^fuzz_[a-z_]+ +[0-9]+ +[0-9]+ +0$' <<<"${output}" || true)"
+  passed=$(( passed + clean ))
+  if [[ ${status} -ne 0 ]]; then
+    echo "test.sh: error: fuzzing found a crash or could not run (exit status ${status})" >&2
+    failed=$(( failed + 1 ))
+  fi
+}
+
 [[ "${jobs}" =~ ^[1-9][0-9]*$ ]] || {
   echo "test.sh: error: RIGCOOK_JOBS must be a positive integer, got '${jobs}'" >&2
   exit 2
@@ -166,4 +188,5 @@ run_build
 run_ctest
 validate_written_files
 play_cooked_files_in_threejs
+run_fuzzers
 finish
