@@ -31,6 +31,10 @@ constexpr int kExitUsage = 2;
 struct GlobalOptions {
   std::vector<std::string> plugin_folders;
   bool quiet = false;
+  uint64_t max_input_bytes = uint64_t{2} << 30;
+
+  // What every reader is told.
+  rigcook::Options ReaderOptions() const { return {{"max_input_bytes", std::to_string(max_input_bytes)}}; }
 };
 
 int Fail(const rigcook::Status& status) {
@@ -91,7 +95,7 @@ int RunConvert(const GlobalOptions& global, const ConvertOptions& options) {
   rigcook::Reporter reporter = MakeReporter(global);
   const rigcook::Options writer_options = options.quantization.WriterOptions();
   const rigcook::Status status =
-      rigcook::Convert(registry, options.input, options.output, {}, writer_options, reporter);
+      rigcook::Convert(registry, options.input, options.output, global.ReaderOptions(), writer_options, reporter);
   if (!status.ok()) return Fail(status);
   return EXIT_SUCCESS;
 }
@@ -99,7 +103,7 @@ int RunConvert(const GlobalOptions& global, const ConvertOptions& options) {
 int RunInspect(const GlobalOptions& global, const std::string& path) {
   rigcook::PluginRegistry registry = Discover(global);
   rigcook::Reporter reporter = MakeReporter(global);
-  rigcook::StatusOr<rigcook::Scene> scene = rigcook::ReadScene(registry, path, {}, reporter);
+  rigcook::StatusOr<rigcook::Scene> scene = rigcook::ReadScene(registry, path, global.ReaderOptions(), reporter);
   if (!scene.ok()) return Fail(scene.status());
   std::fputs(rigcook::cli::DescribeScene(*scene).c_str(), stdout);
   return EXIT_SUCCESS;
@@ -143,6 +147,7 @@ int RunClone(const GlobalOptions& global, const CloneOptions& options) {
   request.output = options.out;
   request.report = options.report;
   request.writer_options = options.quantization.WriterOptions();
+  request.reader_options = global.ReaderOptions();
   const rigcook::Status status = rigcook::Clone(registry, request, reporter);
   if (!status.ok()) return Fail(status);
   return EXIT_SUCCESS;
@@ -231,6 +236,7 @@ int RunCook(const GlobalOptions& global, const CookCommandOptions& options) {
   cook.jobs = options.jobs;
   cook.force = options.force;
   cook.cache_dir = options.cache;
+  cook.reader_options = global.ReaderOptions();
   const bool terminal = isatty(STDERR_FILENO) != 0;
   if (!global.quiet) {
     cook.on_variant = [terminal](const rigcook::VariantResult& result, size_t done, size_t total) {
@@ -268,6 +274,9 @@ int main(int argc, char** argv) {
                  "Also search this folder for plugins (repeatable; searched before "
                  "RIGCOOK_PLUGIN_PATH and the folder beside the executable)");
   app.add_flag("-q,--quiet", global.quiet, "Print errors only");
+  app.add_option("--max-input-bytes", global.max_input_bytes,
+                 "Refuse any input file (and any buffer or image it names) larger than this")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 40))->capture_default_str();
 
   ConvertOptions convert;
   CLI::App* convert_command = app.add_subcommand("convert", "Re-encode any supported input as Draco GLB");

@@ -283,6 +283,7 @@ VariantResult CookVariant(PluginRegistry& registry, const Manifest& manifest, co
   request.output = result.output;
   request.report = report;
   request.writer_options = manifest.writer_options;
+  request.reader_options = options.reader_options;
   const Status cooked = CloneWithReference(registry, reference, request, reporter);
   if (!cooked.ok()) {
     // The clone wrote nothing (outputs appear only whole); an older output of
@@ -441,7 +442,7 @@ StatusOr<CookSummary> CookManifest(PluginRegistry& registry, const std::string& 
   }
   // The reference is read once; every plugin the cook needs is loaded before
   // the threads start, so they only read the registry.
-  RIGCOOK_ASSIGN_OR_RETURN(const Scene reference, ReadScene(registry, manifest.reference, {}, reporter));
+  RIGCOOK_ASSIGN_OR_RETURN(const Scene reference, ReadScene(registry, manifest.reference, options.reader_options, reporter));
   RIGCOOK_RETURN_IF_ERROR(registry.Processor("rig_clone").status());
   RIGCOOK_RETURN_IF_ERROR(registry.WriterFor("variant.glb").status());
   // A variant without a reader fails on its own, with the registry's message.

@@ -107,7 +107,7 @@ Status CheckCloneOutputs(PluginRegistry& registry, const CloneRequest& resolved)
 Status Clone(PluginRegistry& registry, const CloneRequest& request, Reporter& reporter) {
   RIGCOOK_ASSIGN_OR_RETURN(const CloneRequest resolved, ResolveLandmarks(request));
   RIGCOOK_RETURN_IF_ERROR(CheckCloneOutputs(registry, resolved));
-  RIGCOOK_ASSIGN_OR_RETURN(Scene reference, ReadScene(registry, resolved.reference, {}, reporter));
+  RIGCOOK_ASSIGN_OR_RETURN(Scene reference, ReadScene(registry, resolved.reference, resolved.reader_options, reporter));
   return CloneWithReference(registry, reference, resolved, reporter);
 }
 
@@ -116,7 +116,7 @@ Status CloneWithReference(PluginRegistry& registry, const Scene& reference, cons
   RIGCOOK_ASSIGN_OR_RETURN(const CloneRequest resolved, ResolveLandmarks(request));
   RIGCOOK_RETURN_IF_ERROR(CheckCloneOutputs(registry, resolved));
   RIGCOOK_ASSIGN_OR_RETURN(LoadedPlugin * processor, registry.Processor("rig_clone"));
-  RIGCOOK_ASSIGN_OR_RETURN(Scene target, ReadScene(registry, resolved.target, {}, reporter));
+  RIGCOOK_ASSIGN_OR_RETURN(Scene target, ReadScene(registry, resolved.target, resolved.reader_options, reporter));
 
   Options options = {{"reference_landmarks", resolved.reference_landmarks},
                      {"target_landmarks", resolved.target_landmarks}};

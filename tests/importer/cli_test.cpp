@@ -182,5 +182,13 @@ TEST(CliBadInput, AFailedRunLeavesAnExistingOutputUntouched) {
   EXPECT_EQ(ReadFileBytes(input), "{") << "inputs are never modified";
 }
 
+TEST(CliBadInput, AnInputOverTheConfiguredSizeIsRefused) {
+  const std::string input = WriteGltf("sized.gltf", SingleTriangleGltf());
+  ExpectConvertFails(input, {"sized.gltf", "over the limit of 100 bytes"}, "--max-input-bytes 100");
+  const std::string output = ScratchPath("sized.glb");
+  EXPECT_EQ(RunCli("--max-input-bytes 100000 convert " + ShellQuote(input) + " " + ShellQuote(output)).exit_code, 0)
+      << "under the limit it converts";
+}
+
 }  // namespace
 }  // namespace rigcook::testing

@@ -77,6 +77,7 @@ struct CookOptions {
   int jobs = 0;           // 0: every core
   bool force = false;     // cook even unchanged variants
   std::string cache_dir;  // shared content-addressed cache; empty: none
+  std::map<std::string, std::string> reader_options;  // e.g. max_input_bytes
   // Called from the cooking threads (serialized) after each variant.
   std::function<void(const VariantResult& result, size_t done, size_t total)> on_variant;
 };

@@ -37,6 +37,7 @@ struct CloneRequest {
   std::string output;
   std::string report;  // optional JSON report
   Options writer_options;
+  Options reader_options;  // e.g. max_input_bytes, for both inputs
 };
 
 // The landmarks file that goes with an asset when none is named.

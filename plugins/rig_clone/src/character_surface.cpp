@@ -1,6 +1,7 @@
 #include "character_surface.h"
 
 #include <algorithm>
+#include <tuple>
 
 #include "geometry/mesh_connectivity.h"
 #include "geometry/stitch_boundaries.h"
@@ -32,6 +33,54 @@ void Append(const Primitive& primitive, const Matrix4& transform, int node, int 
   spans->push_back(span);
 }
 
+// Faces beyond the first two (by index) of every edge shared by three or more
+// faces are removed from `welded` (F and input_face). Returns how many.
+int DropNonManifoldFaces(WeldedSurface* welded) {
+  struct EdgeFace {
+    int a, b, face;
+  };
+  std::vector<EdgeFace> edges;
+  edges.reserve(static_cast<size_t>(welded->F.rows()) * 3);
+  for (Eigen::Index f = 0; f < welded->F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = welded->F(f, k), b = welded->F(f, (k + 1) % 3);
+      edges.push_back({std::min(a, b), std::max(a, b), static_cast<int>(f)});
+    }
+  }
+  std::sort(edges.begin(), edges.end(), [](const EdgeFace& x, const EdgeFace& y) {
+    return std::tie(x.a, x.b, x.face) < std::tie(y.a, y.b, y.face);
+  });
+  std::vector<char> drop(static_cast<size_t>(welded->F.rows()), 0);
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b) ++j;
+    // The first two faces that are not dropped already keep the edge.
+    int kept = 0;
+    for (size_t e = i; e < j; ++e) {
+      if (drop[static_cast<size_t>(edges[e].face)]) continue;
+      if (kept < 2) {
+        ++kept;
+      } else {
+        drop[static_cast<size_t>(edges[e].face)] = 1;
+      }
+    }
+    i = j;
+  }
+  const int dropped = static_cast<int>(std::count(drop.begin(), drop.end(), 1));
+  if (dropped == 0) return 0;
+  Eigen::MatrixXi kept_F(welded->F.rows() - dropped, 3);
+  std::vector<int> kept_input;
+  Eigen::Index row = 0;
+  for (Eigen::Index f = 0; f < welded->F.rows(); ++f) {
+    if (drop[static_cast<size_t>(f)]) continue;
+    kept_F.row(row++) = welded->F.row(f);
+    if (static_cast<size_t>(f) < welded->input_face.size()) kept_input.push_back(welded->input_face[static_cast<size_t>(f)]);
+  }
+  welded->F = std::move(kept_F);
+  welded->input_face = std::move(kept_input);
+  return dropped;
+}
+
 // Welds, finds the main part and closes its holes.
 Status Finish(const std::vector<Eigen::Vector3d>& positions,
               const std::vector<Eigen::Vector3i>& triangles, const std::string& file,
@@ -53,10 +102,18 @@ Status Finish(const std::vector<Eigen::Vector3d>& positions,
                                 " duplicate triangles ignored for cloning");
   }
   const int welded_count = static_cast<int>(welded.V.rows());
+  // An edge shared by three or more faces cannot lie on a surface that maps to
+  // the plane: keep its first two faces and leave the others out of the
+  // cloning surface (their vertices are still weighted, by the body's result).
+  const int left_out = DropNonManifoldFaces(&surface->welded);
+  if (left_out > 0) {
+    host.Warn(file, "mesh", std::to_string(left_out) +
+                                " faces on non-manifold edges (edges of 3 or more faces) left out of the cloning "
+                                "surface; their vertices take the weights of the body around them");
+  }
   const MeshConnectivity connectivity(welded_count, welded.F);
   if (connectivity.non_manifold_edge_count() > 0) {
-    return InvalidInput(file, "mesh", std::to_string(connectivity.non_manifold_edge_count()) +
-                                          " non-manifold edges (an edge shared by 3 or more faces)");
+    return Internal(file + ": mesh: non-manifold edges remain after their extra faces were left out");
   }
   // Parts whose open boundaries lie against each other become one surface
   // through bridge strips (temporary fill, like the hole fans below).
