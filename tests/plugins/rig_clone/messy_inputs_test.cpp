@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "rigcook/procedural/humanoid.h"
 #include "support/test_support.h"
 
@@ -142,6 +144,31 @@ TEST(BrokenTarget, AnOutputFolderThatCannotBeWrittenIsAClearError) {
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_NE(result.standard_error.find("/proc/rigcook-output.glb"), std::string::npos) << result.standard_error;
   EXPECT_FALSE(testing::FileExists("/proc/rigcook-output.glb"));
+}
+
+TEST(BrokenTarget, ACutLoopWhoseAnchorsCoincideIsAClearError) {
+  // r_toe moved onto l_toe: the silhouette loop cannot separate front from back.
+  std::string landmarks = testing::ReadFileBytes(Assets() + "/heavy.landmarks.json");
+  const auto set = nlohmann::json::parse(landmarks);
+  nlohmann::json edited = set;
+  nlohmann::json l_toe;
+  for (const auto& landmark : set["landmarks"]) {
+    if (landmark["name"] == "l_toe") l_toe = landmark["position"];
+  }
+  for (auto& landmark : edited["landmarks"]) {
+    if (landmark["name"] == "r_toe") landmark["position"] = l_toe;
+  }
+  const std::string path = testing::ScratchPath("coincident.landmarks.json");
+  testing::WriteFileBytes(path, edited.dump());
+  const std::string output = testing::ScratchPath("coincident.glb");
+  const testing::CommandResult result = testing::RunCli(
+      "clone --reference " + testing::ShellQuote(Assets() + "/reference.gltf") + " --target " +
+      testing::ShellQuote(Assets() + "/heavy.obj") + " --target-landmarks " + testing::ShellQuote(path) + " --out " +
+      testing::ShellQuote(output));
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.standard_error.find("patch"), std::string::npos) << result.standard_error;
+  EXPECT_NE(result.standard_error.find("disk"), std::string::npos) << result.standard_error;
+  EXPECT_FALSE(testing::FileExists(output));
 }
 
 }  // namespace
