@@ -3,8 +3,9 @@
 # generates the sample's procedural reference character and six body variants
 # and cooks each variant (rigcook_cook: the reference's rig cloned onto it,
 # Draco-compressed skinned GLB). The demo then checks the cooked variants with
-# the Khronos glTF-Validator and in three.js, and renders the crowd headless
-# (rigcook-crowd through EGL): PNG frames and a contact sheet in out/demo/crowd.
+# the Khronos glTF-Validator and in three.js, renders a preview picture of each
+# (out/demo/previews), and renders the crowd headless (rigcook-crowd through
+# EGL): PNG frames and a contact sheet in out/demo/crowd.
 #   RIGCOOK_DEMO_COUNT   crowd instances (default 200)
 #   RIGCOOK_DEMO_FRAMES  frames to render (default 8)
 set -euo pipefail
@@ -53,6 +54,16 @@ run_step "validating the ${#cooked[@]} cooked variants with the Khronos glTF-Val
   node scripts/validate_gltf.mjs "${cooked[@]}"
 run_step "loading and playing them in three.js (headless Chromium)" node scripts/check_threejs.mjs "${cooked[@]}"
 
+preview_dir="${demo_dir}/previews"
+rm -rf "${preview_dir}"
+mkdir -p "${preview_dir}"
+log "rendering a preview of each cooked variant (bind pose and skeleton, weight heat map, walk frames)"
+for file in "${cooked[@]}"; do
+  name="$(basename "${file}" .glb)"
+  echo "+ ${rigcook_cli} preview ${file} --png ${preview_dir}/${name}.png"
+  "${rigcook_cli}" preview "${file}" --png "${preview_dir}/${name}.png" || fail "rigcook preview ${file}"
+done
+
 rm -rf "${crowd_dir}"
 run_step "rendering a crowd of ${count} headless, ${frames} frames" \
   "${crowd}" --headless --count "${count}" --frames "${frames}" --out "${crowd_dir}"
@@ -62,5 +73,6 @@ log "done"
 for file in "${cooked[@]}"; do
   echo "  cooked variant: ${repo_root}/${file} (report: ${repo_root}/${file%.glb}.report.json)"
 done
+echo "  previews:       ${repo_root}/${preview_dir}/*.png"
 echo "  crowd frames:   ${repo_root}/${crowd_dir}/frame_*.png"
 echo "  contact sheet:  ${repo_root}/${crowd_dir}/contact_sheet.png"
