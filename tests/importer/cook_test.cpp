@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -155,6 +156,37 @@ TEST(CookManifest, ASharedCacheServesAnotherOutputFolder) {
   EXPECT_TRUE(served->cooked.empty());
   EXPECT_EQ(testing::ReadFileBytes(first + "/cooked/heavy.glb"), testing::ReadFileBytes(second + "/cooked/heavy.glb"));
   EXPECT_TRUE(testing::FileExists(second + "/cooked/heavy.report.json"));
+}
+
+TEST(CookManifest, TwoCooksWritingOneSharedCacheAtOnceBothSucceed) {
+  const std::string cache = Fresh(testing::ScratchPath("concurrent_cache"));
+  const std::string a = WriteManifest(Fresh(testing::ScratchPath("concurrent_a")), {"heavy", "child", "long_arms"});
+  const std::string b = WriteManifest(Fresh(testing::ScratchPath("concurrent_b")), {"heavy", "child", "long_arms"});
+  CookOptions options;
+  options.cache_dir = cache;
+  options.jobs = 2;
+  StatusOr<CookSummary> first = Internal("not cooked"), second = Internal("not cooked");
+  std::thread other([&] { second = Cook(b, options); });
+  first = Cook(a, options);
+  other.join();
+  ASSERT_TRUE(first.ok()) << first.status().message();
+  ASSERT_TRUE(second.ok()) << second.status().message();
+  EXPECT_TRUE(first->failed.empty());
+  EXPECT_TRUE(second->failed.empty());
+  // Whoever wrote each entry, it is whole and identical to both outputs.
+  for (const char* name : {"heavy", "child", "long_arms"}) {
+    const std::string from_a = testing::ReadFileBytes(fs::path(a).parent_path().string() + "/cooked/" + name + ".glb");
+    EXPECT_EQ(from_a, testing::ReadFileBytes(fs::path(b).parent_path().string() + "/cooked/" + name + ".glb")) << name;
+  }
+  size_t entries = 0, temporaries = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(cache)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string file = entry.path().filename().string();
+    entries += entry.path().extension() == ".glb" ? 1 : 0;
+    temporaries += file.find(".tmp-") != std::string::npos ? 1 : 0;
+  }
+  EXPECT_EQ(entries, 3u);
+  EXPECT_EQ(temporaries, 0u) << "no half-written entry is left";
 }
 
 TEST(CookManifest, ThePlanNamesOneHermeticCommandPerVariant) {
