@@ -160,6 +160,7 @@ struct CookCommandOptions {
   std::string cache;
   std::string plan;
   bool previews = false;
+  bool isolate = false;
 };
 
 int RunPreview(const std::string& glb, const std::string& png, const rigcook::cli::PreviewOptions& options) {
@@ -219,14 +220,18 @@ void ReportProgress(const rigcook::VariantResult& result, size_t done, size_t to
   std::fflush(stderr);
 }
 
+// This executable's path, for commands that run it again.
+std::string SelfPath() {
+  char self[4096] = {0};
+  const ssize_t length = readlink("/proc/self/exe", self, sizeof(self) - 1);
+  return length > 0 ? std::string(self, static_cast<size_t>(length)) : std::string("rigcook");
+}
+
 int RunCook(const GlobalOptions& global, const CookCommandOptions& options) {
   rigcook::PluginRegistry registry = Discover(global);
   rigcook::Reporter reporter = MakeReporter(global);
   if (!options.plan.empty()) {
-    char self[4096] = {0};
-    const ssize_t length = readlink("/proc/self/exe", self, sizeof(self) - 1);
-    rigcook::StatusOr<std::string> plan =
-        rigcook::CookPlan(registry, options.manifest, length > 0 ? std::string(self, static_cast<size_t>(length)) : "rigcook", reporter);
+    rigcook::StatusOr<std::string> plan = rigcook::CookPlan(registry, options.manifest, SelfPath(), reporter);
     if (!plan.ok()) return Fail(plan.status());
     const rigcook::Status written = rigcook::WriteFileBytes(options.plan, plan->data(), plan->size());
     if (!written.ok()) return Fail(written);
@@ -237,6 +242,7 @@ int RunCook(const GlobalOptions& global, const CookCommandOptions& options) {
   cook.force = options.force;
   cook.cache_dir = options.cache;
   cook.reader_options = global.ReaderOptions();
+  if (options.isolate) cook.isolate_with = SelfPath();
   const bool terminal = isatty(STDERR_FILENO) != 0;
   if (!global.quiet) {
     cook.on_variant = [terminal](const rigcook::VariantResult& result, size_t done, size_t total) {
@@ -317,6 +323,9 @@ int main(int argc, char** argv) {
   cook_command->add_flag("--force", cook.force, "Cook even unchanged variants");
   cook_command->add_option("--cache", cook.cache,
                            "Shared content-addressed cache folder: outputs are taken from it and stored in it by key");
+  cook_command->add_flag("--isolate", cook.isolate,
+                         "Cook each variant in a process of its own (its hermetic rigcook clone command), so a crash "
+                         "stays with its variant");
   cook_command->add_flag("--previews", cook.previews,
                          "Render NAME.preview.png beside each cooked variant (headless EGL) and link it from the summary");
   cook_command->add_option("--plan", cook.plan,

@@ -2,12 +2,17 @@
 #include "rigcook/cook.h"
 
 #include <dlfcn.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <openssl/evp.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -205,6 +210,68 @@ Status WriteTextAtomically(const std::string& path, const std::string& text) {
   return written;
 }
 
+// The hermetic command that cooks one variant: `rigcook clone` with every
+// input, output and option spelled out.
+std::vector<std::string> CloneCommand(const Manifest& manifest, const ManifestVariant& variant, const std::string& cli_path,
+                                      const std::map<std::string, std::string>& reader_options) {
+  const std::string output = (fs::path(manifest.output_dir) / (variant.name + ".glb")).string();
+  const std::string report = (fs::path(manifest.output_dir) / (variant.name + ".report.json")).string();
+  std::vector<std::string> command = {cli_path, "-q"};
+  const auto limit = reader_options.find("max_input_bytes");
+  if (limit != reader_options.end()) command.insert(command.end(), {"--max-input-bytes", limit->second});
+  command.insert(command.end(), {"clone", "--reference", manifest.reference, "--reference-landmarks",
+                                 manifest.reference_landmarks, "--target", variant.asset, "--target-landmarks",
+                                 variant.landmarks, "--out", output, "--report", report});
+  for (const auto& [option, value] : manifest.writer_options) {
+    // draco.position_bits -> --position-bits
+    std::string flag = "--" + option.substr(option.find('.') + 1);
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    command.push_back(flag);
+    command.push_back(value);
+  }
+  return command;
+}
+
+// Runs a command in its own process and waits; on failure the error is the
+// last line it wrote to stderr.
+Status RunIsolated(const std::vector<std::string>& command, const std::string& scratch) {
+  const std::string errors = TemporaryBeside(scratch);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, errors.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  std::vector<char*> argv;
+  for (const std::string& argument : command) argv.push_back(const_cast<char*>(argument.c_str()));
+  argv.push_back(nullptr);
+  pid_t child = 0;
+  const int spawned = posix_spawn(&child, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) {
+    std::remove(errors.c_str());
+    return IoError(command[0], "cannot start: " + std::string(std::strerror(spawned)));
+  }
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  std::string message;
+  if (StatusOr<std::vector<uint8_t>> text = ReadFileBytes(errors, 1 << 20); text.ok()) {
+    message.assign(text->begin(), text->end());
+  }
+  std::remove(errors.c_str());
+  while (!message.empty() && message.back() == '\n') message.pop_back();
+  message = message.substr(message.find_last_of('\n') == std::string::npos ? 0 : message.find_last_of('\n') + 1);
+  const std::string prefix = "rigcook: error: ";
+  if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
+  if (WIFSIGNALED(status)) {
+    return Internal("the cook of this variant crashed (signal " + std::to_string(WTERMSIG(status)) + ")" +
+                    (message.empty() ? "" : ": " + message));
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    return Status(StatusCode::kInvalidInput, message.empty() ? "the cook of this variant failed" : message);
+  }
+  return Status::Ok();
+}
+
 struct KeyedVariant {
   const ManifestVariant* variant = nullptr;
   std::string key;
@@ -284,7 +351,10 @@ VariantResult CookVariant(PluginRegistry& registry, const Manifest& manifest, co
   request.report = report;
   request.writer_options = manifest.writer_options;
   request.reader_options = options.reader_options;
-  const Status cooked = CloneWithReference(registry, reference, request, reporter);
+  const Status cooked = options.isolate_with.empty()
+                            ? CloneWithReference(registry, reference, request, reporter)
+                            : RunIsolated(CloneCommand(manifest, *keyed.variant, options.isolate_with, options.reader_options),
+                                          result.output);
   if (!cooked.ok()) {
     // The clone wrote nothing (outputs appear only whole); an older output of
     // this variant stays, and its record no longer matches, so the next cook retries.
@@ -507,16 +577,7 @@ StatusOr<std::string> CookPlan(PluginRegistry& registry, const std::string& mani
     const ManifestVariant& variant = *keyed.variant;
     const std::string output = (fs::path(manifest.output_dir) / (variant.name + ".glb")).string();
     const std::string report = (fs::path(manifest.output_dir) / (variant.name + ".report.json")).string();
-    Json command = {cli_path, "-q", "clone", "--reference", manifest.reference, "--reference-landmarks",
-                    manifest.reference_landmarks, "--target", variant.asset, "--target-landmarks", variant.landmarks,
-                    "--out", output, "--report", report};
-    for (const auto& [option, value] : manifest.writer_options) {
-      // draco.position_bits -> --position-bits
-      std::string flag = "--" + option.substr(option.find('.') + 1);
-      std::replace(flag.begin(), flag.end(), '_', '-');
-      command.push_back(flag);
-      command.push_back(value);
-    }
+    const Json command = CloneCommand(manifest, variant, cli_path, {});
     Json inputs = {manifest.reference, manifest.reference_landmarks, variant.asset, variant.landmarks};
     for (const std::string& file : ReferencedFiles(manifest.reference)) inputs.push_back(file);
     for (const std::string& file : ReferencedFiles(variant.asset)) inputs.push_back(file);

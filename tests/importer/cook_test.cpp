@@ -120,6 +120,33 @@ TEST(CookManifest, OutputsAreByteIdenticalAcrossJobCounts) {
   }
 }
 
+TEST(CookManifest, IsolatedCooksGiveTheSameBytesAndKeepFailuresApart) {
+  const std::string threads = Fresh(testing::ScratchPath("in_threads"));
+  const std::string processes = Fresh(testing::ScratchPath("in_processes"));
+  ASSERT_TRUE(Cook(WriteManifest(threads, {"heavy", "child"})).ok());
+  CookOptions isolated;
+  isolated.isolate_with = testing::CliPath();
+  const std::string manifest_path = WriteManifest(processes, {"heavy", "child"});
+  json manifest = json::parse(testing::ReadFileBytes(manifest_path));
+  manifest["variants"].push_back({{"name", "missing"}, {"asset", processes + "/missing.obj"}});
+  // An existing file no reader takes: it fails inside its own process.
+  testing::WriteFileBytes(processes + "/broken.obj", "f 1 2 3\n");
+  testing::WriteFileBytes(processes + "/broken.landmarks.json", testing::ReadFileBytes(Assets() + "/heavy.landmarks.json"));
+  manifest["variants"].push_back({{"name", "broken"}, {"asset", processes + "/broken.obj"}});
+  testing::WriteFileBytes(manifest_path, manifest.dump());
+  StatusOr<CookSummary> summary = Cook(manifest_path, isolated);
+  ASSERT_TRUE(summary.ok()) << summary.status().message();
+  EXPECT_EQ(summary->cooked.size(), 2u);
+  ASSERT_EQ(summary->failed, (std::vector<std::string>{"missing", "broken"}));
+  EXPECT_NE(summary->variants[2].error.find("missing.obj"), std::string::npos) << summary->variants[2].error;
+  EXPECT_NE(summary->variants[3].error.find("broken.obj"), std::string::npos)
+      << "the child's error comes back: " << summary->variants[3].error;
+  for (const char* name : {"heavy", "child"}) {
+    EXPECT_EQ(testing::ReadFileBytes(threads + "/cooked/" + name + ".glb"), testing::ReadFileBytes(processes + "/cooked/" + name + ".glb"))
+        << name;
+  }
+}
+
 TEST(CookManifest, AFailingVariantDoesNotStopTheOthers) {
   const std::string folder = Fresh(testing::OutputPath("with_failure"));
   fs::create_directories(folder);

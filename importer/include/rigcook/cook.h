@@ -78,6 +78,11 @@ struct CookOptions {
   bool force = false;     // cook even unchanged variants
   std::string cache_dir;  // shared content-addressed cache; empty: none
   std::map<std::string, std::string> reader_options;  // e.g. max_input_bytes
+  // A rigcook executable: each variant is then cooked by running its hermetic
+  // command (CookPlan) in a process of its own, so that even a crash stays
+  // with its variant. Empty: in this process's threads, sharing one read of
+  // the reference (faster).
+  std::string isolate_with;
   // Called from the cooking threads (serialized) after each variant.
   std::function<void(const VariantResult& result, size_t done, size_t total)> on_variant;
 };
