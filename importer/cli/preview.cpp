@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rigcook/gl/gl_context.h"
+#include "rigcook/gl/gl_util.h"
 #include "rigcook/gl/png_image.h"
 #include "rigcook/runtime/runtime.h"
 
@@ -59,27 +60,7 @@ out vec4 fragment;
 void main() { fragment = vec4(color, 1.0); }
 )";
 
-unsigned Compile(unsigned kind, const char* source) {
-  const unsigned shader = glCreateShader(kind);
-  glShaderSource(shader, 1, &source, nullptr);
-  glCompileShader(shader);
-  return shader;
-}
-
-unsigned Program(const char* vertex, const char* fragment) {
-  const unsigned program = glCreateProgram();
-  const unsigned v = Compile(GL_VERTEX_SHADER, vertex), f = Compile(GL_FRAGMENT_SHADER, fragment);
-  glAttachShader(program, v);
-  glAttachShader(program, f);
-  glLinkProgram(program);
-  glDeleteShader(v);
-  glDeleteShader(f);
-  int ok = 0;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  return ok ? program : 0;
-}
-
-// Perspective * look-at, column-major, looking along -axis from the box's front.
+// The camera matrix that frames the box from its front.
 void Camera(const rt::Float3& low, const rt::Float3& high, float aspect, float out[16]) {
   const float centre[3] = {0.5f * (low.x + high.x), 0.5f * (low.y + high.y), 0.5f * (low.z + high.z)};
   const float width_x = high.x - low.x, width_z = high.z - low.z, height = high.y - low.y;
@@ -92,27 +73,7 @@ void Camera(const rt::Float3& low, const rt::Float3& high, float aspect, float o
   const float distance = 0.5f * depth + 0.6f * fit / std::tan(0.5f * fov);
   const float eye[3] = {centre[0] + (along_z ? 0.0f : distance), centre[1] + 0.15f * height,
                         centre[2] + (along_z ? distance : 0.0f)};
-  float f[3] = {centre[0] - eye[0], centre[1] - eye[1], centre[2] - eye[2]};
-  const float fl = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-  for (float& v : f) v /= fl;
-  float s[3] = {-f[2], 0, f[0]};  // f x (0, 1, 0)
-  const float sl = std::sqrt(s[0] * s[0] + s[2] * s[2]);
-  for (float& v : s) v /= sl;
-  const float u[3] = {s[1] * f[2] - s[2] * f[1], s[2] * f[0] - s[0] * f[2], s[0] * f[1] - s[1] * f[0]};
-  const float view[16] = {s[0], u[0], -f[0], 0, s[1], u[1], -f[1], 0, s[2], u[2], -f[2], 0,
-                          -(s[0] * eye[0] + s[1] * eye[1] + s[2] * eye[2]), -(u[0] * eye[0] + u[1] * eye[1] + u[2] * eye[2]),
-                          f[0] * eye[0] + f[1] * eye[1] + f[2] * eye[2], 1};
-  const float near_m = 0.01f * distance, far_m = 10.0f * distance;
-  const float g = 1.0f / std::tan(0.5f * fov);
-  const float projection[16] = {g / aspect, 0, 0, 0, 0, g, 0, 0, 0, 0, (far_m + near_m) / (near_m - far_m), -1,
-                                0, 0, 2 * far_m * near_m / (near_m - far_m), 0};
-  for (int c = 0; c < 4; ++c) {
-    for (int r = 0; r < 4; ++r) {
-      float sum = 0;
-      for (int k = 0; k < 4; ++k) sum += projection[4 * k + r] * view[4 * c + k];
-      out[4 * c + r] = sum;
-    }
-  }
+  gl::LookAtPerspective(eye, centre, fov, aspect, 0.01f * distance, 10.0f * distance, out);
 }
 
 // A distinct colour per joint (golden-ratio hues), darker for smaller weights.
@@ -168,21 +129,12 @@ std::string RenderPreview(const std::string& glb, const std::string& png, const 
   const int frames = character.animations.empty() ? 0 : std::max(0, options.frames);
   const int panels = 2 + frames;
 
-  const unsigned mesh_program = Program(kMeshVertex, kMeshFragment);
-  const unsigned line_program = Program(kLineVertex, kLineFragment);
-  if (!mesh_program || !line_program) return "OpenGL: the preview shaders do not build";
-  unsigned framebuffer = 0, colour = 0, depth = 0, array = 0, buffers[4] = {0, 0, 0, 0};
-  glGenRenderbuffers(1, &colour);
-  glBindRenderbuffer(GL_RENDERBUFFER, colour);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
-  glGenRenderbuffers(1, &depth);
-  glBindRenderbuffer(GL_RENDERBUFFER, depth);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
-  glGenFramebuffers(1, &framebuffer);
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) return "OpenGL: the preview framebuffer is incomplete";
+  const unsigned mesh_program = gl::LinkProgram(kMeshVertex, kMeshFragment, &error);
+  const unsigned line_program = mesh_program ? gl::LinkProgram(kLineVertex, kLineFragment, &error) : 0;
+  if (!mesh_program || !line_program) return "OpenGL: the preview shaders do not build: " + error;
+  gl::OffscreenTarget target;
+  if (!target.Create(width, height, &error)) return error;
+  unsigned array = 0, buffers[4] = {0, 0, 0, 0};
   glGenVertexArrays(1, &array);
   glBindVertexArray(array);
   glGenBuffers(4, buffers);  // skinned vertices, colours, indices, skeleton lines
@@ -217,7 +169,7 @@ std::string RenderPreview(const std::string& glb, const std::string& png, const 
   sheet.width = width * panels;
   sheet.height = height;
   sheet.rgba.assign(static_cast<size_t>(sheet.width) * height * 4, 0);
-  std::vector<uint8_t> pixels(static_cast<size_t>(width) * height * 4);
+  gl::Image pixels;
   for (int panel = 0; panel < panels; ++panel) {
     Posed posed;
     const bool animated = panel >= 2;
@@ -226,7 +178,7 @@ std::string RenderPreview(const std::string& glb, const std::string& png, const 
       return "the first clip does not evaluate";
     }
     const Posed& shown = animated ? posed : rest;
-    glViewport(0, 0, width, height);
+    target.Bind();
     glClearColor(0.16f, 0.17f, 0.19f, 1);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glEnable(GL_DEPTH_TEST);
@@ -279,19 +231,14 @@ std::string RenderPreview(const std::string& glb, const std::string& png, const 
         glDrawArrays(mode, 0, static_cast<GLsizei>(data->size() / 3));
       }
     }
-    glFinish();
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+    target.Read(&pixels);
     for (int y = 0; y < height; ++y) {
       std::memcpy(&sheet.rgba[(static_cast<size_t>(y) * sheet.width + static_cast<size_t>(panel) * width) * 4],
-                  &pixels[static_cast<size_t>(height - 1 - y) * width * 4], static_cast<size_t>(width) * 4);
+                  &pixels.rgba[static_cast<size_t>(y) * width * 4], static_cast<size_t>(width) * 4);
     }
   }
   glDeleteBuffers(4, buffers);
   glDeleteVertexArrays(1, &array);
-  glDeleteFramebuffers(1, &framebuffer);
-  glDeleteRenderbuffers(1, &colour);
-  glDeleteRenderbuffers(1, &depth);
   glDeleteProgram(mesh_program);
   glDeleteProgram(line_program);
   if (glGetError() != GL_NO_ERROR) return "OpenGL reported an error while rendering the preview";

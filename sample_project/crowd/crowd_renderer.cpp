@@ -1,5 +1,7 @@
 #include "crowd_renderer.h"
 
+#include "rigcook/gl/gl_util.h"
+
 #include <epoxy/gl.h>
 
 #include <cmath>
@@ -54,79 +56,11 @@ void main() {
 }
 )";
 
-unsigned Compile(unsigned kind, const char* source, std::string* error) {
-  const unsigned shader = glCreateShader(kind);
-  glShaderSource(shader, 1, &source, nullptr);
-  glCompileShader(shader);
-  int ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[1024] = {0};
-    glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
-    *error = std::string("shader: ") + log;
-    glDeleteShader(shader);
-    return 0;
-  }
-  return shader;
-}
-
-unsigned Link(const char* vertex_source, const char* fragment_source, std::string* error) {
-  const unsigned vertex = Compile(GL_VERTEX_SHADER, vertex_source, error);
-  const unsigned fragment = vertex ? Compile(GL_FRAGMENT_SHADER, fragment_source, error) : 0;
-  if (!fragment) {
-    if (vertex) glDeleteShader(vertex);
-    return 0;
-  }
-  const unsigned program = glCreateProgram();
-  glAttachShader(program, vertex);
-  glAttachShader(program, fragment);
-  glLinkProgram(program);
-  glDeleteShader(vertex);
-  glDeleteShader(fragment);
-  int ok = 0;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[1024] = {0};
-    glGetProgramInfoLog(program, sizeof(log), nullptr, log);
-    *error = std::string("program: ") + log;
-    glDeleteProgram(program);
-    return 0;
-  }
-  return program;
-}
-
-// Column-major perspective * look-at.
-void ViewProjection(const Camera& camera, float aspect, float out[16]) {
-  const float* e = camera.eye;
-  const float* t = camera.target;
-  float f[3] = {t[0] - e[0], t[1] - e[1], t[2] - e[2]};
-  const float fl = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-  for (float& v : f) v /= fl;
-  float s[3] = {f[1] * 0 - f[2] * 1, f[2] * 0 - f[0] * 0, f[0] * 1 - f[1] * 0};  // f x up(0,1,0)
-  const float sl = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
-  for (float& v : s) v /= sl;
-  const float u[3] = {s[1] * f[2] - s[2] * f[1], s[2] * f[0] - s[0] * f[2], s[0] * f[1] - s[1] * f[0]};
-  const float view[16] = {s[0], u[0], -f[0], 0, s[1], u[1], -f[1], 0, s[2], u[2], -f[2], 0,
-                          -(s[0] * e[0] + s[1] * e[1] + s[2] * e[2]), -(u[0] * e[0] + u[1] * e[1] + u[2] * e[2]),
-                          f[0] * e[0] + f[1] * e[1] + f[2] * e[2], 1};
-  const float near_m = 0.1f, far_m = 200.0f;
-  const float g = 1.0f / std::tan(camera.vertical_fov_degrees * 3.14159265f / 360.0f);
-  const float projection[16] = {g / aspect, 0, 0, 0, 0, g, 0, 0, 0, 0, (far_m + near_m) / (near_m - far_m), -1,
-                                0, 0, 2 * far_m * near_m / (near_m - far_m), 0};
-  for (int c = 0; c < 4; ++c) {
-    for (int r = 0; r < 4; ++r) {
-      float sum = 0;
-      for (int k = 0; k < 4; ++k) sum += projection[4 * k + r] * view[4 * c + k];
-      out[4 * c + r] = sum;
-    }
-  }
-}
-
 }  // namespace
 
 bool CrowdRenderer::Initialize(const runtime::Crowd& crowd, int offscreen_width, int offscreen_height, std::string* error) {
-  program_ = Link(kVertexShader, kFragmentShader, error);
-  ground_program_ = program_ ? Link(kGroundVertexShader, kGroundFragmentShader, error) : 0;
+  program_ = gl::LinkProgram(kVertexShader, kFragmentShader, error);
+  ground_program_ = program_ ? gl::LinkProgram(kGroundVertexShader, kGroundFragmentShader, error) : 0;
   if (!program_ || !ground_program_) return false;
   view_projection_location_ = glGetUniformLocation(program_, "view_projection");
   color_location_ = glGetUniformLocation(program_, "color");
@@ -190,23 +124,8 @@ bool CrowdRenderer::Initialize(const runtime::Crowd& crowd, int offscreen_width,
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
   glBindVertexArray(0);
 
-  if (offscreen_width > 0 && offscreen_height > 0) {
-    offscreen_width_ = offscreen_width;
-    offscreen_height_ = offscreen_height;
-    glGenRenderbuffers(1, &color_buffer_);
-    glBindRenderbuffer(GL_RENDERBUFFER, color_buffer_);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, offscreen_width, offscreen_height);
-    glGenRenderbuffers(1, &depth_buffer_);
-    glBindRenderbuffer(GL_RENDERBUFFER, depth_buffer_);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, offscreen_width, offscreen_height);
-    glGenFramebuffers(1, &framebuffer_);
-    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_buffer_);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_buffer_);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      *error = "OpenGL: the offscreen framebuffer is incomplete";
-      return false;
-    }
+  if (offscreen_width > 0 && offscreen_height > 0 && !offscreen_.Create(offscreen_width, offscreen_height, error)) {
+    return false;
   }
   if (glGetError() != GL_NO_ERROR) {
     *error = "OpenGL: an error while creating buffers";
@@ -220,26 +139,25 @@ CrowdRenderer::~CrowdRenderer() {
   glDeleteBuffers(3, buffers);
   const unsigned arrays[] = {vertex_array_, ground_array_};
   glDeleteVertexArrays(2, arrays);
-  if (framebuffer_) glDeleteFramebuffers(1, &framebuffer_);
-  const unsigned renderbuffers[] = {color_buffer_, depth_buffer_};
-  glDeleteRenderbuffers(2, renderbuffers);
   if (program_) glDeleteProgram(program_);
   if (ground_program_) glDeleteProgram(ground_program_);
 }
 
 void CrowdRenderer::Draw(const runtime::Crowd& crowd, const Camera& camera, int width, int height, bool characters) {
-  if (framebuffer_) {
-    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    width = offscreen_width_;
-    height = offscreen_height_;
+  if (offscreen_.created()) {
+    offscreen_.Bind();
+    width = offscreen_.width();
+    height = offscreen_.height();
+  } else {
+    glViewport(0, 0, width, height);
   }
-  glViewport(0, 0, width, height);
   glClearColor(0.62f, 0.74f, 0.86f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glEnable(GL_CULL_FACE);
   float view_projection[16];
-  ViewProjection(camera, static_cast<float>(width) / static_cast<float>(height), view_projection);
+  gl::LookAtPerspective(camera.eye, camera.target, camera.vertical_fov_degrees * 3.14159265f / 180.0f,
+                        static_cast<float>(width) / static_cast<float>(height), 0.1f, 200.0f, view_projection);
 
   glUseProgram(ground_program_);
   glUniformMatrix4fv(ground_view_projection_location_, 1, GL_FALSE, view_projection);
@@ -269,20 +187,6 @@ void CrowdRenderer::Draw(const runtime::Crowd& crowd, const Camera& camera, int 
   glBindVertexArray(0);
 }
 
-void CrowdRenderer::ReadPixels(gl::Image* image) const {
-  image->width = offscreen_width_;
-  image->height = offscreen_height_;
-  image->rgba.resize(static_cast<size_t>(offscreen_width_) * offscreen_height_ * 4);
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, offscreen_width_, offscreen_height_, GL_RGBA, GL_UNSIGNED_BYTE, image->rgba.data());
-  // OpenGL's rows run bottom-up.
-  const size_t stride = static_cast<size_t>(offscreen_width_) * 4;
-  std::vector<uint8_t>& p = image->rgba;
-  for (int y = 0; y < offscreen_height_ / 2; ++y) {
-    std::swap_ranges(p.begin() + static_cast<std::ptrdiff_t>(y * stride), p.begin() + static_cast<std::ptrdiff_t>((y + 1) * stride),
-                     p.begin() + static_cast<std::ptrdiff_t>((offscreen_height_ - 1 - y) * stride));
-  }
-}
+void CrowdRenderer::ReadPixels(gl::Image* image) const { offscreen_.Read(image); }
 
 }  // namespace rigcook::sample

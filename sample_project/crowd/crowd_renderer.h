@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "rigcook/gl/gl_util.h"
 #include "rigcook/gl/png_image.h"
 #include "rigcook/runtime/crowd.h"
 
@@ -37,8 +38,7 @@ class CrowdRenderer {
   unsigned program_ = 0, ground_program_ = 0;
   unsigned vertex_array_ = 0, vertex_buffer_ = 0, index_buffer_ = 0;
   unsigned ground_array_ = 0, ground_buffer_ = 0;
-  unsigned framebuffer_ = 0, color_buffer_ = 0, depth_buffer_ = 0;
-  int offscreen_width_ = 0, offscreen_height_ = 0;
+  gl::OffscreenTarget offscreen_;  // headless only
   int view_projection_location_ = -1, color_location_ = -1;
   int ground_view_projection_location_ = -1;
   std::vector<uint32_t> index_offsets_, index_counts_;  // per character
