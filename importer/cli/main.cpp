@@ -194,12 +194,7 @@ rigcook::Status AddPreviews(const rigcook::CookSummary& summary, bool quiet) {
   }
   json["previews"] = previews;
   const std::string text = json.dump(2) + "\n";
-  const std::string temporary = summary.summary_path + ".tmp-previews";
-  RIGCOOK_RETURN_IF_ERROR(rigcook::WriteFileBytes(temporary, text.data(), text.size()));
-  if (std::rename(temporary.c_str(), summary.summary_path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    return rigcook::IoError(summary.summary_path, "cannot rename into place");
-  }
+  RIGCOOK_RETURN_IF_ERROR(rigcook::WriteFileAtomically(summary.summary_path, text.data(), text.size()));
   if (!quiet) std::printf("cook: %d previews rendered, %zu linked from %s\n", rendered, previews.size(), summary.summary_path.c_str());
   return rigcook::Status::Ok();
 }
@@ -233,7 +228,7 @@ int RunCook(const GlobalOptions& global, const CookCommandOptions& options) {
   if (!options.plan.empty()) {
     rigcook::StatusOr<std::string> plan = rigcook::CookPlan(registry, options.manifest, SelfPath(), reporter);
     if (!plan.ok()) return Fail(plan.status());
-    const rigcook::Status written = rigcook::WriteFileBytes(options.plan, plan->data(), plan->size());
+    const rigcook::Status written = rigcook::WriteFileAtomically(options.plan, plan->data(), plan->size());
     if (!written.ok()) return Fail(written);
     return EXIT_SUCCESS;
   }

@@ -74,16 +74,15 @@ StatusOr<std::string> HashFile(const std::string& path) {
   return sha.Hex();
 }
 
-// Files an asset reads besides itself: a .gltf's buffers and images (relative
-// URIs), an .obj's material libraries. Missing ones are left to the reader.
-std::vector<std::string> ReferencedFiles(const std::string& asset) {
+// Files an asset (whose bytes are given) reads besides itself: a .gltf's
+// buffers and images (relative URIs), an .obj's material libraries. Missing
+// ones are left to the reader.
+std::vector<std::string> ReferencedFiles(const std::string& asset, const std::vector<uint8_t>& bytes) {
   std::vector<std::string> files;
   const std::string extension = LowercaseExtension(asset);
   const fs::path folder = fs::path(asset).parent_path();
-  StatusOr<std::vector<uint8_t>> bytes = ReadFileBytes(asset);
-  if (!bytes.ok()) return files;
   if (extension == ".gltf") {
-    const Json gltf = Json::parse(bytes->begin(), bytes->end(), nullptr, false);
+    const Json gltf = Json::parse(bytes.begin(), bytes.end(), nullptr, false);
     if (!gltf.is_object()) return files;
     for (const char* array : {"buffers", "images"}) {
       if (!gltf.contains(array) || !gltf[array].is_array()) continue;
@@ -95,7 +94,7 @@ std::vector<std::string> ReferencedFiles(const std::string& asset) {
       }
     }
   } else if (extension == ".obj") {
-    std::istringstream lines(std::string(bytes->begin(), bytes->end()));
+    std::istringstream lines(std::string(bytes.begin(), bytes.end()));
     for (std::string line; std::getline(lines, line);) {
       if (line.rfind("mtllib", 0) != 0) continue;
       std::istringstream names(line.substr(6));
@@ -105,12 +104,19 @@ std::vector<std::string> ReferencedFiles(const std::string& asset) {
   return files;
 }
 
-// An asset's bytes and those of the files it references.
+std::vector<std::string> ReferencedFiles(const std::string& asset) {
+  StatusOr<std::vector<uint8_t>> bytes = ReadFileBytes(asset);
+  return bytes.ok() ? ReferencedFiles(asset, *bytes) : std::vector<std::string>();
+}
+
+// An asset's bytes and those of the files it references (the asset is read once).
 StatusOr<std::string> HashAsset(const std::string& asset) {
+  RIGCOOK_ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(asset));
+  Sha256 own;
+  own.Add(bytes.data(), bytes.size());
   Sha256 sha;
-  RIGCOOK_ASSIGN_OR_RETURN(const std::string own, HashFile(asset));
-  sha.AddField(own);
-  for (const std::string& file : ReferencedFiles(asset)) {
+  sha.AddField(own.Hex());
+  for (const std::string& file : ReferencedFiles(asset, bytes)) {
     std::error_code error;
     if (!fs::exists(file, error)) continue;
     RIGCOOK_ASSIGN_OR_RETURN(const std::string referenced, HashFile(file));
@@ -183,31 +189,14 @@ struct CookState {
   size_t done = 0;
 };
 
-std::string TemporaryBeside(const std::string& path) {
-  static std::atomic<unsigned> counter{0};
-  std::ostringstream name;
-  name << path << ".tmp-" << ::getpid() << "-" << std::this_thread::get_id() << "-" << counter++;
-  return name.str();
-}
-
 // Copies a file to destination through a temporary file and a rename.
 Status CopyAtomically(const std::string& source, const std::string& destination) {
-  RIGCOOK_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, ReadFileBytes(source));
-  const std::string temporary = TemporaryBeside(destination);
-  Status written = WriteFileBytes(temporary, bytes.data(), bytes.size());
-  if (written.ok() && std::rename(temporary.c_str(), destination.c_str()) != 0) {
-    written = IoError(destination, "cannot rename into place");
-  }
-  if (!written.ok()) std::remove(temporary.c_str());
-  return written;
+  RIGCOOK_ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(source));
+  return WriteFileAtomically(destination, bytes.data(), bytes.size());
 }
 
 Status WriteTextAtomically(const std::string& path, const std::string& text) {
-  const std::string temporary = TemporaryBeside(path);
-  Status written = WriteFileBytes(temporary, text.data(), text.size());
-  if (written.ok() && std::rename(temporary.c_str(), path.c_str()) != 0) written = IoError(path, "cannot rename into place");
-  if (!written.ok()) std::remove(temporary.c_str());
-  return written;
+  return WriteFileAtomically(path, text.data(), text.size());
 }
 
 // The hermetic command that cooks one variant: `rigcook clone` with every
@@ -235,7 +224,7 @@ std::vector<std::string> CloneCommand(const Manifest& manifest, const ManifestVa
 // Runs a command in its own process and waits; on failure the error is the
 // last line it wrote to stderr.
 Status RunIsolated(const std::vector<std::string>& command, const std::string& scratch) {
-  const std::string errors = TemporaryBeside(scratch);
+  const std::string errors = TemporaryPathBeside(scratch);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, errors.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);

@@ -8,6 +8,9 @@
 #include <memory>
 
 #include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
 
 namespace rigcook {
 namespace {
@@ -54,6 +57,25 @@ Status WriteFileBytes(const std::string& path, const void* data, size_t size) {
   FILE* raw = file.release();
   if (std::fclose(raw) != 0) return IoError(path, std::string("close failed: ") + std::strerror(errno));
   return Status::Ok();
+}
+
+std::string TemporaryPathBeside(const std::string& path) {
+  static std::atomic<unsigned> counter{0};
+  static const std::string host = [] {
+    char name[256] = {0};
+    return gethostname(name, sizeof(name) - 1) == 0 ? std::string(name) : std::string("host");
+  }();
+  return path + ".tmp-" + host + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+}
+
+Status WriteFileAtomically(const std::string& path, const void* data, size_t size) {
+  const std::string temporary = TemporaryPathBeside(path);
+  Status written = WriteFileBytes(temporary, data, size);
+  if (written.ok() && std::rename(temporary.c_str(), path.c_str()) != 0) {
+    written = IoError(path, std::string("cannot rename into place: ") + std::strerror(errno));
+  }
+  if (!written.ok()) std::remove(temporary.c_str());
+  return written;
 }
 
 std::string ParentFolder(const std::string& path) {

@@ -12,15 +12,6 @@
 #include <nlohmann/json.hpp>
 
 namespace rigcook {
-namespace {
-
-std::string TemporaryPathFor(const std::string& path) {
-  static std::atomic<unsigned> counter{0};
-  return path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-}
-
-}  // namespace
-
 StatusOr<Scene> ReadScene(PluginRegistry& registry, const std::string& path,
                           const Options& options, Reporter& reporter) {
   std::error_code error;
@@ -53,7 +44,7 @@ Status WriteSceneAtomically(PluginRegistry& registry, const Scene& scene, const 
                             const Options& options, Reporter& reporter) {
   RIGCOOK_RETURN_IF_ERROR(CheckOutputPath(path, {}));
   RIGCOOK_ASSIGN_OR_RETURN(LoadedPlugin * writer, registry.WriterFor(path));
-  const std::string temporary = TemporaryPathFor(path);
+  const std::string temporary = TemporaryPathBeside(path);
   Status written = CallWrite(*writer, scene, temporary, options, reporter);
   if (written.ok() && std::rename(temporary.c_str(), path.c_str()) != 0) {
     written = IoError(path, "cannot rename the finished output into place");
@@ -120,7 +111,7 @@ Status CloneWithReference(PluginRegistry& registry, const Scene& reference, cons
 
   Options options = {{"reference_landmarks", resolved.reference_landmarks},
                      {"target_landmarks", resolved.target_landmarks}};
-  const std::string report_draft = resolved.report.empty() ? std::string() : TemporaryPathFor(resolved.report);
+  const std::string report_draft = resolved.report.empty() ? std::string() : TemporaryPathBeside(resolved.report);
   if (!report_draft.empty()) options["report"] = report_draft;
   StatusOr<Scene> cloned = CallProcess(*processor, {&reference, &target}, options, reporter);
   Status status = cloned.status();
@@ -136,10 +127,7 @@ Status CloneWithReference(PluginRegistry& registry, const Scene& reference, cons
       report["warnings"] = reporter.warnings();
       report["output"] = resolved.output;
       const std::string text = report.dump(2) + "\n";
-      status = WriteFileBytes(report_draft, text.data(), text.size());
-      if (status.ok() && std::rename(report_draft.c_str(), resolved.report.c_str()) != 0) {
-        status = IoError(resolved.report, "cannot rename the finished report into place");
-      }
+      status = WriteFileAtomically(resolved.report, text.data(), text.size());
     }
   }
   if (!report_draft.empty()) std::remove(report_draft.c_str());

@@ -21,6 +21,14 @@ StatusOr<std::vector<uint8_t>> ReadFileBytes(const std::string& path,
 // Writes bytes to path, replacing it; reports short writes and close errors.
 Status WriteFileBytes(const std::string& path, const void* data, size_t size);
 
+// A name beside path for writing before a rename: unique across threads,
+// processes and machines sharing a folder (host name, process id, counter).
+std::string TemporaryPathBeside(const std::string& path);
+
+// Writes through a temporary file beside path renamed over it, so path is
+// either the whole new content or what it was; the temporary never stays.
+Status WriteFileAtomically(const std::string& path, const void* data, size_t size);
+
 // The folder a file lives in ("." for a bare name), and the lower-cased
 // extension with its dot (".glb"), or "" when there is none.
 std::string ParentFolder(const std::string& path);
