@@ -19,6 +19,22 @@ __attribute__((target("avx2,fma"))) inline __m256 Pair(const float* x, const flo
   return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_broadcast_ss(x)), _mm_broadcast_ss(y), 1);
 }
 
+// A vertex's four palette matrices blended by its weights (already floats,
+// weights[0..3]), as column pairs (c0 | c1) and (c2 | c3).
+__attribute__((target("avx2,fma"))) inline void BlendColumns(const Float4x4* palette, const SkinVertex& v, const float* weights,
+                                                             __m256* c01, __m256* c23) {
+  const float* m0 = palette[v.joints[0]].m;
+  const float* m1 = palette[v.joints[1]].m;
+  const float* m2 = palette[v.joints[2]].m;
+  const float* m3 = palette[v.joints[3]].m;
+  const __m256 w0 = _mm256_broadcast_ss(weights + 0), w1 = _mm256_broadcast_ss(weights + 1);
+  const __m256 w2 = _mm256_broadcast_ss(weights + 2), w3 = _mm256_broadcast_ss(weights + 3);
+  *c01 = _mm256_fmadd_ps(w3, _mm256_load_ps(m3), _mm256_fmadd_ps(w2, _mm256_load_ps(m2),
+         _mm256_fmadd_ps(w1, _mm256_load_ps(m1), _mm256_mul_ps(w0, _mm256_load_ps(m0)))));
+  *c23 = _mm256_fmadd_ps(w3, _mm256_load_ps(m3 + 8), _mm256_fmadd_ps(w2, _mm256_load_ps(m2 + 8),
+         _mm256_fmadd_ps(w1, _mm256_load_ps(m1 + 8), _mm256_mul_ps(w0, _mm256_load_ps(m0 + 8)))));
+}
+
 // One vertex at a time: the columns blended two per register.
 __attribute__((target("avx2,fma"))) void SkinAvx2Single(const Float4x4* palette, const SkinVertex* in, SkinnedVertex* out,
                                                          size_t count) {
@@ -103,30 +119,8 @@ __attribute__((target("avx2,fma"))) void SkinAvx2(const Float4x4* palette, const
                                                  _mm_loadl_epi64(reinterpret_cast<const __m128i*>(b.weights)));
     _mm256_store_ps(weights, _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepu16_epi32(weights16)), weight_scale));
     __m256 a01, a23, b01, b23;
-    {
-      const float* m0 = palette[a.joints[0]].m;
-      const float* m1 = palette[a.joints[1]].m;
-      const float* m2 = palette[a.joints[2]].m;
-      const float* m3 = palette[a.joints[3]].m;
-      const __m256 w0 = _mm256_broadcast_ss(weights + 0), w1 = _mm256_broadcast_ss(weights + 1);
-      const __m256 w2 = _mm256_broadcast_ss(weights + 2), w3 = _mm256_broadcast_ss(weights + 3);
-      a01 = _mm256_fmadd_ps(w3, _mm256_load_ps(m3), _mm256_fmadd_ps(w2, _mm256_load_ps(m2),
-            _mm256_fmadd_ps(w1, _mm256_load_ps(m1), _mm256_mul_ps(w0, _mm256_load_ps(m0)))));
-      a23 = _mm256_fmadd_ps(w3, _mm256_load_ps(m3 + 8), _mm256_fmadd_ps(w2, _mm256_load_ps(m2 + 8),
-            _mm256_fmadd_ps(w1, _mm256_load_ps(m1 + 8), _mm256_mul_ps(w0, _mm256_load_ps(m0 + 8)))));
-    }
-    {
-      const float* m0 = palette[b.joints[0]].m;
-      const float* m1 = palette[b.joints[1]].m;
-      const float* m2 = palette[b.joints[2]].m;
-      const float* m3 = palette[b.joints[3]].m;
-      const __m256 w0 = _mm256_broadcast_ss(weights + 4), w1 = _mm256_broadcast_ss(weights + 5);
-      const __m256 w2 = _mm256_broadcast_ss(weights + 6), w3 = _mm256_broadcast_ss(weights + 7);
-      b01 = _mm256_fmadd_ps(w3, _mm256_load_ps(m3), _mm256_fmadd_ps(w2, _mm256_load_ps(m2),
-            _mm256_fmadd_ps(w1, _mm256_load_ps(m1), _mm256_mul_ps(w0, _mm256_load_ps(m0)))));
-      b23 = _mm256_fmadd_ps(w3, _mm256_load_ps(m3 + 8), _mm256_fmadd_ps(w2, _mm256_load_ps(m2 + 8),
-            _mm256_fmadd_ps(w1, _mm256_load_ps(m1 + 8), _mm256_mul_ps(w0, _mm256_load_ps(m0 + 8)))));
-    }
+    BlendColumns(palette, a, weights, &a01, &a23);
+    BlendColumns(palette, b, weights + 4, &b01, &b23);
     const __m256 c0 = _mm256_permute2f128_ps(a01, b01, 0x20);  // (A.c0 | B.c0)
     const __m256 c1 = _mm256_permute2f128_ps(a01, b01, 0x31);
     const __m256 c2 = _mm256_permute2f128_ps(a23, b23, 0x20);
