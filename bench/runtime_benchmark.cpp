@@ -55,6 +55,18 @@ const rt::Character& LoadedCharacter(int joints, int vertices, uint32_t seed) {
   return *cache.back();
 }
 
+// The joints' model matrices of a character at time t of a clip.
+void SampleToModel(const rt::Character& character, const rt::Animation& clip, float t, std::vector<uint32_t>& cursors,
+                   std::vector<rt::Transform>& locals, std::vector<rt::Float4x4>& models) {
+  rt::SamplingJob sampling{&clip, character.skeleton.rest_pose(), {cursors}, t, locals};
+  sampling.Run();
+  rt::LocalToModelJob local_to_model;
+  local_to_model.skeleton = &character.skeleton;
+  local_to_model.locals = locals;
+  local_to_model.models = models;
+  local_to_model.Run();
+}
+
 // ---------------------------------------------------------------- bandwidth
 
 // 256 MiB per array: far beyond any cache.
@@ -118,13 +130,7 @@ const ColdInstances& Cold() {
     std::vector<uint32_t> cursors(clip.tracks().size(), 0);
     instances.palettes.resize(instances.joints * kColdInstances);
     for (size_t i = 0; i < kColdInstances; ++i) {
-      rt::SamplingJob sampling{&clip, character.skeleton.rest_pose(), {cursors}, clip.duration_s() * static_cast<float>(i % 97) / 97.0f, locals};
-      sampling.Run();
-      rt::LocalToModelJob local_to_model;
-      local_to_model.skeleton = &character.skeleton;
-      local_to_model.locals = locals;
-      local_to_model.models = models;
-      local_to_model.Run();
+      SampleToModel(character, clip, clip.duration_s() * static_cast<float>(i % 97) / 97.0f, cursors, locals, models);
       rt::SkinningPaletteJob palette{models, character.mesh.inverse_bind_matrices(),
                                      rt::Span<rt::Float4x4>(instances.palettes.data() + i * instances.joints, instances.joints)};
       palette.Run();
@@ -176,13 +182,7 @@ void BM_SampleAndLocalToModel(benchmark::State& state) {
   for (auto _ : state) {
     t += 1.0f / 60.0f;
     if (t > clip.duration_s()) t -= clip.duration_s();
-    rt::SamplingJob sampling{&clip, character.skeleton.rest_pose(), {cursors}, t, locals};
-    sampling.Run();
-    rt::LocalToModelJob local_to_model;
-    local_to_model.skeleton = &character.skeleton;
-    local_to_model.locals = locals;
-    local_to_model.models = models;
-    local_to_model.Run();
+    SampleToModel(character, clip, t, cursors, locals, models);
     benchmark::DoNotOptimize(models.data());
   }
   state.counters["joints"] = joints;

@@ -44,7 +44,6 @@ StatusOr<int> ChooseSkin(const Scene& scene) {
 // note, so that a loop through it can still be cut on the body.
 StatusOr<std::vector<int>> Snap(const LandmarkSet& landmarks, const CharacterSurface& surface, double max_distance,
                                 plugin::Host& host) {
-  RIGCOOK_RETURN_IF_ERROR(SnapLandmarks(landmarks, surface.welded.V, max_distance).status());
   std::vector<int> candidates;
   for (int v = 0; v < static_cast<int>(surface.on_main_body.size()); ++v) {
     if (surface.on_main_body[v]) candidates.push_back(v);
@@ -56,6 +55,12 @@ StatusOr<std::vector<int>> Snap(const LandmarkSet& landmarks, const CharacterSur
   for (size_t i = 0; i < snapped.size(); ++i) {
     const double distance = (V.row(snapped[i]).transpose() - landmarks.landmarks[i].position).norm();
     if (distance > max_distance) {
+      // Far from the body: it must at least lie on some other part (the
+      // whole surface is searched only for these few).
+      LandmarkSet one;
+      one.file = landmarks.file;
+      one.landmarks = {landmarks.landmarks[i]};
+      RIGCOOK_RETURN_IF_ERROR(SnapLandmarks(one, surface.welded.V, max_distance).status());
       host.Warn(landmarks.file, "landmark \"" + landmarks.landmarks[i].name + "\"",
                 "lies on a separate part, " + std::to_string(distance) +
                     " from the main body; the body's correspondence uses the body's nearest point");
