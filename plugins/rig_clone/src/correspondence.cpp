@@ -9,6 +9,7 @@
 #include <Eigen/SVD>
 
 #include "geometry/align_features.h"
+#include "geometry/closest_point.h"
 #include "geometry/cut_along_loops.h"
 #include "geometry/locate_points.h"
 #include "geometry/mesh_connectivity.h"
@@ -130,9 +131,8 @@ int ProjectBoundaryOntoTarget(const Patch& reference, const std::vector<int>& re
       for (Eigen::Index j = t_begin; j < t_end; ++j) {
         const Eigen::Vector3d a = target.V.row(target.boundary[(target_start + j) % m]).transpose();
         const Eigen::Vector3d b = target.V.row(target.boundary[(target_start + j + 1) % m]).transpose();
-        const Eigen::Vector3d ab = b - a;
-        const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-        const double d = (a + t * ab - p).squaredNorm();
+        const double t = ClosestSegmentParameter(p, a, b);
+        const double d = (a + t * (b - a) - p).squaredNorm();
         if (d < best) {
           best = d;
           best_angle = target_angle[static_cast<size_t>(j)] + t * (target_angle[static_cast<size_t>(j + 1)] - target_angle[static_cast<size_t>(j)]);

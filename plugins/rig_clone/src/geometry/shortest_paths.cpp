@@ -10,6 +10,8 @@
 #include <Eigen/Geometry>
 #include <nanoflann.hpp>
 
+#include "closest_point.h"
+
 namespace rigcook::clone {
 
 StatusOr<std::vector<int>> ShortestEdgePath(const MeshConnectivity& connectivity,
@@ -148,10 +150,8 @@ std::vector<double> GuidedEdgeCosts(const MeshConnectivity& connectivity, const 
       nearest = std::numeric_limits<double>::max();
       for (size_t k = 0; k < count; ++k) {
         const auto& [p, q] = guide[static_cast<size_t>(found[k])];
-        const Eigen::Vector3d pq = q - p;
-        const double length2 = pq.squaredNorm();
-        const double t = length2 > 0 ? std::clamp((middle - p).dot(pq) / length2, 0.0, 1.0) : 0.0;
-        nearest = std::min(nearest, (p + t * pq - middle).norm());
+        const double t = ClosestSegmentParameter(middle, p, q);
+        nearest = std::min(nearest, (p + t * (q - p) - middle).norm());
       }
     }
     const double d = nearest / scale;

@@ -5,6 +5,7 @@
 #include <limits>
 #include <tuple>
 
+#include "closest_point.h"
 #include "mesh_connectivity.h"
 #include "surface_topology.h"
 
@@ -21,10 +22,7 @@ struct Loop {
 };
 
 double DistanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const Eigen::Vector3d ab = b - a;
-  const double length_squared = ab.squaredNorm();
-  const double t = length_squared > 0 ? std::clamp((p - a).dot(ab) / length_squared, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
+  return (a + ClosestSegmentParameter(p, a, b) * (b - a) - p).norm();
 }
 
 // The largest distance from a vertex of `from` to the closed polyline `to`,
