@@ -193,14 +193,28 @@ TEST(CloneCli, BadLandmarksLeaveNoOutput) {
 namespace rigcook::clone {
 namespace {
 
+// The procedural reference and its heavy variant at a coarse meshing, written
+// once for the tests that read them.
+const std::string& HeavyHumanoidFiles() {
+  static const std::string folder = [] {
+    procedural::HumanoidFilesOptions files;
+    files.reference_meshing.cell_size_m = 0.025;
+    files.variant_meshing.cell_size_m = 0.03;
+    files.variants = {"heavy"};
+    const std::string out = testing::ScratchPath("humanoids");
+    std::string error;
+    if (!procedural::WriteHumanoidFiles(files, out, &error)) {
+      ADD_FAILURE() << error;
+      return std::string();
+    }
+    return out;
+  }();
+  return folder;
+}
+
 TEST(CloneRig, ProceduralHumanoidOntoAHeavierVariant) {
-  procedural::HumanoidFilesOptions files;
-  files.reference_meshing.cell_size_m = 0.025;
-  files.variant_meshing.cell_size_m = 0.03;
-  files.variants = {"heavy"};
-  const std::string folder = testing::ScratchPath("humanoids");
-  std::string error;
-  ASSERT_TRUE(procedural::WriteHumanoidFiles(files, folder, &error)) << error;
+  const std::string& folder = HeavyHumanoidFiles();
+  ASSERT_FALSE(folder.empty());
   Loaded loaded;
   const Scene reference = loaded.Read(folder + "/reference.gltf");
   const Scene target = loaded.Read(folder + "/heavy.obj");
@@ -354,13 +368,8 @@ double HeadWeightDifference(const Scene& whole_clone, const Scene& split_clone, 
 }
 
 TEST(CloneRig, AHeadModelledApartIsStitchedToTheBody) {
-  procedural::HumanoidFilesOptions files;
-  files.reference_meshing.cell_size_m = 0.025;
-  files.variant_meshing.cell_size_m = 0.03;
-  files.variants = {"heavy"};
-  const std::string folder = testing::ScratchPath("humanoids_split");
-  std::string error;
-  ASSERT_TRUE(procedural::WriteHumanoidFiles(files, folder, &error)) << error;
+  const std::string& folder = HeavyHumanoidFiles();
+  ASSERT_FALSE(folder.empty());
   Loaded loaded;
   const Scene reference = loaded.Read(folder + "/reference.gltf");
   const Scene whole = loaded.Read(folder + "/heavy.obj");
@@ -419,13 +428,8 @@ TEST(CloneRig, AHeadModelledApartIsStitchedToTheBody) {
 // head, the neck's sides), so its weights come from the reference warped onto
 // them, and match the whole body's clone.
 TEST(CloneRig, ASeparateHeadWithItsOwnLandmarksTakesTheReferencesHeadWeights) {
-  procedural::HumanoidFilesOptions files;
-  files.reference_meshing.cell_size_m = 0.025;
-  files.variant_meshing.cell_size_m = 0.03;
-  files.variants = {"heavy"};
-  const std::string folder = testing::ScratchPath("humanoids_lifted_head");
-  std::string error;
-  ASSERT_TRUE(procedural::WriteHumanoidFiles(files, folder, &error)) << error;
+  const std::string& folder = HeavyHumanoidFiles();
+  ASSERT_FALSE(folder.empty());
   Loaded loaded;
   const Scene reference = loaded.Read(folder + "/reference.gltf");
   const Scene whole = loaded.Read(folder + "/heavy.obj");
