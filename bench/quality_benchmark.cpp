@@ -7,6 +7,8 @@
 //                                   [--cesium-cell-size M] [--no-real-assets] [--plane-weight W]
 //                                   [--refine-ratio R] [--refine-floor F] [--cesium-silhouette-only] [--landmark-fit-sigma S] [--landmark-fit-count K] [--exact-landmarks 0|1]
 //                                   [--warp-reference 0|1] [--warp-stiffness S] [--guide-cut 0|1] [--project-boundary 0|1]
+//                                   [--layouts given,sparse,nocuts] [--cesium-cases remesh,tall_thin,...]
+//                                   [--resolve-loops 0|1] [--refine-closest 0|1] [--refine-radius R] [--fit-reference 0|1] [--fit-follow 0|1] [--fit-rounds N] [--fit-initial-stiffness S] [--fit-final-stiffness S]
 //
 // The flags after --out set CloneOptions for trying settings; with the
 // environment variable RIGCOOK_QUALITY_DEBUG set, per-joint offsets and the
@@ -58,6 +60,7 @@
 #include "rigcook/scene_evaluation.h"
 #include "geometry/closest_point.h"
 #include "geometry/ray_caster.h"
+#include "anatomical_landmarks.h"
 #include "remesh_surface.h"
 
 namespace {
@@ -84,12 +87,66 @@ struct CaseTruth {
 };
 
 // A reference character with what every case needs from it.
+// The known smooth map from the reference's bind space to a target's.
+using PointMap = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
+
+// A skeleton's joints by anatomical role: skin indices ([0] left, [1] right).
+struct JointRoles {
+  int hips = -1, spine = -1, chest = -1, neck = -1, head = -1;
+  int shoulder[2] = {-1, -1}, elbow[2] = {-1, -1}, wrist[2] = {-1, -1};
+  int upper_leg[2] = {-1, -1}, knee[2] = {-1, -1}, ankle[2] = {-1, -1};
+};
+
+// The joints of those roles at the given positions (skin order).
+rigcook::bench::AnatomicalJoints JointsByRole(const JointRoles& roles, const std::vector<Eigen::Vector3d>& positions) {
+  rigcook::bench::AnatomicalJoints joints;
+  auto at = [&](int j) { return positions.at(static_cast<size_t>(j)); };
+  joints.hips = at(roles.hips);
+  joints.spine = at(roles.spine);
+  joints.chest = at(roles.chest);
+  joints.neck = at(roles.neck);
+  joints.head = at(roles.head);
+  for (int side = 0; side < 2; ++side) {
+    joints.shoulder[side] = at(roles.shoulder[side]);
+    joints.elbow[side] = at(roles.elbow[side]);
+    joints.wrist[side] = at(roles.wrist[side]);
+    joints.upper_leg[side] = at(roles.upper_leg[side]);
+    joints.knee[side] = at(roles.knee[side]);
+    joints.ankle[side] = at(roles.ankle[side]);
+  }
+  return joints;
+}
+
 struct ReferenceCharacter {
   Scene scene;
-  rigcook::clone::LandmarkSet landmarks;
+  rigcook::clone::LandmarkSet landmarks;  // the benchmark's own layout
   int up_axis = 1;       // 1 for Y up, 2 for Z up (bind space)
   double hip_height = 0;  // m, root joint above the lowest vertex, along up_axis
+  JointRoles roles;
+  rigcook::bench::AnatomicalFrame frame;
+  rigcook::clone::LandmarkSet anatomical;  // PlaceAnatomicalLandmarks on its own mesh and joints, with the loop
 };
+
+// One target with its truth, to be cloned with every landmark layout.
+struct CaseInput {
+  std::string name;
+  const ReferenceCharacter* reference = nullptr;
+  Scene target;
+  CaseTruth truth;
+  rigcook::clone::LandmarkSet landmarks;  // the benchmark's own layout: exact images under the map
+  PointMap map;                           // reference bind space -> target
+  std::optional<rigcook::bench::AnatomicalFrame> frame;  // the body's axes in the target, when not the reference's
+};
+
+// How the landmarks of a case are laid out: "given", the benchmark's own
+// (exact images under the map, a silhouette loop through every side
+// landmark); "sparse", a new user's 27 landmarks placed by anatomical rules on
+// each body, with SPEC.md's 6-anchor example loop; "nocuts", the same
+// landmarks with no cuts at all (rigcook chooses them).
+const std::vector<std::string>& LayoutNames() {
+  static const std::vector<std::string> names = {"given", "sparse", "nocuts"};
+  return names;
+}
 
 struct Scores {
   double joint_mean = 0, joint_max = 0;  // % of height
@@ -99,12 +156,15 @@ struct Scores {
 
 struct CaseResult {
   std::string name;
+  std::string layout;
   double correspondence_mean = 0, correspondence_p95 = 0, correspondence_max = 0;  // % of height
+  double closest_mean = 0, closest_p95 = 0;  // the closest point on the shaped reference instead, % of height
   int vertices = 0;
   Scores clone, baseline;
   int foldovers = 0;
   double residual = 0;
   double clone_seconds = 0;
+  bool failed = false;  // the clone (or the layout's landmarks) failed
 };
 
 Json ReadJson(const std::string& path) {
@@ -438,6 +498,7 @@ void CookAndReadBack(const std::string& name, const Scene& cloned) {
 }
 
 std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceCharacter& reference, const Scene& target,
+                                       const rigcook::clone::LandmarkSet& reference_landmarks,
                                        const rigcook::clone::LandmarkSet& target_landmarks, const CaseTruth& truth,
                                        const rigcook::clone::CloneOptions& clone_options) {
   CaseResult result;
@@ -448,7 +509,7 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
   Json report;
   rigcook::clone::CloneDiagnostics diagnostics;
   const auto start = std::chrono::steady_clock::now();
-  rigcook::StatusOr<Scene> cloned = rigcook::clone::CloneRig(reference.scene, target, reference.landmarks, target_landmarks,
+  rigcook::StatusOr<Scene> cloned = rigcook::clone::CloneRig(reference.scene, target, reference_landmarks, target_landmarks,
                                                              clone_options, host, &report, &diagnostics);
   result.clone_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!cloned.ok()) {
@@ -458,7 +519,9 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
   CookAndReadBack(name, *cloned);
   result.foldovers = report["foldovers"].get<int>();
   if (std::getenv("RIGCOOK_QUALITY_DEBUG")) {
-    std::fprintf(stderr, "debug %s reference_warp %s\n", name.c_str(), report.value("reference_warp", Json()).dump().c_str());
+    std::fprintf(stderr, "debug %s reference_warp %s fit %s\n", name.c_str(), report.value("reference_warp", Json()).dump().c_str(),
+                 report.value("reference_fit", Json()).dump().c_str());
+    std::fprintf(stderr, "debug %s cut_loops %s\n", name.c_str(), report.value("cut_loops", Json()).dump().c_str());
   }
   result.residual = report["max_landmark_residual"].get<double>();
   // The correspondence alone, against the known pre-images.
@@ -477,6 +540,13 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
     result.correspondence_max = std::max(result.correspondence_max, e);
   }
   result.correspondence_p95 = Percentile(errors, 0.95);
+  std::vector<double> closest_errors;
+  for (Eigen::Index v = 0; v < truth.pre_images.rows(); ++v) {
+    if (std::isnan(truth.pre_images(v, 0)) || std::isnan(diagnostics.target_vertex_closest_on_shaped_reference(v, 0))) continue;
+    closest_errors.push_back(100 * (diagnostics.target_vertex_closest_on_shaped_reference.row(v) - truth.pre_images.row(v)).norm() / truth.height);
+  }
+  for (double e : closest_errors) result.closest_mean += e / closest_errors.size();
+  result.closest_p95 = Percentile(closest_errors, 0.95);
   // The true rig: true joints (rotations as cloned), true weights.
   const rigcook::clone::RigPlacement placement = PlacementOf(*cloned, reference.scene);
   rigcook::clone::RigPlacement true_placement = placement;
@@ -485,10 +555,52 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
       HipHeight(true_placement.joint_positions[0], PositionsOf(shape), reference.up_axis) / reference.hip_height;
   const Scene truth_scene = Rerig(reference.scene, target, true_placement, truth.influences, true_scale);
   result.clone = Score(*cloned, truth_scene, truth);
-  const Scene baseline = Baseline(reference.scene, target, reference.landmarks, target_landmarks, placement);
+  const Scene baseline = Baseline(reference.scene, target, reference_landmarks, target_landmarks, placement);
   result.baseline = Score(baseline, truth_scene, truth);
   std::fprintf(stderr, "quality: %s done (%.0f ms)\n", name.c_str(), 1e3 * result.clone_seconds);
   return result;
+}
+
+Eigen::MatrixXi FacesOf(const rigcook::Primitive& primitive) {
+  Eigen::MatrixXi F(static_cast<Eigen::Index>(primitive.triangle_count()), 3);
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    for (int k = 0; k < 3; ++k) F(t, k) = static_cast<int>(primitive.indices[3 * static_cast<size_t>(t) + k]);
+  }
+  return F;
+}
+
+// The reference's and the target's landmarks in a layout (LayoutNames());
+// nullopt, after printing why, when a landmark cannot be placed.
+std::optional<std::pair<rigcook::clone::LandmarkSet, rigcook::clone::LandmarkSet>> LayoutLandmarks(
+    const std::string& layout, const CaseInput& input) {
+  const ReferenceCharacter& reference = *input.reference;
+  if (layout == "given") return std::make_pair(reference.landmarks, input.landmarks);
+  const rigcook::Primitive& shape = input.target.meshes[0].primitives[0];
+  std::string error;
+  std::optional<rigcook::clone::LandmarkSet> target = rigcook::bench::PlaceAnatomicalLandmarks(
+      PositionsOf(shape), FacesOf(shape), JointsByRole(reference.roles, input.truth.joints), input.frame.value_or(reference.frame),
+      layout == "sparse", input.name + ".landmarks.json", &error);
+  if (!target) {
+    std::fprintf(stderr, "quality: %s: the %s layout cannot be placed: %s\n", input.name.c_str(), layout.c_str(), error.c_str());
+    return std::nullopt;
+  }
+  rigcook::clone::LandmarkSet from = reference.anatomical;
+  if (layout != "sparse") from.cuts.clear();
+  // How far each anatomical landmark lies from the image of the reference's
+  // under the true map: the placement's own disagreement, as a person's would be.
+  if (input.map) {
+    double sum = 0, worst = 0;
+    std::string worst_name;
+    for (const rigcook::clone::Landmark& landmark : from.landmarks) {
+      const int i = target->IndexOf(landmark.name);
+      const double d = 100 * (input.map(landmark.position) - target->landmarks[static_cast<size_t>(i)].position).norm() / input.truth.height;
+      sum += d / static_cast<double>(from.landmarks.size());
+      if (d > worst) worst = d, worst_name = landmark.name;
+    }
+    std::fprintf(stderr, "quality: %s: %s landmarks off the true images by %.2f%% of height on average, at most %.2f%% (%s)\n",
+                 input.name.c_str(), layout.c_str(), sum, worst, worst_name.c_str());
+  }
+  return std::make_pair(std::move(from), std::move(*target));
 }
 
 // A humanoid variant's truth, in the target's vertex order and the reference's skin order.
@@ -672,6 +784,25 @@ void PrintSkinJoints(const Scene& scene, const std::string& label) {
   }
 }
 
+// CesiumMan's joints by role (skin indices, identified by their bind
+// positions and parents as PrintSkinJoints lists them).
+JointRoles CesiumRoles() {
+  JointRoles roles;
+  roles.hips = 0;
+  roles.spine = 1;
+  roles.chest = 2;
+  roles.neck = 3;
+  roles.head = 4;
+  roles.shoulder[0] = 5, roles.shoulder[1] = 6;
+  roles.elbow[0] = 7, roles.elbow[1] = 8;
+  roles.wrist[0] = 9, roles.wrist[1] = 10;
+  roles.upper_leg[0] = 11, roles.upper_leg[1] = 12;
+  roles.knee[0] = 13, roles.knee[1] = 14;
+  roles.ankle[0] = 15, roles.ankle[1] = 16;
+  return roles;
+}
+const JointRoles kCesiumRoles = CesiumRoles();
+
 // CesiumMan (Z up, facing +X, its left on +Y) in its bind space.
 constexpr BodyFrame kCesiumFrame{2, 1, 0, 0.1, 0.02, 0.2, 0.9};
 // arnaud (Y up, facing +Z, its left on +X).
@@ -681,10 +812,9 @@ constexpr BodyFrame kArnaudFrame{1, 0, 2, 0.1, 0.02, 0.3, 1.2};
 // by surface nets onto a new topology. The target surface is the mesh of the
 // mapped vertices, so a point at barycentric weights w of mapped triangle t
 // has its pre-image at w in triangle t; joints and landmarks are mapped too.
-using PointMap = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
 
-std::optional<CaseResult> CesiumCase(const std::string& name, const ReferenceCharacter& cesium, const PointMap& map,
-                                     double cell_size_m, const rigcook::clone::CloneOptions& clone_options) {
+std::optional<CaseInput> CesiumCase(const std::string& name, const ReferenceCharacter& cesium, const PointMap& map,
+                                    double cell_size_m) {
   const rigcook::Primitive& body = cesium.scene.meshes[0].primitives[0];
   const Eigen::MatrixXd original = PositionsOf(body);
   Eigen::MatrixXd V(original.rows(), 3);
@@ -732,7 +862,7 @@ std::optional<CaseResult> CesiumCase(const std::string& name, const ReferenceCha
   rigcook::clone::LandmarkSet target_landmarks = cesium.landmarks;
   target_landmarks.file = "cesium_" + name + ".landmarks.json";
   for (rigcook::clone::Landmark& landmark : target_landmarks.landmarks) landmark.position = map(landmark.position);
-  return EvaluateCase("cesium_" + name, cesium, target, target_landmarks, truth, clone_options);
+  return CaseInput{"cesium_" + name, &cesium, target, std::move(truth), std::move(target_landmarks), map, std::nullopt};
 }
 
 struct LimbJointError {
@@ -848,6 +978,154 @@ ArnaudResult CesiumOntoArnaudCase(const ReferenceCharacter& cesium, const Scene&
   return result;
 }
 
+// The targets a case must meet (issue-level figures): reshaped bodies beside
+// the baseline, the pure remesh, the reference onto its own mesh. Returns the
+// missed ones, comma-separated, or "ok".
+std::string MissedTargets(const CaseResult& r) {
+  std::string missed;
+  auto check = [&](bool ok, const char* what) {
+    if (!ok) missed += std::string(missed.empty() ? "" : ",") + what;
+  };
+  check(r.foldovers == 0, "folds");
+  const bool self = r.name.find("self") != std::string::npos;
+  const bool remesh = r.name.find("remesh") != std::string::npos;
+  if (self) {
+    check(r.clone.animated_max <= 0.1, "anim max");
+    check(r.clone.weight_mean <= 0.002, "weights");
+  } else if (remesh) {
+    check(r.clone.joint_mean < 0.1, "joint mean");
+    check(r.clone.animated_mean < 0.05, "anim mean");
+  } else {
+    check(r.clone.joint_mean <= 0.25, "joint mean");
+    check(r.clone.joint_max <= 0.75, "joint max");
+    check(r.clone.weight_mean <= 0.03, "weights");
+    check(r.clone.animated_mean <= 0.15, "anim mean");
+    check(r.clone.animated_p95 <= 0.5, "anim p95");
+    check(r.clone.animated_max <= 2.0, "anim max");
+    check(r.baseline.joint_mean >= 2 * r.clone.joint_mean, "2x joint");
+    check(r.baseline.animated_mean >= 2 * r.clone.animated_mean, "2x anim mean");
+    check(r.baseline.animated_p95 >= 2 * r.clone.animated_p95, "2x anim p95");
+  }
+  return missed.empty() ? "ok" : missed;
+}
+
+// One table per layout: the clone, the baseline beside it, their ratios, the
+// correspondence against the known pre-images, and the targets missed.
+void PrintTables(const std::vector<CaseResult>& results, int reference_vertices) {
+  std::printf("\nrig cloning quality (%% of target height; weights: mean 0.5*L1); humanoid reference %d vertices\n", reference_vertices);
+  int cases = 0, met = 0;
+  for (const std::string& layout : LayoutNames()) {
+    bool header = false;
+    for (const CaseResult& r : results) {
+      if (r.layout != layout) continue;
+      if (!header) {
+        std::printf("\nlayout %s\n", layout.c_str());
+        std::printf("%-17s %6s | %-36s | %-36s | %-17s | %5s | %-21s | %8s | %s\n", "case", "verts",
+                    "rigcook: joint mean/max weight anim mean/p95/max", "baseline: joint mean/max weight anim mean/p95",
+                    "ratio joint anim p95", "folds", "corresp. mean/p95/max", "clone ms", "targets");
+        header = true;
+      }
+      ++cases;
+      if (r.failed) {
+        std::printf("%-17s FAILED (error above)\n", r.name.c_str());
+        continue;
+      }
+      const std::string missed = MissedTargets(r);
+      met += missed == "ok";
+      std::printf("%-17s %6d | %5.3f %5.3f %6.4f %5.3f %5.3f %5.3f | %5.3f %5.3f %6.4f %5.3f %5.3f       | %5.1f %5.1f %5.1f | %5d | %6.3f %6.3f %6.3f  | %8.0f | %s\n",
+                  r.name.c_str(), r.vertices, r.clone.joint_mean, r.clone.joint_max, r.clone.weight_mean, r.clone.animated_mean,
+                  r.clone.animated_p95, r.clone.animated_max, r.baseline.joint_mean, r.baseline.joint_max, r.baseline.weight_mean,
+                  r.baseline.animated_mean, r.baseline.animated_p95, r.baseline.joint_mean / std::max(1e-12, r.clone.joint_mean),
+                  r.baseline.animated_mean / std::max(1e-12, r.clone.animated_mean),
+                  r.baseline.animated_p95 / std::max(1e-12, r.clone.animated_p95), r.foldovers, r.correspondence_mean,
+                  r.correspondence_p95, r.correspondence_max, 1e3 * r.clone_seconds, missed.c_str());
+    }
+  }
+  std::printf("\ncorrespondence against the closest point on the reference as fitted (%% of height, mean / p95)\n");
+  for (const CaseResult& r : results) {
+    if (!r.failed) std::printf("%-17s %-7s | overlay %6.3f %6.3f | closest %6.3f %6.3f\n", r.name.c_str(), r.layout.c_str(),
+                               r.correspondence_mean, r.correspondence_p95, r.closest_mean, r.closest_p95);
+  }
+  std::printf("\ncases meeting every target: %d of %d\n", met, cases);
+}
+
+// The procedural humanoid's joints by role, by name.
+JointRoles HumanoidRoles(const Scene& scene) {
+  const rigcook::Skin& skin = scene.skins[0];
+  auto named = [&](const std::string& name) {
+    for (size_t j = 0; j < skin.joints.size(); ++j) {
+      if (scene.nodes[skin.joints[j]].name == name) return static_cast<int>(j);
+    }
+    std::fprintf(stderr, "quality: the humanoid reference has no joint %s\n", name.c_str());
+    std::exit(1);
+  };
+  JointRoles roles;
+  roles.hips = named("hips");
+  roles.spine = named("spine");
+  roles.chest = named("chest");
+  roles.neck = named("neck");
+  roles.head = named("head");
+  for (int side = 0; side < 2; ++side) {
+    const std::string prefix = side == 0 ? "l_" : "r_";
+    roles.shoulder[side] = named(prefix + "shoulder");
+    roles.elbow[side] = named(prefix + "elbow");
+    roles.wrist[side] = named(prefix + "wrist");
+    roles.upper_leg[side] = named(prefix + "hip");
+    roles.knee[side] = named(prefix + "knee");
+    roles.ankle[side] = named(prefix + "ankle");
+  }
+  return roles;
+}
+
+// The reference's own anatomical landmarks (with the loop), from its mesh and bind joints.
+bool MarkAnatomically(ReferenceCharacter* reference, const std::string& file) {
+  const rigcook::Primitive& body = reference->scene.meshes[0].primitives[0];
+  std::string error;
+  std::optional<rigcook::clone::LandmarkSet> set = rigcook::bench::PlaceAnatomicalLandmarks(
+      PositionsOf(body), FacesOf(body), JointsByRole(reference->roles, BindJointPositions(reference->scene.skins[0])),
+      reference->frame, true, file, &error);
+  if (!set) {
+    std::fprintf(stderr, "quality: %s: %s\n", file.c_str(), error.c_str());
+    return false;
+  }
+  reference->anatomical = std::move(*set);
+  return true;
+}
+
+// The reference cloned onto its own mesh, stripped of its rig and exported in
+// world space as a user would (CesiumMan's node turns it Z up to Y up): the
+// truth is the reference itself.
+CaseInput SelfCase(const std::string& name, const ReferenceCharacter& reference) {
+  const rigcook::Primitive& body = reference.scene.meshes[0].primitives[0];
+  const rigcook::Skin& skin = reference.scene.skins[0];
+  const Eigen::Matrix4d bind_to_world = rigcook::clone::ToEigen(rigcook::ComputeWorldMatrices(reference.scene)[skin.joints[0]]) *
+                                        rigcook::clone::ToEigen(skin.inverse_bind_matrices[0]);
+  const PointMap map = [bind_to_world](const Eigen::Vector3d& p) { return Eigen::Vector3d((bind_to_world * p.homogeneous()).head<3>()); };
+  CaseInput input;
+  input.name = name;
+  input.reference = &reference;
+  input.map = map;
+  const Eigen::MatrixXd bind_positions = PositionsOf(body);
+  Eigen::MatrixXd positions(bind_positions.rows(), 3);
+  for (Eigen::Index v = 0; v < positions.rows(); ++v) positions.row(v) = map(bind_positions.row(v).transpose()).transpose();
+  input.target = StaticScene(name, positions, body.indices);
+  input.truth.height = BoxHeight(bind_positions, reference.up_axis);
+  for (const Eigen::Vector3d& joint : BindJointPositions(skin)) input.truth.joints.push_back(map(joint));
+  input.truth.pre_images = bind_positions;
+  for (size_t v = 0; v < body.vertex_count(); ++v) {
+    rigcook::clone::Influences influences;
+    influences.joints = body.joints[v];
+    influences.weights = body.weights[v];
+    input.truth.influences.push_back(influences);
+  }
+  const Eigen::Matrix3d rotation = bind_to_world.topLeftCorner<3, 3>();
+  input.frame = rigcook::bench::AnatomicalFrame{(rotation * reference.frame.up).normalized(), (rotation * reference.frame.left).normalized(),
+                                                (rotation * reference.frame.forward).normalized()};
+  input.landmarks = reference.landmarks;
+  for (rigcook::clone::Landmark& landmark : input.landmarks.landmarks) landmark.position = map(landmark.position);
+  return input;
+}
+
 void PrintArnaud(const ArnaudResult& arnaud) {
   std::printf("\nCesiumMan onto arnaud (rig stripped): %d vertices, height %.4f m\n", arnaud.vertices, arnaud.height);
   if (!arnaud.ok) {
@@ -871,12 +1149,34 @@ void PrintArnaud(const ArnaudResult& arnaud) {
 int main(int argc, char** argv) {
   namespace procedural = rigcook::procedural;
   std::string cases = Argument(argc, argv, "--cases", "");
+  std::vector<std::string> layouts;
+  {
+    std::stringstream list(Argument(argc, argv, "--layouts", "given,sparse,nocuts"));
+    for (std::string name; std::getline(list, name, ',');) {
+      if (std::find(LayoutNames().begin(), LayoutNames().end(), name) == LayoutNames().end()) {
+        std::fprintf(stderr, "quality: unknown layout '%s' (given, sparse, nocuts)\n", name.c_str());
+        return 2;
+      }
+      layouts.push_back(name);
+    }
+  }
   rigcook::clone::CloneOptions clone_options;
   clone_options.correspondence.boundary_smoothing_sweeps =
       std::stoi(Argument(argc, argv, "--boundary-smoothing", std::to_string(clone_options.correspondence.boundary_smoothing_sweeps)));
   clone_options.correspondence.silhouette_floor =
       std::stod(Argument(argc, argv, "--silhouette-floor", std::to_string(clone_options.correspondence.silhouette_floor)));
   clone_options.warp_reference_metric = Argument(argc, argv, "--warp-reference", "1") == "1";
+  clone_options.fit_reference_surface = Argument(argc, argv, "--fit-reference", "1") == "1";
+  clone_options.correspondence.resolve_loop_landmarks = Argument(argc, argv, "--resolve-loops", "1") == "1";
+  clone_options.correspondence.refine_by_closest_point = Argument(argc, argv, "--refine-closest", "1") == "1";
+  clone_options.correspondence.refine_radius =
+      std::stod(Argument(argc, argv, "--refine-radius", std::to_string(clone_options.correspondence.refine_radius)));
+  clone_options.surface_fit.follow_fitted_shape = Argument(argc, argv, "--fit-follow", "0") == "1";
+  clone_options.surface_fit.rounds = std::stoi(Argument(argc, argv, "--fit-rounds", std::to_string(clone_options.surface_fit.rounds)));
+  clone_options.surface_fit.initial_stiffness =
+      std::stod(Argument(argc, argv, "--fit-initial-stiffness", std::to_string(clone_options.surface_fit.initial_stiffness)));
+  clone_options.surface_fit.final_stiffness =
+      std::stod(Argument(argc, argv, "--fit-final-stiffness", std::to_string(clone_options.surface_fit.final_stiffness)));
   clone_options.correspondence.guide_reference_cut = Argument(argc, argv, "--guide-cut", "1") == "1";
   clone_options.correspondence.project_reference_boundary = Argument(argc, argv, "--project-boundary", "1") == "1";
   clone_options.warp_stiffness = std::stod(Argument(argc, argv, "--warp-stiffness", std::to_string(clone_options.warp_stiffness)));
@@ -918,28 +1218,34 @@ int main(int argc, char** argv) {
   const Eigen::MatrixXd reference_positions = PositionsOf(humanoid.scene.meshes[0].primitives[0]);
   humanoid.hip_height = HipHeight(BindJointPositions(humanoid.scene.skins[0])[0], reference_positions, humanoid.up_axis);
 
-  std::vector<CaseResult> results;
+  humanoid.roles = HumanoidRoles(humanoid.scene);
+  if (!MarkAnatomically(&humanoid, "reference.anatomical.landmarks.json")) return 1;
+
+  std::vector<CaseInput> inputs;
   for (const std::string& name : files.variants) {
-    const Scene target = *rigcook::ReadScene(registry, out + "/" + name + ".obj", {}, reporter);
-    const rigcook::clone::LandmarkSet target_landmarks = *rigcook::clone::ReadLandmarks(out + "/" + name + ".landmarks.json");
+    CaseInput input;
+    input.name = name;
+    input.reference = &humanoid;
+    input.target = *rigcook::ReadScene(registry, out + "/" + name + ".obj", {}, reporter);
+    input.landmarks = *rigcook::clone::ReadLandmarks(out + "/" + name + ".landmarks.json");
     const Truth truth = ReadTruth(out + "/" + name + ".truth.json", out + "/" + name + ".obj");
     const procedural::HumanoidCharacter variant = procedural::MakeHumanoidVariant(*procedural::MakeBodyWarp(name), files.variant_meshing);
-    const std::optional<CaseResult> result =
-        EvaluateCase(name, humanoid, target, target_landmarks, HumanoidCaseTruth(truth, target, humanoid.scene, variant), clone_options);
-    if (!result) return 1;
-    results.push_back(*result);
+    input.truth = HumanoidCaseTruth(truth, input.target, humanoid.scene, variant);
+    input.map = [warp = *procedural::MakeBodyWarp(name)](const Eigen::Vector3d& p) { return warp.Apply(p); };
+    inputs.push_back(std::move(input));
   }
+  if (cases.empty()) inputs.push_back(SelfCase("self", humanoid));
 
   // The real-asset cases, when the shared assets are present.
   const std::string cesium_path = std::string(RIGCOOK_BENCH_SHARED_DIR) + "/assets/khronos/cesium_man.gltf";
   const std::string arnaud_path = std::string(RIGCOOK_BENCH_SHARED_DIR) + "/assets/pab/arnaud.glb";
   std::optional<ArnaudResult> arnaud_result;
+  ReferenceCharacter cesium, marked;
   if (HasFlag(argc, argv, "--no-real-assets")) {
     std::fprintf(stderr, "quality: real-asset cases skipped (--no-real-assets)\n");
   } else if (!std::filesystem::exists(cesium_path)) {
     std::fprintf(stderr, "quality: %s is absent; skipping the CesiumMan remesh and CesiumMan onto arnaud cases\n", cesium_path.c_str());
   } else {
-    ReferenceCharacter cesium;
     cesium.scene = *rigcook::ReadScene(registry, cesium_path, {}, reporter);
     cesium.up_axis = kCesiumFrame.up;
     const Eigen::MatrixXd cesium_positions = PositionsOf(cesium.scene.meshes[0].primitives[0]);
@@ -952,7 +1258,10 @@ int main(int argc, char** argv) {
     // The remesh case marks the front and back of every joint too (the same
     // positions on both sides: the remesh is the identity map); arnaud, a
     // different character, gets the silhouette landmarks alone.
-    ReferenceCharacter marked = cesium;
+    cesium.roles = kCesiumRoles;
+    cesium.frame = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX()};
+    if (!MarkAnatomically(&cesium, "cesium.anatomical.landmarks.json")) return 1;
+    marked = cesium;
     if (!HasFlag(argc, argv, "--cesium-silhouette-only") &&
         !MarkCesiumLandmarks(cesium.scene.skins[0], cesium_positions, cesium.scene.meshes[0].primitives[0].indices, kCesiumFrame,
                              0.03, &marked.landmarks)) {
@@ -966,14 +1275,18 @@ int main(int argc, char** argv) {
     const double scale = 1.75 / BoxHeight(cesium_positions, cesium.up_axis);
     const auto to_humanoid = [scale](const Eigen::Vector3d& p) { return Eigen::Vector3d(scale * p.y(), scale * p.z(), scale * p.x()); };
     const auto from_humanoid = [scale](const Eigen::Vector3d& q) { return Eigen::Vector3d(q.z() / scale, q.x() / scale, q.y() / scale); };
-    for (const std::string& warp_name : {std::string("remesh"), std::string("tall_thin"), std::string("heavy"), std::string("child")}) {
+    std::vector<std::string> cesium_cases;
+    {
+      std::stringstream list(Argument(argc, argv, "--cesium-cases", "remesh,tall_thin,heavy,child,heavier,young"));
+      for (std::string name; std::getline(list, name, ',');) cesium_cases.push_back(name);
+    }
+    for (const std::string& warp_name : cesium_cases) {
       procedural::BodyWarp warp = *procedural::MakeBodyWarp(warp_name);
       if (warp.stages.size() == 2) warp.stages.erase(warp.stages.begin());  // arm stage, then trunk stage
-      const PointMap map = [&](const Eigen::Vector3d& p) { return from_humanoid(warp.Apply(to_humanoid(p))); };
-      std::optional<CaseResult> result = CesiumCase(warp_name, marked, map, cesium_cell_size_m, clone_options);
-      if (result) results.push_back(*result);
-      else std::printf("\ncesium_%s: FAILED (CloneRig error above)\n", warp_name.c_str());
+      const PointMap map = [warp, to_humanoid, from_humanoid](const Eigen::Vector3d& p) { return from_humanoid(warp.Apply(to_humanoid(p))); };
+      if (std::optional<CaseInput> input = CesiumCase(warp_name, marked, map, cesium_cell_size_m)) inputs.push_back(std::move(*input));
     }
+    inputs.push_back(SelfCase("cesium_self", marked));
     if (!std::filesystem::exists(arnaud_path)) {
       std::fprintf(stderr, "quality: %s is absent; skipping the CesiumMan onto arnaud case\n", arnaud_path.c_str());
     } else {
@@ -983,27 +1296,27 @@ int main(int argc, char** argv) {
     }
   }
 
-  std::printf("\nrig cloning quality (%% of target height; weights: mean 0.5*L1); humanoid reference %d vertices\n",
-              static_cast<int>(reference_positions.rows()));
-  std::printf("%-16s %6s | %-33s | %-33s | %6s %6s | %s\n", "case", "verts", "rigcook: joint mean/max  weight", "baseline: joint mean/max  weight", "folds", "resid", "clone ms");
-  for (const CaseResult& r : results) {
-    std::printf("%-16s %6d | %7.3f %7.3f %8.4f          | %7.3f %7.3f %8.4f          | %6d %6.0e | %.0f\n", r.name.c_str(), r.vertices,
-                r.clone.joint_mean, r.clone.joint_max, r.clone.weight_mean, r.baseline.joint_mean, r.baseline.joint_max,
-                r.baseline.weight_mean, r.foldovers, r.residual, 1e3 * r.clone_seconds);
+  std::vector<CaseResult> results;
+  for (const std::string& layout : layouts) {
+    for (const CaseInput& input : inputs) {
+      const auto landmarks = LayoutLandmarks(layout, input);
+      std::optional<CaseResult> result;
+      if (landmarks) {
+        result = EvaluateCase(input.name + (layout == "given" ? "" : "." + layout), *input.reference, input.target,
+                              landmarks->first, landmarks->second, input.truth, clone_options);
+      }
+      if (!result) {
+        CaseResult failed;
+        failed.name = input.name;
+        failed.failed = true;
+        result = failed;
+      }
+      result->name = input.name;
+      result->layout = layout;
+      results.push_back(*result);
+    }
   }
-  std::printf("\nanimated vertex error (%% of height), rigcook vs baseline\n");
-  std::printf("%-16s | %-26s | %-26s | %s\n", "case", "rigcook mean / p95 / max", "baseline mean / p95 / max", "ratio mean, p95");
-  for (const CaseResult& r : results) {
-    std::printf("%-16s | %7.3f %7.3f %8.3f   | %7.3f %7.3f %8.3f   | %5.2fx %5.2fx\n", r.name.c_str(), r.clone.animated_mean,
-                r.clone.animated_p95, r.clone.animated_max, r.baseline.animated_mean, r.baseline.animated_p95,
-                r.baseline.animated_max, r.baseline.animated_mean / std::max(1e-12, r.clone.animated_mean),
-                r.baseline.animated_p95 / std::max(1e-12, r.clone.animated_p95));
-  }
-  std::printf("\ncorrespondence error against the known pre-images (%% of height)\n");
-  std::printf("%-16s | %s\n", "case", "mean / p95 / max");
-  for (const CaseResult& r : results) {
-    std::printf("%-16s | %7.3f %7.3f %8.3f\n", r.name.c_str(), r.correspondence_mean, r.correspondence_p95, r.correspondence_max);
-  }
+  PrintTables(results, static_cast<int>(reference_positions.rows()));
   if (arnaud_result) PrintArnaud(*arnaud_result);
   std::printf("\ncooked files written and read back: %d, failed: %d\n", g_cooked.written, g_cooked.failed);
   std::printf("files in %s\n", out.c_str());

@@ -12,6 +12,7 @@ add_library(rigcook_rig_clone_core STATIC
   src/geometry/closest_point.cpp
   src/geometry/conformal_map.cpp
   src/geometry/cut_along_loops.cpp
+  src/geometry/fit_surface.cpp
   src/geometry/insert_surface_points.cpp
   src/geometry/landmark_warp.cpp
   src/geometry/locate_points.cpp
@@ -21,6 +22,7 @@ add_library(rigcook_rig_clone_core STATIC
   src/geometry/shortest_paths.cpp
   src/geometry/stitch_boundaries.cpp
   src/geometry/subdivide_midpoints.cpp
+  src/geometry/surface_closest_points.cpp
   src/geometry/surface_topology.cpp
   src/geometry/weld_vertices.cpp)
 target_include_directories(rigcook_rig_clone_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")

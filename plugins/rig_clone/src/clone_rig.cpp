@@ -11,8 +11,10 @@
 
 #include "assemble_rigged_scene.h"
 #include "character_surface.h"
+#include "geometry/fit_surface.h"
 #include "geometry/landmark_warp.h"
 #include "geometry/ray_caster.h"
+#include "geometry/surface_closest_points.h"
 #include "rig_math.h"
 #include "transfer_joints.h"
 #include "transfer_weights.h"
@@ -305,22 +307,40 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   double distance = distance_to_target.Mean(shaped_reference.V);
   bool warped = false;
   if (options.warp_reference_metric) {
+    Eigen::MatrixXd warped_V = shaped_reference.V;
+    double warped_distance = distance;
     if (const std::optional<LandmarkWarp> warp =
             LandmarkWarp::Fit(reference_points, target_points, options.warp_stiffness * target_surface.diagonal)) {
-      Eigen::MatrixXd warped_V = warp->Apply(reference_surface.V);
-      const double warped_distance = distance_to_target.Mean(warped_V);
+      Eigen::MatrixXd landmark_warped = warp->Apply(reference_surface.V);
+      const double landmark_distance = distance_to_target.Mean(landmark_warped);
       if (report != nullptr) {
-        (*report)["reference_warp"] = {{"mean_distance_to_target", warped_distance},
+        (*report)["reference_warp"] = {{"mean_distance_to_target", landmark_distance},
                                        {"similarity_mean_distance_to_target", distance}};
       }
-      // Only a reference brought onto the target's surface lends the target
-      // its metric; otherwise it is parameterized unwarped.
-      if (warped_distance < distance) {
-        distance = warped_distance;
-        if (warped_distance <= on_target_limit) {
-          shaped_reference.V = std::move(warped_V);
-          warped = true;
-        }
+      if (landmark_distance < warped_distance) warped_V = std::move(landmark_warped), warped_distance = landmark_distance;
+    }
+    // The rest of the way onto the target's surface, the landmarks held.
+    if (options.fit_reference_surface) {
+      const auto fit_start = Clock::now();
+      const SurfaceFitResult fit = FitSurface(target_surface.V, target_surface.F, reference_surface.F,
+                                              landmarks.reference_vertices, target_points, options.surface_fit, &warped_V);
+      const double fitted_distance = distance_to_target.Mean(warped_V);
+      timings["fit_reference"] = Since(fit_start);
+      if (report != nullptr) {
+        (*report)["reference_fit"] = {{"mean_distance_to_target", fitted_distance},
+                                      {"mean_distance_to_surface_before", fit.mean_distance_before},
+                                      {"mean_distance_to_surface_after", fit.mean_distance_after},
+                                      {"trusted_vertices", fit.trusted_vertices}};
+      }
+      warped_distance = fitted_distance;
+    }
+    // Only a reference brought onto the target's surface lends the target
+    // its metric; otherwise it is parameterized unwarped.
+    if (warped_distance < distance) {
+      distance = warped_distance;
+      if (warped_distance <= on_target_limit) {
+        shaped_reference.V = std::move(warped_V);
+        warped = true;
       }
     }
     if (!warped) {
@@ -432,6 +452,16 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
       const SurfacePoint& point = correspondence->TargetVertexOnReference(target_surface.welded.welded_of_input[v]);
       if (point.face >= 0) diagnostics->target_vertex_on_reference.row(v) = PositionOf(reference_surface, point).transpose();
     }
+    // The closest point of the reference as fitted onto the target, for comparison.
+    const SurfaceClosestPoints on_shaped(shaped_reference.V, shaped_reference.F);
+    diagnostics->target_vertex_closest_on_shaped_reference.setConstant(count, 3, std::numeric_limits<double>::quiet_NaN());
+    for (Eigen::Index v = 0; v < count; ++v) {
+      const SurfaceClosestPoint found = on_shaped.Find(target_surface.input_V.row(v).transpose());
+      if (found.face >= 0) {
+        diagnostics->target_vertex_closest_on_shaped_reference.row(v) =
+            PositionOf(reference_surface, SurfacePoint{found.face, found.barycentric}).transpose();
+      }
+    }
   }
   if (report != nullptr) {
     Json patches = Json::array();
@@ -458,6 +488,20 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
       host.Warn(target.source.path, "skeleton", std::to_string(outside.size()) +
                                                     " cloned joints lie outside the target mesh");
     }
+    Json landmark_list = Json::array();
+    for (size_t i = 0; i < landmarks.names.size(); ++i) {
+      const std::string& role = correspondence->landmark_roles()[i];
+      landmark_list.push_back({{"name", landmarks.names[i]}, {"constrains", role.empty() ? "nothing: off the cut patches" : role}});
+    }
+    Json cut_loops = Json::array();
+    for (const std::vector<int>& loop : correspondence->loops()) {
+      Json names = Json::array();
+      for (int landmark : loop) names.push_back(landmarks.names[static_cast<size_t>(landmark)]);
+      cut_loops.push_back(names);
+    }
+    (*report)["landmarks"] = landmark_list;
+    (*report)["refined_vertices"] = correspondence->refined_vertices();
+    (*report)["cut_loops"] = cut_loops;
     (*report)["seconds"] = timings;
     (*report)["patches"] = patches;
     (*report)["foldovers"] = foldovers;

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "correspondence.h"
+#include "geometry/fit_surface.h"
 #include "landmarks.h"
 #include "rigcook/plugin_sdk.h"
 #include "rigcook/scene.h"
@@ -44,6 +45,10 @@ struct CloneOptions {
   // 0 interpolates the landmarks exactly; a little lets the warp bend less
   // between landmarks far apart (long arms).
   double warp_stiffness = 0.01;
+  // Then fit the warped reference the rest of the way onto the target's
+  // surface (fit_surface.h), the landmarks held.
+  bool fit_reference_surface = true;
+  SurfaceFitOptions surface_fit;
   // Each joint found by the chords is fused with the joint carried by the
   // affine map that best fits its landmark_fit_count nearest landmark pairs,
   // weighted by their uncertainties: landmark_fit_sigma (a fraction of the
@@ -58,6 +63,9 @@ struct CloneOptions {
 // reference's bind space; NaN for vertices off the main body.
 struct CloneDiagnostics {
   Eigen::MatrixXd target_vertex_on_reference;  // target input vertices by 3
+  // The same through the closest point of the reference as shaped for the
+  // correspondence (warped and fitted onto the target), for comparison.
+  Eigen::MatrixXd target_vertex_closest_on_shaped_reference;
 };
 
 // report gets the JSON report: per-stage timings, patches, fold-over counts,

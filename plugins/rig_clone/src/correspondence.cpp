@@ -1,11 +1,13 @@
 #include "correspondence.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <limits>
 #include <map>
 #include <cmath>
 
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 
 #include "geometry/align_features.h"
@@ -14,6 +16,7 @@
 #include "geometry/locate_points.h"
 #include "geometry/mesh_connectivity.h"
 #include "geometry/shortest_paths.h"
+#include "geometry/surface_closest_points.h"
 
 namespace rigcook::clone {
 namespace {
@@ -193,6 +196,7 @@ std::vector<char> NextToBoundary(const Patch& patch, const std::vector<bool>& fi
 
 struct TracedSurface {
   std::vector<std::vector<int>> loops;
+  std::vector<std::vector<int>> anchor_slots;  // per loop: each anchor's index in it
   std::vector<Patch> patches;
 };
 
@@ -253,11 +257,236 @@ Status TraceAndCut(const CharacterSurface& surface, const std::vector<int>& land
     }
     for (int v : loop) used[v] = 1;
     traced->loops.push_back(std::move(loop));
+    traced->anchor_slots.push_back(std::move(slots));
   }
   StatusOr<std::vector<Patch>> patches =
       CutAlongLoops(surface.V, surface.F, connectivity, traced->loops, landmark_vertices);
   if (!patches.ok()) return InvalidInput(file, "", patches.status().message());
   traced->patches = std::move(patches).value();
+  return Status::Ok();
+}
+
+
+// Both surfaces traced and cut along the same loops: the target along its
+// silhouette, the reference following the target's cut when it lies in the
+// target's space (so that both run over the same part of the body even where
+// the silhouette is ambiguous, a foot's sole), else along its own.
+Status TraceBoth(const CharacterSurface& reference, const CharacterSurface& target, const Landmarks3& landmarks,
+                 const std::vector<std::vector<int>>& loops, const CorrespondenceOptions& options, plugin::Host& host,
+                 TracedSurface* reference_cut, TracedSurface* target_cut) {
+  *reference_cut = TracedSurface{};
+  *target_cut = TracedSurface{};
+  RIGCOOK_RETURN_IF_ERROR(TraceAndCut(target, landmarks.target_vertices, landmarks.names, loops,
+                                      options.silhouette_floor, options.silhouette_plane_weight, "target", target_cut));
+  if (options.reference_in_target_space && options.guide_reference_cut) {
+    const auto guide = LoopSegments(target, target_cut->loops);
+    if (TraceAndCut(reference, landmarks.reference_vertices, landmarks.names, loops, options.silhouette_floor,
+                    options.silhouette_plane_weight, "reference", reference_cut, &guide)
+            .ok()) {
+      return Status::Ok();
+    }
+    *reference_cut = TracedSurface{};
+    host.Info("", "cut loops", "the reference could not follow the target's cut; traced along its own silhouette");
+  }
+  return TraceAndCut(reference, landmarks.reference_vertices, landmarks.names, loops, options.silhouette_floor,
+                     options.silhouette_plane_weight, "reference", reference_cut);
+}
+
+// Where a landmark lies against a traced surface: the nearest loop vertex
+// and the patch it is inside of (-1 on a loop).
+struct LandmarkPlace {
+  double distance_to_loop = std::numeric_limits<double>::infinity();
+  int loop = -1, loop_position = -1;  // the nearest loop vertex
+  int patch = -1;
+};
+
+LandmarkPlace PlaceLandmark(const CharacterSurface& surface, const TracedSurface& traced, int vertex,
+                            const std::vector<int>& patch_of_interior_vertex) {
+  LandmarkPlace place;
+  const Eigen::RowVector3d p = surface.V.row(vertex);
+  for (size_t l = 0; l < traced.loops.size(); ++l) {
+    for (size_t i = 0; i < traced.loops[l].size(); ++i) {
+      const double d = (surface.V.row(traced.loops[l][i]) - p).norm();
+      if (d < place.distance_to_loop) {
+        place.distance_to_loop = d;
+        place.loop = static_cast<int>(l);
+        place.loop_position = static_cast<int>(i);
+      }
+    }
+  }
+  place.patch = patch_of_interior_vertex[vertex];
+  return place;
+}
+
+// Per surface vertex: the patch it is an interior vertex of, -1 on a loop or off the body.
+std::vector<int> PatchOfInteriorVertex(const CharacterSurface& surface, const TracedSurface& traced) {
+  std::vector<int> patch_of(static_cast<size_t>(surface.V.rows()), -1);
+  for (size_t p = 0; p < traced.patches.size(); ++p) {
+    const Patch& patch = traced.patches[p];
+    std::vector<char> on_boundary(patch.mesh_vertex.size(), 0);
+    for (Eigen::Index i = 0; i < patch.boundary.size(); ++i) on_boundary[patch.boundary[i]] = 1;
+    for (size_t v = 0; v < patch.mesh_vertex.size(); ++v) {
+      if (!on_boundary[v]) patch_of[patch.mesh_vertex[v]] = static_cast<int>(p);
+    }
+  }
+  return patch_of;
+}
+
+// The anchor sequence of each traced patch (AnchorKey) by patch index.
+std::vector<std::vector<int>> PatchKeys(const TracedSurface& traced, const std::vector<int>& marker_landmark) {
+  std::vector<std::vector<int>> keys;
+  for (const Patch& patch : traced.patches) keys.push_back(AnchorKey(patch, marker_landmark));
+  return keys;
+}
+
+double MeanEdge(const CharacterSurface& surface) {
+  double sum = 0;
+  for (Eigen::Index f = 0; f < surface.F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) sum += (surface.V.row(surface.F(f, k)) - surface.V.row(surface.F(f, (k + 1) % 3))).norm();
+  }
+  return surface.F.rows() > 0 ? sum / static_cast<double>(3 * surface.F.rows()) : 0.0;
+}
+
+// Area-weighted unit vertex normals of a closed surface.
+Eigen::MatrixXd VertexNormals(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(V.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Eigen::RowVector3d area_normal = (b - a).cross(c - a).transpose();
+    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += area_normal;
+  }
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    if (N.row(v).norm() > 0) N.row(v).normalize();
+  }
+  return N;
+}
+
+Eigen::Vector3d PointOn(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const SurfacePoint& point) {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) p += point.barycentric[k] * V.row(F(point.face, k)).transpose();
+  return p;
+}
+
+// A closest point replaces the overlay's only where the surfaces face alike.
+constexpr double kRefineMinNormalCosine = 0.5;
+
+// A landmark this close to a loop (in mean edge lengths of its surface, or
+// as a fraction of its bounding-box diagonal, whichever is larger) lies on the
+// cut: the boundary correspondence must hold it, as an anchor.
+constexpr double kNearLoopEdges = 2.0;
+constexpr double kNearLoopFraction = 0.01;
+// Rounds of adding anchors and tracing again at most.
+constexpr int kMaxLoopRounds = 4;
+
+// Traces and cuts both surfaces; every landmark that is not an anchor but lies
+// next to a loop on either character, or inside patches that do not correspond,
+// is made an anchor of the loop where the target's loop passes nearest to it,
+// and the loops traced again, until no landmark is left so. No landmark is
+// dropped for lying near a cut: it constrains the cut instead.
+Status ResolveLoops(const CharacterSurface& reference, const CharacterSurface& target, const Landmarks3& landmarks,
+                    const CorrespondenceOptions& options, plugin::Host& host, std::vector<std::vector<int>>* loops,
+                    std::vector<std::string>* roles, TracedSurface* reference_cut, TracedSurface* target_cut) {
+  const size_t count = landmarks.names.size();
+  std::vector<int> marker_landmark(count);
+  for (size_t i = 0; i < count; ++i) marker_landmark[i] = static_cast<int>(i);
+  std::vector<std::string> added_why(count);
+  const double reference_near = std::max(kNearLoopEdges * MeanEdge(reference), kNearLoopFraction * reference.diagonal);
+  const double target_near = std::max(kNearLoopEdges * MeanEdge(target), kNearLoopFraction * target.diagonal);
+  std::vector<std::vector<int>> last_traced = *loops;
+  for (int round = 0;; ++round) {
+    const Status traced = TraceBoth(reference, target, landmarks, *loops, options, host, reference_cut, target_cut);
+    if (!traced.ok()) {
+      if (round == 0) return traced;
+      // The landmarks added last leave no path: cut along the loops before them.
+      std::string names;
+      for (size_t i = 0; i < count; ++i) {
+        if (!added_why[i].empty() && std::find(last_traced[0].begin(), last_traced[0].end(), static_cast<int>(i)) == last_traced[0].end()) {
+          bool in_any = false;
+          for (const auto& loop : last_traced) in_any |= std::find(loop.begin(), loop.end(), static_cast<int>(i)) != loop.end();
+          if (!in_any) {
+            names += (names.empty() ? "'" : ", '") + landmarks.names[i] + "'";
+            added_why[i].clear();
+          }
+        }
+      }
+      host.Warn("", "cut loops", "landmarks " + names + " lie next to the cut but cannot join it (" + traced.message() +
+                                     "); cut without them");
+      *loops = last_traced;
+      RIGCOOK_RETURN_IF_ERROR(TraceBoth(reference, target, landmarks, *loops, options, host, reference_cut, target_cut));
+      break;
+    }
+    last_traced = *loops;
+    if (!options.resolve_loop_landmarks || round == kMaxLoopRounds) break;
+    std::vector<char> anchor(count, 0);
+    for (const auto& loop : *loops) {
+      for (int landmark : loop) anchor[static_cast<size_t>(landmark)] = 1;
+    }
+    const std::vector<int> reference_patch_of = PatchOfInteriorVertex(reference, *reference_cut);
+    const std::vector<int> target_patch_of = PatchOfInteriorVertex(target, *target_cut);
+    const std::vector<std::vector<int>> reference_keys = PatchKeys(*reference_cut, marker_landmark);
+    const std::vector<std::vector<int>> target_keys = PatchKeys(*target_cut, marker_landmark);
+    // (loop, position along the target's loop, landmark) of each landmark to add.
+    std::vector<std::array<int, 3>> additions;
+    // A landmark on the vertex of an anchor (or of another landmark added)
+    // cannot be an anchor itself: landmarks snapped from a separate part onto
+    // the body share its nearest vertex.
+    std::vector<char> reference_taken(static_cast<size_t>(reference.V.rows()), 0);
+    std::vector<char> target_taken(static_cast<size_t>(target.V.rows()), 0);
+    for (size_t i = 0; i < count; ++i) {
+      if (!anchor[i]) continue;
+      reference_taken[static_cast<size_t>(landmarks.reference_vertices[i])] = 1;
+      target_taken[static_cast<size_t>(landmarks.target_vertices[i])] = 1;
+    }
+    for (size_t i = 0; i < count; ++i) {
+      if (anchor[i] || reference_taken[static_cast<size_t>(landmarks.reference_vertices[i])] ||
+          target_taken[static_cast<size_t>(landmarks.target_vertices[i])]) {
+        continue;
+      }
+      const LandmarkPlace on_reference =
+          PlaceLandmark(reference, *reference_cut, landmarks.reference_vertices[i], reference_patch_of);
+      const LandmarkPlace on_target = PlaceLandmark(target, *target_cut, landmarks.target_vertices[i], target_patch_of);
+      if (on_target.loop < 0) continue;
+      std::string why;
+      if (on_reference.distance_to_loop <= reference_near || on_target.distance_to_loop <= target_near) {
+        why = "lies next to the cut";
+      } else if (on_reference.patch < 0 || on_target.patch < 0 ||
+                 reference_keys[static_cast<size_t>(on_reference.patch)] != target_keys[static_cast<size_t>(on_target.patch)]) {
+        why = "falls in different patches on the two characters";
+      } else {
+        continue;
+      }
+      added_why[i] = why;
+      additions.push_back({on_target.loop, on_target.loop_position, static_cast<int>(i)});
+      reference_taken[static_cast<size_t>(landmarks.reference_vertices[i])] = 1;
+      target_taken[static_cast<size_t>(landmarks.target_vertices[i])] = 1;
+    }
+    if (additions.empty()) break;
+    std::sort(additions.begin(), additions.end());
+    // Rebuild each loop: between consecutive anchors, the landmarks whose
+    // nearest loop vertex lies on the path joining them, in path order.
+    for (size_t l = 0; l < loops->size(); ++l) {
+      const std::vector<int>& slots = target_cut->anchor_slots[l];
+      const std::vector<int> old_loop = (*loops)[l];
+      std::vector<int> rebuilt;
+      for (size_t k = 0; k < old_loop.size(); ++k) {
+        rebuilt.push_back(old_loop[k]);
+        const int begin = slots[k];
+        const int end = k + 1 < slots.size() ? slots[k + 1] : static_cast<int>(target_cut->loops[l].size());
+        for (const auto& [loop, position, landmark] : additions) {
+          if (loop == static_cast<int>(l) && position >= begin && position < end) rebuilt.push_back(landmark);
+        }
+      }
+      (*loops)[l] = std::move(rebuilt);
+    }
+  }
+  roles->assign(count, "");
+  for (size_t l = 0; l < loops->size(); ++l) {
+    for (int landmark : (*loops)[l]) {
+      const size_t i = static_cast<size_t>(landmark);
+      (*roles)[i] = "anchor of cut loop " + std::to_string(l) +
+                    (added_why[i].empty() ? "" : " (added: it " + added_why[i] + ")");
+    }
+  }
   return Status::Ok();
 }
 
@@ -280,6 +509,16 @@ struct SurfaceCorrespondence::Impl {
   std::vector<SurfacePoint> target_on_reference;
   std::vector<PatchPairReport> reports;
   std::vector<std::pair<std::string, double>> stage_seconds;
+  std::vector<std::vector<int>> loops;      // as cut, with the landmarks added to them
+  std::vector<std::string> landmark_roles;  // per landmark
+  // The closest-point refinement (CorrespondenceOptions::refine_by_closest_point):
+  // both surfaces as given, their closest-point queries, and how far a
+  // refined point may lie from the overlay's.
+  Eigen::MatrixXd reference_V, target_V;
+  Eigen::MatrixXi reference_F, target_F;
+  std::unique_ptr<SurfaceClosestPoints> reference_closest, target_closest;
+  double refine_radius = 0;
+  int refined_vertices = 0;
 };
 
 SurfaceCorrespondence::SurfaceCorrespondence() : impl_(new Impl) {}
@@ -294,26 +533,10 @@ StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
   double cut_seconds = 0, map_seconds = 0, relax_seconds = 0, align_seconds = 0, overlay_seconds = 0;
   auto start = Clock::now();
   TracedSurface reference_cut, target_cut;
-  RIGCOOK_RETURN_IF_ERROR(TraceAndCut(target, landmarks.target_vertices, landmarks.names, loops,
-                                      options.silhouette_floor, options.silhouette_plane_weight, "target", &target_cut));
-  bool reference_traced = false;
-  if (options.reference_in_target_space && options.guide_reference_cut) {
-    // The reference follows the target's cut, so that both run over the same
-    // part of the body even where the silhouette is ambiguous (a foot's sole).
-    const auto guide = LoopSegments(target, target_cut.loops);
-    reference_traced = TraceAndCut(reference, landmarks.reference_vertices, landmarks.names, loops,
-                                   options.silhouette_floor, options.silhouette_plane_weight, "reference",
-                                   &reference_cut, &guide)
-                           .ok();
-    if (!reference_traced) {
-      reference_cut = TracedSurface{};
-      host.Info("", "cut loops", "the reference could not follow the target's cut; traced along its own silhouette");
-    }
-  }
-  if (!reference_traced) {
-    RIGCOOK_RETURN_IF_ERROR(TraceAndCut(reference, landmarks.reference_vertices, landmarks.names, loops,
-                                        options.silhouette_floor, options.silhouette_plane_weight, "reference", &reference_cut));
-  }
+  std::vector<std::vector<int>> resolved_loops = loops;
+  RIGCOOK_RETURN_IF_ERROR(ResolveLoops(reference, target, landmarks, options, host, &resolved_loops, &impl.landmark_roles,
+                                       &reference_cut, &target_cut));
+  impl.loops = resolved_loops;
   cut_seconds += Since(start);
 
   // Markers are landmark indices here: CutAlongLoops was given all landmarks.
@@ -411,14 +634,22 @@ StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
         // the warp could not move it past the boundary vertex beside it.
         host.Warn("", "landmark '" + landmarks.names[i] + "'",
                   "lies next to a cut loop; not used for alignment");
+        impl.landmark_roles[i] = "unused: next to a cut loop";
+      } else if (reference_inside && target_inside &&
+                 std::find(features.begin(), features.end(), in_target->second) != features.end()) {
+        host.Warn("", "landmark '" + landmarks.names[i] + "'",
+                  "lies on the same target vertex as another landmark; not used for alignment");
+        impl.landmark_roles[i] = "unused: on the same vertex as another landmark";
       } else if (reference_inside && target_inside) {
         features.push_back(in_target->second);
         targets.push_back(pair.reference_uv.row(in_reference->second).transpose());
         report.aligned_landmarks.push_back(landmarks.names[i]);
+        impl.landmark_roles[i] = "aligned inside patch " + std::to_string(impl.pairs.size());
       } else if (reference_inside != target_inside &&
                  (in_reference != reference_local.end() || in_target != target_local.end())) {
         host.Warn("", "landmark '" + landmarks.names[i] + "'",
                   "lies in corresponding patches on one character only; not used for alignment");
+        impl.landmark_roles[i] = "unused: in corresponding patches on one character only";
       }
     }
     if (!features.empty()) {
@@ -452,6 +683,33 @@ StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
     impl.reports.push_back(std::move(report));
     impl.pairs.push_back(std::move(pair));
   }
+  // Where the reference lies on the target, each point's overlay image is
+  // replaced by the closest point of the other surface, when that lies near
+  // the overlay's (the overlay keeps the limbs apart, the closest point is
+  // exact where the surfaces coincide and removes the maps' own scatter).
+  start = Clock::now();
+  if (options.reference_in_target_space && options.refine_by_closest_point) {
+    impl.reference_V = reference.V;
+    impl.reference_F = reference.F;
+    impl.target_V = target.V;
+    impl.target_F = target.F;
+    impl.reference_closest = std::make_unique<SurfaceClosestPoints>(reference.V, reference.F);
+    impl.target_closest = std::make_unique<SurfaceClosestPoints>(target.V, target.F);
+    impl.refine_radius = options.refine_radius * target.diagonal;
+    const Eigen::MatrixXd target_normals = VertexNormals(target.V, target.F);
+    for (Eigen::Index v = 0; v < target.V.rows(); ++v) {
+      SurfacePoint& point = impl.target_on_reference[static_cast<size_t>(v)];
+      if (point.face < 0) continue;
+      const SurfaceClosestPoint closest = impl.reference_closest->Find(target.V.row(v).transpose());
+      if (closest.face < 0 || (closest.point - PositionOf(reference, point)).norm() > impl.refine_radius ||
+          closest.face_normal.dot(target_normals.row(v).transpose()) < kRefineMinNormalCosine) {
+        continue;
+      }
+      point = SurfacePoint{closest.face, closest.barycentric};
+      ++impl.refined_vertices;
+    }
+  }
+  overlay_seconds += Since(start);
   impl.stage_seconds = {{"cut", cut_seconds},
                         {"conformal_map", map_seconds},
                         {"relax_foldovers", relax_seconds},
@@ -474,10 +732,23 @@ SurfacePoint SurfaceCorrespondence::ReferencePointOnTarget(const SurfacePoint& p
   }
   const PointLocation location = pair.target_locator->Locate(uv);
   if (location.triangle < 0) return SurfacePoint{};
-  return SurfacePoint{pair.target.mesh_face[location.triangle], location.barycentric};
+  const SurfacePoint overlaid{pair.target.mesh_face[location.triangle], location.barycentric};
+  if (!impl_->target_closest) return overlaid;
+  const Eigen::Vector3d p = PointOn(impl_->reference_V, impl_->reference_F, point);
+  const SurfaceClosestPoint closest = impl_->target_closest->Find(p);
+  if (closest.face < 0 || (closest.point - PointOn(impl_->target_V, impl_->target_F, overlaid)).norm() > impl_->refine_radius) {
+    return overlaid;
+  }
+  return SurfacePoint{closest.face, closest.barycentric};
 }
 
+int SurfaceCorrespondence::refined_vertices() const { return impl_->refined_vertices; }
+
 const std::vector<PatchPairReport>& SurfaceCorrespondence::reports() const { return impl_->reports; }
+
+const std::vector<std::vector<int>>& SurfaceCorrespondence::loops() const { return impl_->loops; }
+
+const std::vector<std::string>& SurfaceCorrespondence::landmark_roles() const { return impl_->landmark_roles; }
 
 const std::vector<std::pair<std::string, double>>& SurfaceCorrespondence::stage_seconds() const {
   return impl_->stage_seconds;

@@ -39,6 +39,14 @@ struct CorrespondenceOptions {
   // With the reference in the target's space: its boundary takes the angles of
   // its closest points on the target's boundary, rather than its own arc length.
   bool project_reference_boundary = true;
+  // Landmarks next to a loop, or in patches that do not correspond, become
+  // anchors of the loop (instead of being left out of the alignment).
+  bool resolve_loop_landmarks = true;
+  // With the reference in the target's space: each overlay image replaced by
+  // the closest point of the other surface when that lies within refine_radius
+  // (a fraction of the target's bounding-box diagonal) of it.
+  bool refine_by_closest_point = true;
+  double refine_radius = 0.1;
 };
 
 // What happened to one pair of patches, for the report.
@@ -75,6 +83,14 @@ class SurfaceCorrespondence {
   SurfacePoint ReferencePointOnTarget(const SurfacePoint& point) const;
 
   const std::vector<PatchPairReport>& reports() const;
+  // The loops as cut (landmark indices), with the landmarks that lay next to
+  // them or in patches that did not correspond added as anchors.
+  const std::vector<std::vector<int>>& loops() const;
+  // What each landmark constrains: "anchor of cut loop L" (and why it was
+  // added), "aligned inside patch P", or why it is unused.
+  const std::vector<std::string>& landmark_roles() const;
+  // Target vertices whose overlay image the closest-point refinement replaced.
+  int refined_vertices() const;
   // Seconds spent per stage: cut, conformal_map, relax_foldovers, align_features, overlay.
   const std::vector<std::pair<std::string, double>>& stage_seconds() const;
 

@@ -35,7 +35,16 @@ StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::O
   nlohmann::json report;
   StatusOr<Scene> cloned = rigcook::clone::CloneRig(inputs[0], inputs[1], reference_landmarks, target_landmarks,
                                                     rigcook::clone::CloneOptions{}, host, &report);
-  if (!cloned.ok()) return cloned.status();
+  if (!cloned.ok()) {
+    // The inputs were checked above: an invalid argument from inside the
+    // pipeline is a broken invariant of rigcook, not a usage error.
+    if (cloned.status().code() == rigcook::StatusCode::kInvalidArgument) {
+      return rigcook::Status(rigcook::StatusCode::kInternal,
+                             "rig cloning failed inside the pipeline (" + cloned.status().message() +
+                                 "); this is a rigcook bug: please report it with the inputs");
+    }
+    return cloned.status();
+  }
   const std::string report_path = option("report");
   if (!report_path.empty()) {
     report["reference"] = inputs[0].source.path;

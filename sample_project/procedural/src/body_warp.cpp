@@ -418,6 +418,20 @@ std::optional<BodyWarp> MakeBodyWarp(const std::string& name) {
     warp.stages = {TrunkStage({height, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0})};
     return warp;
   }
+  if (name == "heavier") {
+    // Trunk and thigh girth x1.35, arm girth x1.2, legs x0.9 long (heights
+    // below the hips; the upper body keeps its size).
+    const MonotoneSpline height = MonotoneSpline::FromSlopeProfile({{0.80, 0.9}, {0.92, 1.0}}, 0, 0);
+    warp.stages = {ArmStage(1.0, 1.2, 1.2), TrunkStage({height, 1.35, 1.35, 1.0, 1.0, 1.35, 1.0})};
+    return warp;
+  }
+  if (name == "young") {
+    // Limbs x0.75, trunk x0.85, head x1.3 (heights, widths and depths).
+    const MonotoneSpline height =
+        MonotoneSpline::FromSlopeProfile({{0.80, 0.75}, {0.92, 0.85}, {1.50, 0.85}, {1.58, 1.3}}, 0, 0);
+    warp.stages = {ArmStage(0.75, 0.85, 0.85), TrunkStage({height, 0.75, 0.85, 1.3, 0.75, 0.85, 1.3})};
+    return warp;
+  }
   return std::nullopt;
 }
 

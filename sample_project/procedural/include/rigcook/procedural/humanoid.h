@@ -230,6 +230,9 @@ struct BodyWarp {
 // +30% on torso and limbs, same height), "child" (height x0.65, head relatively
 // bigger, limbs shorter), "long_arms" (arm length +20%), "short_legs" (legs -15%).
 const std::vector<std::string>& BodyWarpNames();
+// MakeBodyWarp also knows two reshapes that are not sample variants, for the
+// quality benchmark: "heavier" (trunk and thigh girth x1.35, arm girth x1.2,
+// legs x0.9 long) and "young" (limbs x0.75, trunk x0.85, head x1.3).
 // The preset of that name, or nullopt.
 std::optional<BodyWarp> MakeBodyWarp(const std::string& name);
 

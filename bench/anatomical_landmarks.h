@@ -1,0 +1,47 @@
+// Landmarks placed on a body the way a person places them by eye, by
+// anatomical rules on that body alone: where rays from its joints leave the
+// surface (the front of a knee, the top of a shoulder) and extremal vertices
+// (a hand's tip, a toe). Two bodies marked this way carry landmarks with the
+// same names at anatomically corresponding places, but not at exact images of
+// each other under the map between them, which is how users' landmarks differ
+// from a benchmark's exact ones.
+//
+// The layout is the one a new user writes from SPEC.md's example (27
+// landmarks): head_top, chin, neck_front, neck_back, chest, upper_back, navel,
+// lower_back, crotch, and on each side (l_, r_) shoulder_top, elbow_back,
+// wrist_front, hand_tip, hip_side, knee_cap, ankle_outer, heel, toe.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "landmarks.h"
+
+namespace rigcook::bench {
+
+// A body's joints by anatomical role, in the mesh's space (metres).
+struct AnatomicalJoints {
+  Eigen::Vector3d hips, spine, chest, neck, head;
+  Eigen::Vector3d shoulder[2], elbow[2], wrist[2];  // [0] left, [1] right
+  Eigen::Vector3d upper_leg[2], knee[2], ankle[2];
+};
+
+// The body's axes in the mesh's space: unit vectors, up, its left, its front.
+struct AnatomicalFrame {
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  Eigen::Vector3d left = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d forward = Eigen::Vector3d::UnitZ();
+};
+
+// The 27 landmarks on the closed surface V (V by 3), F (F by 3, counter-
+// clockwise seen from outside), in the order above; cuts gets SPEC.md's
+// example loop when with_loop is set and stays empty otherwise. nullopt (with
+// the landmark in *error) when a ray misses the body.
+std::optional<clone::LandmarkSet> PlaceAnatomicalLandmarks(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                                           const AnatomicalJoints& joints, const AnatomicalFrame& frame,
+                                                           bool with_loop, const std::string& file, std::string* error);
+
+}  // namespace rigcook::bench

@@ -1,0 +1,127 @@
+#include "fit_surface.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
+
+#include "surface_closest_points.h"
+
+namespace rigcook::clone {
+namespace {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+// Area-weighted unit vertex normals (zero for a vertex in no face).
+Eigen::MatrixXd VertexNormals(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(V.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Eigen::RowVector3d area_normal = (b - a).cross(c - a);
+    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += area_normal;
+  }
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const double length = N.row(v).norm();
+    if (length > 0) N.row(v) /= length;
+  }
+  return N;
+}
+
+// The uniform graph Laplacian of F's edges (V by V), with every diagonal
+// entry stored (zero for an isolated vertex) so that weights can be added to it.
+SparseMatrix GraphLaplacian(Eigen::Index vertex_count, const Eigen::MatrixXi& F) {
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(static_cast<size_t>(3 * F.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(4 * edges.size() + static_cast<size_t>(vertex_count));
+  for (Eigen::Index v = 0; v < vertex_count; ++v) triplets.emplace_back(v, v, 0.0);
+  for (const auto& [a, b] : edges) {
+    if (a == b) continue;
+    triplets.emplace_back(a, b, -1.0);
+    triplets.emplace_back(b, a, -1.0);
+    triplets.emplace_back(a, a, 1.0);
+    triplets.emplace_back(b, b, 1.0);
+  }
+  SparseMatrix L(vertex_count, vertex_count);
+  L.setFromTriplets(triplets.begin(), triplets.end());
+  return L;
+}
+
+// Weight that keeps every vertex from drifting where nothing else holds it (a
+// region with no trusted closest point and no pin).
+constexpr double kAnchorWeight = 1e-6;
+
+}  // namespace
+
+SurfaceFitResult FitSurface(const Eigen::MatrixXd& target_V, const Eigen::MatrixXi& target_F, const Eigen::MatrixXi& F,
+                            const std::vector<int>& pinned, const Eigen::MatrixXd& pinned_positions,
+                            const SurfaceFitOptions& options, Eigen::MatrixXd* V) {
+  SurfaceFitResult result;
+  const Eigen::Index n = V->rows();
+  if (n == 0 || target_F.rows() == 0) return result;
+  const SurfaceClosestPoints query(target_V, target_F);
+  const Eigen::Vector3d low = target_V.colwise().minCoeff(), high = target_V.colwise().maxCoeff();
+  const double max_distance = options.max_distance * (high - low).norm();
+
+  const SparseMatrix L = GraphLaplacian(n, F);
+  Eigen::MatrixXd shape = L * *V;  // differential coordinates of the shape held
+  Eigen::VectorXd pin_weight = Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd pin_target = Eigen::MatrixXd::Zero(n, 3);
+  for (size_t p = 0; p < pinned.size(); ++p) {
+    pin_weight[pinned[p]] = options.pin_weight;
+    pin_target.row(pinned[p]) = pinned_positions.row(static_cast<Eigen::Index>(p));
+  }
+
+  Eigen::SimplicialLDLT<SparseMatrix> solver;
+  SparseMatrix A = L;
+  solver.analyzePattern(A);
+  Eigen::MatrixXd closest(n, 3);
+  Eigen::VectorXd data_weight(n);
+  Eigen::MatrixXd rhs(n, 3);
+  const int rounds = std::max(1, options.rounds);
+  for (int round = 0; round <= rounds; ++round) {
+    const Eigen::MatrixXd normals = VertexNormals(*V, F);
+    double distance_sum = 0;
+    int trusted = 0;
+    for (Eigen::Index v = 0; v < n; ++v) {
+      const Eigen::Vector3d p = V->row(v).transpose();
+      const SurfaceClosestPoint found = query.Find(p);
+      const Eigen::Vector3d& c = found.point;
+      const Eigen::Vector3d& target_normal = found.face_normal;
+      closest.row(v) = c.transpose();
+      const double distance = (c - p).norm();
+      distance_sum += distance;
+      const bool trust = distance <= max_distance && normals.row(v).dot(target_normal.transpose()) >= options.min_normal_cosine;
+      data_weight[v] = trust ? 1.0 : 0.0;
+      trusted += trust;
+    }
+    if (round == 0) result.mean_distance_before = distance_sum / static_cast<double>(n);
+    result.mean_distance_after = distance_sum / static_cast<double>(n);
+    if (round == rounds) break;  // the last pass only measures
+    result.trusted_vertices = trusted;
+
+    const double t = rounds > 1 ? static_cast<double>(round) / (rounds - 1) : 1.0;
+    const double stiffness = options.initial_stiffness * std::pow(options.final_stiffness / options.initial_stiffness, t);
+    A = stiffness * L;
+    const Eigen::VectorXd diagonal = data_weight + pin_weight + Eigen::VectorXd::Constant(n, kAnchorWeight);
+    for (Eigen::Index v = 0; v < n; ++v) A.coeffRef(v, v) += diagonal[v];
+    solver.factorize(A);
+    if (solver.info() != Eigen::Success) break;
+    rhs = stiffness * shape + data_weight.asDiagonal() * closest + pin_weight.asDiagonal() * pin_target + kAnchorWeight * *V;
+    *V = solver.solve(rhs);
+    if (options.follow_fitted_shape) shape = L * *V;
+  }
+  return result;
+}
+
+}  // namespace rigcook::clone

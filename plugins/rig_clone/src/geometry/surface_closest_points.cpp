@@ -1,0 +1,74 @@
+#include "geometry/surface_closest_points.h"
+
+#include <limits>
+
+#include <Eigen/Geometry>
+#include <nanoflann.hpp>
+
+#include "geometry/closest_point.h"
+
+namespace rigcook::clone {
+
+struct SurfaceClosestPoints::Impl {
+  static constexpr size_t kNeighbours = 6;
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  Eigen::MatrixXd face_normals;  // F by 3
+  std::vector<int> face_start;   // V + 1: faces of vertex v are faces[face_start[v] .. face_start[v + 1])
+  std::vector<int> faces;
+  std::unique_ptr<nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>> tree;
+};
+
+SurfaceClosestPoints::SurfaceClosestPoints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) : impl_(new Impl) {
+  Impl& impl = *impl_;
+  impl.V = V;
+  impl.F = F;
+  impl.face_normals.resize(F.rows(), 3);
+  std::vector<int> count(static_cast<size_t>(V.rows()) + 1, 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) ++count[static_cast<size_t>(F(f, k)) + 1];
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    impl.face_normals.row(f) = n.norm() > 0 ? Eigen::RowVector3d(n.normalized().transpose()) : Eigen::RowVector3d::Zero();
+  }
+  for (size_t v = 1; v < count.size(); ++v) count[v] += count[v - 1];
+  impl.face_start = count;
+  impl.faces.resize(static_cast<size_t>(count.back()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) impl.faces[static_cast<size_t>(count[static_cast<size_t>(F(f, k))]++)] = static_cast<int>(f);
+  }
+  if (V.rows() > 0) impl.tree = std::make_unique<nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>>(3, std::cref(impl.V), 10);
+}
+
+SurfaceClosestPoints::~SurfaceClosestPoints() = default;
+
+SurfaceClosestPoint SurfaceClosestPoints::Find(const Eigen::Vector3d& p) const {
+  const Impl& impl = *impl_;
+  SurfaceClosestPoint result;
+  if (!impl.tree) return result;
+  Eigen::Index nearest[Impl::kNeighbours];
+  double distances[Impl::kNeighbours];
+  const size_t found = impl.tree->index->knnSearch(p.data(), Impl::kNeighbours, nearest, distances);
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < found; ++i) {
+    const size_t v = static_cast<size_t>(nearest[i]);
+    for (int s = impl.face_start[v]; s < impl.face_start[v + 1]; ++s) {
+      const int f = impl.faces[static_cast<size_t>(s)];
+      const Eigen::Vector3d a = impl.V.row(impl.F(f, 0)), b = impl.V.row(impl.F(f, 1)), c = impl.V.row(impl.F(f, 2));
+      const Eigen::Vector3d w = ClosestPointBarycentric(p, a, b, c);
+      const Eigen::Vector3d q = w[0] * a + w[1] * b + w[2] * c;
+      const double d = (q - p).squaredNorm();
+      if (d < best) {
+        best = d;
+        result.face = f;
+        result.barycentric = w;
+        result.point = q;
+        result.face_normal = impl.face_normals.row(f).transpose();
+      }
+    }
+  }
+  if (result.face < 0 && found > 0) result.point = impl.V.row(nearest[0]).transpose();  // vertices in no face
+  return result;
+}
+
+}  // namespace rigcook::clone
