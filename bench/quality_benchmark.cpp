@@ -8,7 +8,7 @@
 //                                   [--refine-ratio R] [--refine-floor F] [--cesium-silhouette-only] [--landmark-fit-sigma S] [--landmark-fit-count K] [--exact-landmarks 0|1]
 //                                   [--warp-reference 0|1] [--warp-stiffness S] [--guide-cut 0|1] [--project-boundary 0|1]
 //                                   [--layouts given,sparse,nocuts] [--cesium-cases remesh,tall_thin,...]
-//                                   [--resolve-loops 0|1] [--refine-closest 0|1] [--refine-radius R] [--fit-reference 0|1] [--fit-follow 0|1] [--fit-rounds N] [--fit-initial-stiffness S] [--fit-final-stiffness S]
+//                                   [--resolve-loops 0|1] [--refine-closest 0|1] [--refine-radius R] [--fit-reference 0|1] [--base-fit-max-edge F] [--fit-follow 0|1] [--fit-rounds N] [--fit-initial-stiffness S] [--fit-final-stiffness S]
 //
 // The flags after --out set CloneOptions for trying settings; with the
 // environment variable RIGCOOK_QUALITY_DEBUG set, per-joint offsets and the
@@ -522,6 +522,8 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
     std::fprintf(stderr, "debug %s reference_warp %s fit %s\n", name.c_str(), report.value("reference_warp", Json()).dump().c_str(),
                  report.value("reference_fit", Json()).dump().c_str());
     std::fprintf(stderr, "debug %s cut_loops %s\n", name.c_str(), report.value("cut_loops", Json()).dump().c_str());
+    std::fprintf(stderr, "debug %s seconds %s refinements %s\n", name.c_str(), report.value("seconds", Json()).dump().c_str(),
+                 report.value("refinements", Json()).dump().c_str());
   }
   result.residual = report["max_landmark_residual"].get<double>();
   // The correspondence alone, against the known pre-images.
@@ -1171,6 +1173,7 @@ int main(int argc, char** argv) {
   clone_options.correspondence.refine_by_closest_point = Argument(argc, argv, "--refine-closest", "1") == "1";
   clone_options.correspondence.refine_radius =
       std::stod(Argument(argc, argv, "--refine-radius", std::to_string(clone_options.correspondence.refine_radius)));
+  clone_options.base_fit_max_edge = std::stod(Argument(argc, argv, "--base-fit-max-edge", std::to_string(clone_options.base_fit_max_edge)));
   clone_options.surface_fit.follow_fitted_shape = Argument(argc, argv, "--fit-follow", "0") == "1";
   clone_options.surface_fit.rounds = std::stoi(Argument(argc, argv, "--fit-rounds", std::to_string(clone_options.surface_fit.rounds)));
   clone_options.surface_fit.initial_stiffness =

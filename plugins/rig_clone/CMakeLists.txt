@@ -28,7 +28,7 @@ add_library(rigcook_rig_clone_core STATIC
 target_include_directories(rigcook_rig_clone_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_link_libraries(rigcook_rig_clone_core
   PUBLIC rigcook_plugin_sdk Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE embree nanoflann::nanoflann)
+  PRIVATE embree nanoflann::nanoflann Threads::Threads)
 rigcook_set_warnings(rigcook_rig_clone_core)
 
 rigcook_add_plugin(NAME rig_clone

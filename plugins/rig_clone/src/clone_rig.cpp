@@ -174,6 +174,32 @@ ReferenceRig DescribeRig(const Scene& scene, int skin_index) {
   return rig;
 }
 
+// FitSurface on a refined surface, at the resolution it had before: the
+// first base_vertices rows of V (faces base_F) are fitted, every vertex
+// inserted since (refinement midpoints, landmarks) moves by the interpolated
+// displacement of its parents, and the landmark vertices are then placed on
+// their targets. The refined surface has four or sixteen times the vertices
+// and no more shape to fit than its parents.
+SurfaceFitResult FitRefinedSurface(const CharacterSurface& target, const Eigen::MatrixXi& base_F, Eigen::Index base_vertices,
+                                   const std::vector<InsertedVertex>& inserted, const std::vector<int>& pinned,
+                                   const Eigen::MatrixXd& pinned_positions, const SurfaceFitOptions& options,
+                                   Eigen::MatrixXd* V) {
+  Eigen::MatrixXd base = V->topRows(base_vertices);
+  const SurfaceFitResult result = FitSurface(target.V, target.F, base_F, {}, Eigen::MatrixXd(0, 3), options, &base);
+  Eigen::MatrixXd displacement = Eigen::MatrixXd::Zero(V->rows(), 3);
+  displacement.topRows(base_vertices) = base - V->topRows(base_vertices);
+  for (const InsertedVertex& vertex : inserted) {
+    Eigen::RowVector3d d = Eigen::RowVector3d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      if (vertex.corners[k] >= 0) d += vertex.barycentric[k] * displacement.row(vertex.corners[k]);
+    }
+    displacement.row(vertex.vertex) = d;
+  }
+  *V += displacement;
+  for (size_t p = 0; p < pinned.size(); ++p) V->row(pinned[p]) = pinned_positions.row(static_cast<Eigen::Index>(p));
+  return result;
+}
+
 // Lowest point along the world's up axis (+Y) of a surface, given the map from
 // its space to world.
 double FloorHeight(const CharacterSurface& surface, const Eigen::Matrix4d& to_world) {
@@ -248,6 +274,12 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   // (only that one, so the two cannot leapfrog), so that both discrete
   // conformal maps resolve the surface alike.
   int reference_refinements = 0, target_refinements = 0;
+  // The reference as it was before refinement: the surface fit runs there
+  // (refined and inserted vertices follow their parents).
+  const Eigen::Index reference_base_vertices = reference_surface.V.rows();
+  const size_t reference_base_inserted = reference_surface.inserted.size();
+  const Eigen::MatrixXi reference_base_F = reference_surface.F;
+  const double reference_base_edge = MeanEdgeLength(reference_surface);
   if (options.refine_ratio > 0) {
     const bool reference_coarser = MeanEdgeLength(reference_surface) > MeanEdgeLength(target_surface);
     CharacterSurface& coarse = reference_coarser ? reference_surface : target_surface;
@@ -322,8 +354,14 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
     // The rest of the way onto the target's surface, the landmarks held.
     if (options.fit_reference_surface) {
       const auto fit_start = Clock::now();
-      const SurfaceFitResult fit = FitSurface(target_surface.V, target_surface.F, reference_surface.F,
-                                              landmarks.reference_vertices, target_points, options.surface_fit, &warped_V);
+      const SurfaceFitResult fit =
+          reference_refinements > 0 && reference_base_edge <= options.base_fit_max_edge * reference_surface.diagonal
+              ? FitRefinedSurface(target_surface, reference_base_F, reference_base_vertices,
+                                  {reference_surface.inserted.begin() + static_cast<std::ptrdiff_t>(reference_base_inserted),
+                                   reference_surface.inserted.end()},
+                                  landmarks.reference_vertices, target_points, options.surface_fit, &warped_V)
+              : FitSurface(target_surface.V, target_surface.F, reference_surface.F, landmarks.reference_vertices,
+                           target_points, options.surface_fit, &warped_V);
       const double fitted_distance = distance_to_target.Mean(warped_V);
       timings["fit_reference"] = Since(fit_start);
       if (report != nullptr) {

@@ -15,6 +15,7 @@
 #include "geometry/cut_along_loops.h"
 #include "geometry/locate_points.h"
 #include "geometry/mesh_connectivity.h"
+#include "geometry/parallel_for.h"
 #include "geometry/shortest_paths.h"
 #include "geometry/surface_closest_points.h"
 
@@ -697,17 +698,21 @@ StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
     impl.target_closest = std::make_unique<SurfaceClosestPoints>(target.V, target.F);
     impl.refine_radius = options.refine_radius * target.diagonal;
     const Eigen::MatrixXd target_normals = VertexNormals(target.V, target.F);
-    for (Eigen::Index v = 0; v < target.V.rows(); ++v) {
-      SurfacePoint& point = impl.target_on_reference[static_cast<size_t>(v)];
-      if (point.face < 0) continue;
-      const SurfaceClosestPoint closest = impl.reference_closest->Find(target.V.row(v).transpose());
-      if (closest.face < 0 || (closest.point - PositionOf(reference, point)).norm() > impl.refine_radius ||
-          closest.face_normal.dot(target_normals.row(v).transpose()) < kRefineMinNormalCosine) {
-        continue;
+    std::vector<char> refined(static_cast<size_t>(target.V.rows()), 0);
+    ParallelFor(target.V.rows(), 2048, [&](int64_t begin, int64_t end) {
+      for (Eigen::Index v = begin; v < end; ++v) {
+        SurfacePoint& point = impl.target_on_reference[static_cast<size_t>(v)];
+        if (point.face < 0) continue;
+        const SurfaceClosestPoint closest = impl.reference_closest->Find(target.V.row(v).transpose());
+        if (closest.face < 0 || (closest.point - PositionOf(reference, point)).norm() > impl.refine_radius ||
+            closest.face_normal.dot(target_normals.row(v).transpose()) < kRefineMinNormalCosine) {
+          continue;
+        }
+        point = SurfacePoint{closest.face, closest.barycentric};
+        refined[static_cast<size_t>(v)] = 1;
       }
-      point = SurfacePoint{closest.face, closest.barycentric};
-      ++impl.refined_vertices;
-    }
+    });
+    impl.refined_vertices = static_cast<int>(std::count(refined.begin(), refined.end(), 1));
   }
   overlay_seconds += Since(start);
   impl.stage_seconds = {{"cut", cut_seconds},

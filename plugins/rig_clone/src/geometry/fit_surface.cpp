@@ -5,8 +5,9 @@
 #include <limits>
 
 #include <Eigen/Geometry>
-#include <Eigen/SparseCholesky>
+#include <Eigen/IterativeLinearSolvers>
 
+#include "parallel_for.h"
 #include "surface_closest_points.h"
 
 namespace rigcook::clone {
@@ -60,6 +61,11 @@ SparseMatrix GraphLaplacian(Eigen::Index vertex_count, const Eigen::MatrixXi& F)
 // Weight that keeps every vertex from drifting where nothing else holds it (a
 // region with no trusted closest point and no pin).
 constexpr double kAnchorWeight = 1e-6;
+// Vertices per thread at least for the closest-point queries.
+constexpr int64_t kMinChunk = 2048;
+// Relative residual and iterations of each round's solve.
+constexpr double kSolverTolerance = 1e-7;
+constexpr int kSolverIterations = 300;
 
 }  // namespace
 
@@ -82,29 +88,34 @@ SurfaceFitResult FitSurface(const Eigen::MatrixXd& target_V, const Eigen::Matrix
     pin_target.row(pinned[p]) = pinned_positions.row(static_cast<Eigen::Index>(p));
   }
 
-  Eigen::SimplicialLDLT<SparseMatrix> solver;
+  // Conjugate gradients from the previous round's positions: the system is
+  // well conditioned (the data and pin weights sit on its diagonal) and each
+  // round starts close to its solution, so a few dozen iterations beat a
+  // factorization per round.
+  Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper> solver;
+  solver.setTolerance(kSolverTolerance);
+  solver.setMaxIterations(kSolverIterations);
   SparseMatrix A = L;
-  solver.analyzePattern(A);
   Eigen::MatrixXd closest(n, 3);
   Eigen::VectorXd data_weight(n);
+  Eigen::VectorXd distance(n);
   Eigen::MatrixXd rhs(n, 3);
   const int rounds = std::max(1, options.rounds);
   for (int round = 0; round <= rounds; ++round) {
     const Eigen::MatrixXd normals = VertexNormals(*V, F);
-    double distance_sum = 0;
-    int trusted = 0;
-    for (Eigen::Index v = 0; v < n; ++v) {
-      const Eigen::Vector3d p = V->row(v).transpose();
-      const SurfaceClosestPoint found = query.Find(p);
-      const Eigen::Vector3d& c = found.point;
-      const Eigen::Vector3d& target_normal = found.face_normal;
-      closest.row(v) = c.transpose();
-      const double distance = (c - p).norm();
-      distance_sum += distance;
-      const bool trust = distance <= max_distance && normals.row(v).dot(target_normal.transpose()) >= options.min_normal_cosine;
-      data_weight[v] = trust ? 1.0 : 0.0;
-      trusted += trust;
-    }
+    ParallelFor(n, kMinChunk, [&](int64_t begin, int64_t end) {
+      for (Eigen::Index v = begin; v < end; ++v) {
+        const Eigen::Vector3d p = V->row(v).transpose();
+        const SurfaceClosestPoint found = query.Find(p);
+        closest.row(v) = found.point.transpose();
+        distance[v] = (found.point - p).norm();
+        const bool trust = distance[v] <= max_distance &&
+                           normals.row(v).dot(found.face_normal.transpose()) >= options.min_normal_cosine;
+        data_weight[v] = trust ? 1.0 : 0.0;
+      }
+    });
+    const double distance_sum = distance.sum();
+    const int trusted = static_cast<int>(data_weight.sum());
     if (round == 0) result.mean_distance_before = distance_sum / static_cast<double>(n);
     result.mean_distance_after = distance_sum / static_cast<double>(n);
     if (round == rounds) break;  // the last pass only measures
@@ -115,10 +126,11 @@ SurfaceFitResult FitSurface(const Eigen::MatrixXd& target_V, const Eigen::Matrix
     A = stiffness * L;
     const Eigen::VectorXd diagonal = data_weight + pin_weight + Eigen::VectorXd::Constant(n, kAnchorWeight);
     for (Eigen::Index v = 0; v < n; ++v) A.coeffRef(v, v) += diagonal[v];
-    solver.factorize(A);
-    if (solver.info() != Eigen::Success) break;
+    solver.compute(A);
     rhs = stiffness * shape + data_weight.asDiagonal() * closest + pin_weight.asDiagonal() * pin_target + kAnchorWeight * *V;
-    *V = solver.solve(rhs);
+    const Eigen::MatrixXd solved = solver.solveWithGuess(rhs, *V);
+    if (!solved.allFinite()) break;
+    *V = solved;
     if (options.follow_fitted_shape) shape = L * *V;
   }
   return result;

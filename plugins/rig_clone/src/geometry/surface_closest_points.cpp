@@ -1,5 +1,7 @@
 #include "geometry/surface_closest_points.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include <Eigen/Geometry>
@@ -8,12 +10,22 @@
 #include "geometry/closest_point.h"
 
 namespace rigcook::clone {
+namespace {
+
+// Faces remembered per query to skip repeats (beyond, repeats are measured again).
+constexpr int kMaxTested = 64;
+
+}  // namespace
 
 struct SurfaceClosestPoints::Impl {
   static constexpr size_t kNeighbours = 6;
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
   Eigen::MatrixXd face_normals;  // F by 3
+  // Per face: the centre of its bounding sphere (the centroid) and the
+  // sphere's radius, so that faces that cannot be closer are skipped.
+  Eigen::MatrixXd face_centres;  // F by 3
+  Eigen::VectorXd face_radii;    // F
   std::vector<int> face_start;   // V + 1: faces of vertex v are faces[face_start[v] .. face_start[v + 1])
   std::vector<int> faces;
   std::unique_ptr<nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>> tree;
@@ -24,12 +36,17 @@ SurfaceClosestPoints::SurfaceClosestPoints(const Eigen::MatrixXd& V, const Eigen
   impl.V = V;
   impl.F = F;
   impl.face_normals.resize(F.rows(), 3);
+  impl.face_centres.resize(F.rows(), 3);
+  impl.face_radii.resize(F.rows());
   std::vector<int> count(static_cast<size_t>(V.rows()) + 1, 0);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     for (int k = 0; k < 3; ++k) ++count[static_cast<size_t>(F(f, k)) + 1];
     const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
     const Eigen::Vector3d n = (b - a).cross(c - a);
     impl.face_normals.row(f) = n.norm() > 0 ? Eigen::RowVector3d(n.normalized().transpose()) : Eigen::RowVector3d::Zero();
+    const Eigen::Vector3d centre = (a + b + c) / 3;
+    impl.face_centres.row(f) = centre.transpose();
+    impl.face_radii[f] = std::sqrt(std::max({(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()}));
   }
   for (size_t v = 1; v < count.size(); ++v) count[v] += count[v - 1];
   impl.face_start = count;
@@ -50,10 +67,17 @@ SurfaceClosestPoint SurfaceClosestPoints::Find(const Eigen::Vector3d& p) const {
   double distances[Impl::kNeighbours];
   const size_t found = impl.tree->index->knnSearch(p.data(), Impl::kNeighbours, nearest, distances);
   double best = std::numeric_limits<double>::infinity();
+  // Faces shared by several of the nearest vertices are measured once.
+  int tested[kMaxTested];
+  int tested_count = 0;
   for (size_t i = 0; i < found; ++i) {
     const size_t v = static_cast<size_t>(nearest[i]);
     for (int s = impl.face_start[v]; s < impl.face_start[v + 1]; ++s) {
       const int f = impl.faces[static_cast<size_t>(s)];
+      if (std::find(tested, tested + tested_count, f) != tested + tested_count) continue;
+      if (tested_count < kMaxTested) tested[tested_count++] = f;
+      const double reach = (p - impl.face_centres.row(f).transpose()).norm() - impl.face_radii[f];
+      if (reach > 0 && reach * reach >= best) continue;
       const Eigen::Vector3d a = impl.V.row(impl.F(f, 0)), b = impl.V.row(impl.F(f, 1)), c = impl.V.row(impl.F(f, 2));
       const Eigen::Vector3d w = ClosestPointBarycentric(p, a, b, c);
       const Eigen::Vector3d q = w[0] * a + w[1] * b + w[2] * c;
