@@ -871,10 +871,12 @@ struct LimbJointError {
   std::string name;             // arnaud's joint
   int reference_joint = -1;     // CesiumMan skin index
   double error_percent = 0;     // of arnaud's height
+  double baseline_percent = 0;  // the closest-point baseline's joint (the affine landmark fit)
   Eigen::Vector3d cloned, artist;
 };
 
 struct ArnaudResult {
+  std::string label;
   bool ok = false;
   std::string error;
   int vertices = 0;
@@ -897,8 +899,45 @@ int SkinJointNamed(const Scene& scene, const std::string& name) {
 }
 
 // CesiumMan cloned onto arnaud with its rig stripped; limb joints against the artist's.
+// The affine map that best fits the landmark pairs (the baseline's alignment).
+PointMap AffineLandmarkMap(const rigcook::clone::LandmarkSet& from, const rigcook::clone::LandmarkSet& to) {
+  const size_t count = from.landmarks.size();
+  Eigen::MatrixXd design(static_cast<Eigen::Index>(count), 4), goal(static_cast<Eigen::Index>(count), 3);
+  for (size_t i = 0; i < count; ++i) {
+    const Eigen::Vector3d& p = from.landmarks[i].position;
+    design.row(static_cast<Eigen::Index>(i)) << p.x(), p.y(), p.z(), 1;
+    goal.row(static_cast<Eigen::Index>(i)) = to.landmarks[static_cast<size_t>(to.IndexOf(from.landmarks[i].name))].position.transpose();
+  }
+  const Eigen::MatrixXd affine = design.colPivHouseholderQr().solve(goal);
+  return [affine](const Eigen::Vector3d& p) -> Eigen::Vector3d { return (Eigen::RowVector4d(p.x(), p.y(), p.z(), 1) * affine).transpose(); };
+}
+
+// arnaud's joints by role, by its artist's names.
+JointRoles ArnaudRoles(const Scene& arnaud) {
+  JointRoles roles;
+  roles.hips = SkinJointNamed(arnaud, "Pelvis");
+  roles.spine = SkinJointNamed(arnaud, "Spine1");
+  roles.chest = SkinJointNamed(arnaud, "Spine3");
+  roles.neck = SkinJointNamed(arnaud, "Neck");
+  roles.head = SkinJointNamed(arnaud, "Head");
+  const char* sides[2] = {"Left", "Right"};
+  for (int side = 0; side < 2; ++side) {
+    const std::string prefix = sides[side];
+    roles.shoulder[side] = SkinJointNamed(arnaud, prefix + "Arm");
+    roles.elbow[side] = SkinJointNamed(arnaud, prefix + "ForeArm");
+    roles.wrist[side] = SkinJointNamed(arnaud, prefix + "Hand");
+    roles.upper_leg[side] = SkinJointNamed(arnaud, prefix + "UpLeg");
+    roles.knee[side] = SkinJointNamed(arnaud, prefix + "Leg");
+    roles.ankle[side] = SkinJointNamed(arnaud, prefix + "Foot");
+  }
+  return roles;
+}
+
 ArnaudResult CesiumOntoArnaudCase(const ReferenceCharacter& cesium, const Scene& arnaud,
-                                  const rigcook::clone::CloneOptions& clone_options, const std::string& out) {
+                                  const rigcook::clone::LandmarkSet& reference_landmarks,
+                                  const std::optional<rigcook::clone::LandmarkSet>& given_target_landmarks,
+                                  const std::string& label, const rigcook::clone::CloneOptions& clone_options,
+                                  const std::string& out) {
   ArnaudResult result;
   const rigcook::Primitive& skinned = arnaud.meshes[0].primitives[0];
   const Eigen::MatrixXd positions = PositionsOf(skinned);  // world space already: World * IBM is the identity
@@ -912,8 +951,10 @@ ArnaudResult CesiumOntoArnaudCase(const ReferenceCharacter& cesium, const Scene&
   target.meshes[0].primitives[0].material = skinned.material;
   result.vertices = static_cast<int>(skinned.vertex_count());
   result.height = BoxHeight(positions, kArnaudFrame.up);
-  const rigcook::clone::LandmarkSet target_landmarks = SilhouetteLandmarks(positions, kArnaudFrame, "arnaud.landmarks.json");
-  std::printf("\narnaud landmarks (m):");
+  result.label = label;
+  const rigcook::clone::LandmarkSet target_landmarks =
+      given_target_landmarks ? *given_target_landmarks : SilhouetteLandmarks(positions, kArnaudFrame, "arnaud.landmarks.json");
+  std::printf("\narnaud landmarks, %s (m):", label.c_str());
   for (const auto& landmark : target_landmarks.landmarks) {
     std::printf(" %s (%+.3f %+.3f %+.3f)", landmark.name.c_str(), landmark.position.x(), landmark.position.y(), landmark.position.z());
   }
@@ -922,14 +963,16 @@ ArnaudResult CesiumOntoArnaudCase(const ReferenceCharacter& cesium, const Scene&
   Json report;
   const auto start = std::chrono::steady_clock::now();
   rigcook::StatusOr<Scene> cloned =
-      rigcook::clone::CloneRig(cesium.scene, target, cesium.landmarks, target_landmarks, clone_options, host, &report);
+      rigcook::clone::CloneRig(cesium.scene, target, reference_landmarks, target_landmarks, clone_options, host, &report);
   result.clone_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!cloned.ok()) {
     result.error = cloned.status().message();
     std::fprintf(stderr, "quality: cesium_on_arnaud: CloneRig failed: %s\n", result.error.c_str());
     return result;
   }
-  CookAndReadBack("cesium_on_arnaud", *cloned);
+  CookAndReadBack("cesium_on_arnaud." + label, *cloned);
+  const PointMap baseline_map = AffineLandmarkMap(reference_landmarks, target_landmarks);
+  const std::vector<Eigen::Vector3d> reference_joints = BindJointPositions(cesium.scene.skins[0]);
   result.ok = true;
   result.foldovers = report["foldovers"].get<int>();
   result.residual = report["max_landmark_residual"].get<double>();
@@ -953,6 +996,7 @@ ArnaudResult CesiumOntoArnaudCase(const ReferenceCharacter& cesium, const Scene&
     joint.cloned = Eigen::Vector3d(m[12], m[13], m[14]);
     joint.artist = artist[static_cast<size_t>(artist_joint)];
     joint.error_percent = 100 * (joint.cloned - joint.artist).norm() / result.height;
+    joint.baseline_percent = 100 * (baseline_map(reference_joints[static_cast<size_t>(reference_joint)]) - joint.artist).norm() / result.height;
     result.joints.push_back(joint);
   }
   // The cloned arnaud posed at a few times of the first clip, as OBJ files
@@ -973,7 +1017,7 @@ ArnaudResult CesiumOntoArnaudCase(const ReferenceCharacter& cesium, const Scene&
       for (size_t t = 0; t + 2 < faces.size(); t += 3) {
         text += "f " + std::to_string(faces[t] + 1) + " " + std::to_string(faces[t + 1] + 1) + " " + std::to_string(faces[t + 2] + 1) + "\n";
       }
-      std::ofstream(out + "/cesium_on_arnaud.posed" + std::to_string(k) + ".obj") << text;
+      std::ofstream(out + "/cesium_on_arnaud." + label + ".posed" + std::to_string(k) + ".obj") << text;
     }
   }
   std::fprintf(stderr, "quality: cesium_on_arnaud done (%.0f ms)\n", 1e3 * result.clone_seconds);
@@ -1129,21 +1173,40 @@ CaseInput SelfCase(const std::string& name, const ReferenceCharacter& reference)
 }
 
 void PrintArnaud(const ArnaudResult& arnaud) {
-  std::printf("\nCesiumMan onto arnaud (rig stripped): %d vertices, height %.4f m\n", arnaud.vertices, arnaud.height);
+  std::printf("\nCesiumMan onto arnaud (rig stripped), %s landmarks: %d vertices, height %.4f m\n", arnaud.label.c_str(),
+              arnaud.vertices, arnaud.height);
   if (!arnaud.ok) {
     std::printf("  FAILED: CloneRig returned: %s\n", arnaud.error.c_str());
     return;
   }
   std::printf("  folds %d, landmark residual %.0e, clone %.0f ms\n", arnaud.foldovers, arnaud.residual, 1e3 * arnaud.clone_seconds);
-  std::printf("%-13s %5s | %-25s | %-25s | %s\n", "arnaud joint", "cesium", "cloned (m)", "artist (m)", "error % height");
-  double sum = 0, worst = 0;
+  std::printf("%-13s %5s | %-25s | %-25s | %-14s | %s\n", "arnaud joint", "cesium", "cloned (m)", "artist (m)", "error % height",
+              "baseline error %");
+  double sum = 0, worst = 0, baseline_sum = 0, baseline_worst = 0;
+  // Elbows, wrists, knees and ankles: where both rigs agree on what a joint is.
+  double limb_sum = 0, limb_baseline_sum = 0;
+  int limb_count = 0;
   for (const LimbJointError& j : arnaud.joints) {
-    std::printf("%-13s %5d | %+.3f %+.3f %+.3f    | %+.3f %+.3f %+.3f    | %6.2f\n", j.name.c_str(), j.reference_joint,
-                j.cloned.x(), j.cloned.y(), j.cloned.z(), j.artist.x(), j.artist.y(), j.artist.z(), j.error_percent);
+    std::printf("%-13s %5d | %+.3f %+.3f %+.3f    | %+.3f %+.3f %+.3f    | %14.2f | %6.2f\n", j.name.c_str(), j.reference_joint,
+                j.cloned.x(), j.cloned.y(), j.cloned.z(), j.artist.x(), j.artist.y(), j.artist.z(), j.error_percent, j.baseline_percent);
     sum += j.error_percent;
     worst = std::max(worst, j.error_percent);
+    baseline_sum += j.baseline_percent;
+    baseline_worst = std::max(baseline_worst, j.baseline_percent);
+    if (j.name.find("Arm") == std::string::npos && j.name.find("UpLeg") == std::string::npos) {
+      limb_sum += j.error_percent;
+      limb_baseline_sum += j.baseline_percent;
+      ++limb_count;
+    }
   }
-  if (!arnaud.joints.empty()) std::printf("%-13s       | mean %.2f, max %.2f\n", "limb joints", sum / arnaud.joints.size(), worst);
+  if (!arnaud.joints.empty()) {
+    std::printf("%-13s       | mean %.2f, max %.2f; baseline mean %.2f, max %.2f\n", "limb joints", sum / arnaud.joints.size(), worst,
+                baseline_sum / arnaud.joints.size(), baseline_worst);
+  }
+  if (limb_count > 0) {
+    std::printf("%-13s       | elbows, wrists, knees, ankles: mean %.2f vs baseline %.2f (%.2fx)\n", "", limb_sum / limb_count,
+                limb_baseline_sum / limb_count, limb_sum / std::max(1e-12, limb_baseline_sum));
+  }
 }
 
 }  // namespace
@@ -1242,7 +1305,7 @@ int main(int argc, char** argv) {
   // The real-asset cases, when the shared assets are present.
   const std::string cesium_path = std::string(RIGCOOK_BENCH_SHARED_DIR) + "/assets/khronos/cesium_man.gltf";
   const std::string arnaud_path = std::string(RIGCOOK_BENCH_SHARED_DIR) + "/assets/pab/arnaud.glb";
-  std::optional<ArnaudResult> arnaud_result;
+  std::vector<ArnaudResult> arnaud_results;
   ReferenceCharacter cesium, marked;
   if (HasFlag(argc, argv, "--no-real-assets")) {
     std::fprintf(stderr, "quality: real-asset cases skipped (--no-real-assets)\n");
@@ -1295,7 +1358,19 @@ int main(int argc, char** argv) {
     } else {
       const Scene arnaud = *rigcook::ReadScene(registry, arnaud_path, {}, reporter);
       PrintSkinJoints(arnaud, "arnaud");
-      arnaud_result = CesiumOntoArnaudCase(cesium, arnaud, clone_options, out);
+      arnaud_results.push_back(CesiumOntoArnaudCase(cesium, arnaud, cesium.landmarks, std::nullopt, "silhouette", clone_options, out));
+      // The sparse layout placed by anatomical rules from arnaud's artist joints.
+      const rigcook::Primitive& skinned = arnaud.meshes[0].primitives[0];
+      std::string placement_error;
+      const std::optional<rigcook::clone::LandmarkSet> arnaud_landmarks = rigcook::bench::PlaceAnatomicalLandmarks(
+          PositionsOf(skinned), FacesOf(skinned), JointsByRole(ArnaudRoles(arnaud), BindJointPositions(arnaud.skins[0])),
+          rigcook::bench::AnatomicalFrame{}, true, "arnaud.anatomical.landmarks.json", &placement_error);
+      if (!arnaud_landmarks) {
+        std::fprintf(stderr, "quality: arnaud: the sparse layout cannot be placed: %s\n", placement_error.c_str());
+      } else {
+        arnaud_results.push_back(
+            CesiumOntoArnaudCase(cesium, arnaud, cesium.anatomical, arnaud_landmarks, "sparse", clone_options, out));
+      }
     }
   }
 
@@ -1320,7 +1395,7 @@ int main(int argc, char** argv) {
     }
   }
   PrintTables(results, static_cast<int>(reference_positions.rows()));
-  if (arnaud_result) PrintArnaud(*arnaud_result);
+  for (const ArnaudResult& arnaud : arnaud_results) PrintArnaud(arnaud);
   std::printf("\ncooked files written and read back: %d, failed: %d\n", g_cooked.written, g_cooked.failed);
   std::printf("files in %s\n", out.c_str());
   return g_cooked.failed == 0 ? 0 : 1;
