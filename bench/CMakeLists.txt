@@ -15,8 +15,8 @@ endfunction()
 
 rigcook_add_bench(NAME rigcook_bench_convert SOURCES convert_benchmark.cpp
   LIBRARIES rigcook_importer rigcook_procedural benchmark::benchmark)
-rigcook_add_bench(NAME rigcook_bench_clone SOURCES clone_benchmark.cpp
-  LIBRARIES rigcook_importer rigcook_rig_clone_core benchmark::benchmark)
+rigcook_add_bench(NAME rigcook_bench_clone SOURCES clone_benchmark.cpp real_body.cpp anatomical_landmarks.cpp
+  LIBRARIES rigcook_importer rigcook_rig_clone_core benchmark::benchmark OpenMeshCore)
 rigcook_add_bench(NAME rigcook_bench_quality SOURCES quality_benchmark.cpp remesh_surface.cpp anatomical_landmarks.cpp
   LIBRARIES rigcook_importer rigcook_rig_clone_core rigcook_procedural nanoflann::nanoflann)
 # surface_nets.h is internal to rigcook_procedural; the remesh of real assets uses it.

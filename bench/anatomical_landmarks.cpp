@@ -1,5 +1,6 @@
 #include "anatomical_landmarks.h"
 
+#include <cctype>
 #include <cmath>
 #include <limits>
 
@@ -36,6 +37,76 @@ std::optional<Eigen::Vector3d> Tip(const Eigen::MatrixXd& V, Keep keep, Score sc
 }
 
 }  // namespace
+
+AnatomicalJoints JointsByRole(const JointRoles& roles, const std::vector<Eigen::Vector3d>& positions) {
+  AnatomicalJoints joints;
+  auto at = [&](int j) { return positions.at(static_cast<size_t>(j)); };
+  joints.hips = at(roles.hips);
+  joints.spine = at(roles.spine);
+  joints.chest = at(roles.chest);
+  joints.neck = at(roles.neck);
+  joints.head = at(roles.head);
+  for (int side = 0; side < 2; ++side) {
+    joints.shoulder[side] = at(roles.shoulder[side]);
+    joints.elbow[side] = at(roles.elbow[side]);
+    joints.wrist[side] = at(roles.wrist[side]);
+    joints.upper_leg[side] = at(roles.upper_leg[side]);
+    joints.knee[side] = at(roles.knee[side]);
+    joints.ankle[side] = at(roles.ankle[side]);
+  }
+  return joints;
+}
+
+JointRoles CesiumRoles() {
+  JointRoles roles;
+  roles.hips = 0;
+  roles.spine = 1;
+  roles.chest = 2;
+  roles.neck = 3;
+  roles.head = 4;
+  roles.shoulder[0] = 5, roles.shoulder[1] = 6;
+  roles.elbow[0] = 7, roles.elbow[1] = 8;
+  roles.wrist[0] = 9, roles.wrist[1] = 10;
+  roles.upper_leg[0] = 11, roles.upper_leg[1] = 12;
+  roles.knee[0] = 13, roles.knee[1] = 14;
+  roles.ankle[0] = 15, roles.ankle[1] = 16;
+  return roles;
+}
+
+std::optional<JointRoles> ArnaudRoles(const Scene& arnaud) {
+  if (arnaud.skins.empty()) return std::nullopt;
+  const Skin& skin = arnaud.skins[0];
+  auto lower = [](std::string text) {
+    for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return text;
+  };
+  bool missing = false;
+  auto named = [&](const std::string& name) {
+    for (size_t j = 0; j < skin.joints.size(); ++j) {
+      if (lower(arnaud.nodes[static_cast<size_t>(skin.joints[j])].name) == lower(name)) return static_cast<int>(j);
+    }
+    missing = true;
+    return -1;
+  };
+  JointRoles roles;
+  roles.hips = named("Pelvis");
+  roles.spine = named("Spine1");
+  roles.chest = named("Spine3");
+  roles.neck = named("Neck");
+  roles.head = named("Head");
+  const char* sides[2] = {"Left", "Right"};
+  for (int side = 0; side < 2; ++side) {
+    const std::string prefix = sides[side];
+    roles.shoulder[side] = named(prefix + "Arm");
+    roles.elbow[side] = named(prefix + "ForeArm");
+    roles.wrist[side] = named(prefix + "Hand");
+    roles.upper_leg[side] = named(prefix + "UpLeg");
+    roles.knee[side] = named(prefix + "Leg");
+    roles.ankle[side] = named(prefix + "Foot");
+  }
+  if (missing) return std::nullopt;
+  return roles;
+}
 
 std::optional<clone::LandmarkSet> PlaceAnatomicalLandmarks(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                                            const AnatomicalJoints& joints, const AnatomicalFrame& frame,

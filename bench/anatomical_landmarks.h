@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 
 #include "landmarks.h"
+#include "rigcook/scene.h"
 
 namespace rigcook::bench {
 
@@ -28,6 +29,23 @@ struct AnatomicalJoints {
   Eigen::Vector3d shoulder[2], elbow[2], wrist[2];  // [0] left, [1] right
   Eigen::Vector3d upper_leg[2], knee[2], ankle[2];
 };
+
+// A skeleton's joints by anatomical role: skin indices ([0] left, [1] right).
+struct JointRoles {
+  int hips = -1, spine = -1, chest = -1, neck = -1, head = -1;
+  int shoulder[2] = {-1, -1}, elbow[2] = {-1, -1}, wrist[2] = {-1, -1};
+  int upper_leg[2] = {-1, -1}, knee[2] = {-1, -1}, ankle[2] = {-1, -1};
+};
+
+// The joints of those roles at the given positions (skin order).
+AnatomicalJoints JointsByRole(const JointRoles& roles, const std::vector<Eigen::Vector3d>& positions);
+
+// CesiumMan's unnamed joints (identified by their bind positions and parents).
+JointRoles CesiumRoles();
+// arnaud's, by its artist's names (Pelvis, Spine1, Spine3, Neck, Head,
+// LeftArm, LeftForeArm, LeftHand, LeftUpLeg, LeftLeg, LeftFoot and the
+// right side's), ignoring case; nullopt when one is missing.
+std::optional<JointRoles> ArnaudRoles(const Scene& arnaud);
 
 // The body's axes in the mesh's space: unit vectors, up, its left, its front.
 struct AnatomicalFrame {

@@ -1,5 +1,7 @@
-// End-to-end cost of `rigcook clone` (read both files, clone, Draco-write) and
-// of the cloning alone, on CesiumMan cloned onto itself.
+// End-to-end cost of `rigcook clone` (read both files, clone, Draco-write):
+// CesiumMan cloned onto itself, and CesiumMan cloned onto a real-like body of
+// about 100k vertices with separate eyes (real_body.h), both with 27
+// anatomical landmarks and SPEC.md's 6-anchor loop on the large one.
 //
 //   build/bin/rigcook_bench_clone [--benchmark_repetitions=5]
 //
@@ -7,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <optional>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -14,6 +17,7 @@
 #include "clone_rig.h"
 #include "rigcook/file_io.h"
 #include "bench_support.h"
+#include "real_body.h"
 #include "rigcook/pipeline.h"
 
 namespace {
@@ -82,6 +86,38 @@ void CloneEndToEnd(benchmark::State& state) {
 }
 
 BENCHMARK(CloneEndToEnd)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void CloneRealBody100k(benchmark::State& state) {
+  static std::string error;
+  static const std::optional<rigcook::bench::RealBody> body = rigcook::bench::WriteRealBody(Scratch(""), &error);
+  static const bool reference_marked = rigcook::bench::WriteCesiumLandmarks(Scratch("cesium.anatomical.landmarks.json"), &error);
+  if (!body || !reference_marked) {
+    state.SkipWithError(("the real-like body could not be written: " + error).c_str());
+    return;
+  }
+  rigcook::Reporter reporter;
+  rigcook::CloneRequest request;
+  request.reference = CesiumMan();
+  request.target = body->obj_path;
+  request.reference_landmarks = Scratch("cesium.anatomical.landmarks.json");
+  request.target_landmarks = body->landmarks_path;
+  request.output = Scratch("arnaud_100k.glb");
+  request.report = Scratch("arnaud_100k.report.json");
+  for (auto _ : state) {
+    const rigcook::Status status = rigcook::Clone(Registry(), request, reporter);
+    if (!status.ok()) {
+      state.SkipWithError(status.message().c_str());
+      return;
+    }
+  }
+  std::vector<uint8_t> bytes = *rigcook::ReadFileBytes(request.report);
+  const nlohmann::json report = nlohmann::json::parse(bytes.begin(), bytes.end());
+  state.counters["vertices"] = body->vertices;
+  state.counters["foldovers"] = report["foldovers"].get<double>();
+  for (const auto& [stage, seconds] : report["seconds"].items()) state.counters[stage + "_ms"] = seconds.get<double>() * 1e3;
+}
+
+BENCHMARK(CloneRealBody100k)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 

@@ -90,39 +90,12 @@ struct CaseTruth {
 // The known smooth map from the reference's bind space to a target's.
 using PointMap = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
 
-// A skeleton's joints by anatomical role: skin indices ([0] left, [1] right).
-struct JointRoles {
-  int hips = -1, spine = -1, chest = -1, neck = -1, head = -1;
-  int shoulder[2] = {-1, -1}, elbow[2] = {-1, -1}, wrist[2] = {-1, -1};
-  int upper_leg[2] = {-1, -1}, knee[2] = {-1, -1}, ankle[2] = {-1, -1};
-};
-
-// The joints of those roles at the given positions (skin order).
-rigcook::bench::AnatomicalJoints JointsByRole(const JointRoles& roles, const std::vector<Eigen::Vector3d>& positions) {
-  rigcook::bench::AnatomicalJoints joints;
-  auto at = [&](int j) { return positions.at(static_cast<size_t>(j)); };
-  joints.hips = at(roles.hips);
-  joints.spine = at(roles.spine);
-  joints.chest = at(roles.chest);
-  joints.neck = at(roles.neck);
-  joints.head = at(roles.head);
-  for (int side = 0; side < 2; ++side) {
-    joints.shoulder[side] = at(roles.shoulder[side]);
-    joints.elbow[side] = at(roles.elbow[side]);
-    joints.wrist[side] = at(roles.wrist[side]);
-    joints.upper_leg[side] = at(roles.upper_leg[side]);
-    joints.knee[side] = at(roles.knee[side]);
-    joints.ankle[side] = at(roles.ankle[side]);
-  }
-  return joints;
-}
-
 struct ReferenceCharacter {
   Scene scene;
   rigcook::clone::LandmarkSet landmarks;  // the benchmark's own layout
   int up_axis = 1;       // 1 for Y up, 2 for Z up (bind space)
   double hip_height = 0;  // m, root joint above the lowest vertex, along up_axis
-  JointRoles roles;
+  rigcook::bench::JointRoles roles;
   rigcook::bench::AnatomicalFrame frame;
   rigcook::clone::LandmarkSet anatomical;  // PlaceAnatomicalLandmarks on its own mesh and joints, with the loop
 };
@@ -580,7 +553,7 @@ std::optional<std::pair<rigcook::clone::LandmarkSet, rigcook::clone::LandmarkSet
   const rigcook::Primitive& shape = input.target.meshes[0].primitives[0];
   std::string error;
   std::optional<rigcook::clone::LandmarkSet> target = rigcook::bench::PlaceAnatomicalLandmarks(
-      PositionsOf(shape), FacesOf(shape), JointsByRole(reference.roles, input.truth.joints), input.frame.value_or(reference.frame),
+      PositionsOf(shape), FacesOf(shape), rigcook::bench::JointsByRole(reference.roles, input.truth.joints), input.frame.value_or(reference.frame),
       layout == "sparse", input.name + ".landmarks.json", &error);
   if (!target) {
     std::fprintf(stderr, "quality: %s: the %s layout cannot be placed: %s\n", input.name.c_str(), layout.c_str(), error.c_str());
@@ -786,24 +759,6 @@ void PrintSkinJoints(const Scene& scene, const std::string& label) {
   }
 }
 
-// CesiumMan's joints by role (skin indices, identified by their bind
-// positions and parents as PrintSkinJoints lists them).
-JointRoles CesiumRoles() {
-  JointRoles roles;
-  roles.hips = 0;
-  roles.spine = 1;
-  roles.chest = 2;
-  roles.neck = 3;
-  roles.head = 4;
-  roles.shoulder[0] = 5, roles.shoulder[1] = 6;
-  roles.elbow[0] = 7, roles.elbow[1] = 8;
-  roles.wrist[0] = 9, roles.wrist[1] = 10;
-  roles.upper_leg[0] = 11, roles.upper_leg[1] = 12;
-  roles.knee[0] = 13, roles.knee[1] = 14;
-  roles.ankle[0] = 15, roles.ankle[1] = 16;
-  return roles;
-}
-const JointRoles kCesiumRoles = CesiumRoles();
 
 // CesiumMan (Z up, facing +X, its left on +Y) in its bind space.
 constexpr BodyFrame kCesiumFrame{2, 1, 0, 0.1, 0.02, 0.2, 0.9};
@@ -910,27 +865,6 @@ PointMap AffineLandmarkMap(const rigcook::clone::LandmarkSet& from, const rigcoo
   }
   const Eigen::MatrixXd affine = design.colPivHouseholderQr().solve(goal);
   return [affine](const Eigen::Vector3d& p) -> Eigen::Vector3d { return (Eigen::RowVector4d(p.x(), p.y(), p.z(), 1) * affine).transpose(); };
-}
-
-// arnaud's joints by role, by its artist's names.
-JointRoles ArnaudRoles(const Scene& arnaud) {
-  JointRoles roles;
-  roles.hips = SkinJointNamed(arnaud, "Pelvis");
-  roles.spine = SkinJointNamed(arnaud, "Spine1");
-  roles.chest = SkinJointNamed(arnaud, "Spine3");
-  roles.neck = SkinJointNamed(arnaud, "Neck");
-  roles.head = SkinJointNamed(arnaud, "Head");
-  const char* sides[2] = {"Left", "Right"};
-  for (int side = 0; side < 2; ++side) {
-    const std::string prefix = sides[side];
-    roles.shoulder[side] = SkinJointNamed(arnaud, prefix + "Arm");
-    roles.elbow[side] = SkinJointNamed(arnaud, prefix + "ForeArm");
-    roles.wrist[side] = SkinJointNamed(arnaud, prefix + "Hand");
-    roles.upper_leg[side] = SkinJointNamed(arnaud, prefix + "UpLeg");
-    roles.knee[side] = SkinJointNamed(arnaud, prefix + "Leg");
-    roles.ankle[side] = SkinJointNamed(arnaud, prefix + "Foot");
-  }
-  return roles;
 }
 
 ArnaudResult CesiumOntoArnaudCase(const ReferenceCharacter& cesium, const Scene& arnaud,
@@ -1096,7 +1030,7 @@ void PrintTables(const std::vector<CaseResult>& results, int reference_vertices)
 }
 
 // The procedural humanoid's joints by role, by name.
-JointRoles HumanoidRoles(const Scene& scene) {
+rigcook::bench::JointRoles HumanoidRoles(const Scene& scene) {
   const rigcook::Skin& skin = scene.skins[0];
   auto named = [&](const std::string& name) {
     for (size_t j = 0; j < skin.joints.size(); ++j) {
@@ -1105,7 +1039,7 @@ JointRoles HumanoidRoles(const Scene& scene) {
     std::fprintf(stderr, "quality: the humanoid reference has no joint %s\n", name.c_str());
     std::exit(1);
   };
-  JointRoles roles;
+  rigcook::bench::JointRoles roles;
   roles.hips = named("hips");
   roles.spine = named("spine");
   roles.chest = named("chest");
@@ -1128,7 +1062,7 @@ bool MarkAnatomically(ReferenceCharacter* reference, const std::string& file) {
   const rigcook::Primitive& body = reference->scene.meshes[0].primitives[0];
   std::string error;
   std::optional<rigcook::clone::LandmarkSet> set = rigcook::bench::PlaceAnatomicalLandmarks(
-      PositionsOf(body), FacesOf(body), JointsByRole(reference->roles, BindJointPositions(reference->scene.skins[0])),
+      PositionsOf(body), FacesOf(body), rigcook::bench::JointsByRole(reference->roles, BindJointPositions(reference->scene.skins[0])),
       reference->frame, true, file, &error);
   if (!set) {
     std::fprintf(stderr, "quality: %s: %s\n", file.c_str(), error.c_str());
@@ -1324,7 +1258,7 @@ int main(int argc, char** argv) {
     // The remesh case marks the front and back of every joint too (the same
     // positions on both sides: the remesh is the identity map); arnaud, a
     // different character, gets the silhouette landmarks alone.
-    cesium.roles = kCesiumRoles;
+    cesium.roles = rigcook::bench::CesiumRoles();
     cesium.frame = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX()};
     if (!MarkAnatomically(&cesium, "cesium.anatomical.landmarks.json")) return 1;
     marked = cesium;
@@ -1361,9 +1295,9 @@ int main(int argc, char** argv) {
       arnaud_results.push_back(CesiumOntoArnaudCase(cesium, arnaud, cesium.landmarks, std::nullopt, "silhouette", clone_options, out));
       // The sparse layout placed by anatomical rules from arnaud's artist joints.
       const rigcook::Primitive& skinned = arnaud.meshes[0].primitives[0];
-      std::string placement_error;
-      const std::optional<rigcook::clone::LandmarkSet> arnaud_landmarks = rigcook::bench::PlaceAnatomicalLandmarks(
-          PositionsOf(skinned), FacesOf(skinned), JointsByRole(ArnaudRoles(arnaud), BindJointPositions(arnaud.skins[0])),
+      std::string placement_error = "its joints are not named as expected";
+      const std::optional<rigcook::clone::LandmarkSet> arnaud_landmarks = !rigcook::bench::ArnaudRoles(arnaud) ? std::nullopt : rigcook::bench::PlaceAnatomicalLandmarks(
+          PositionsOf(skinned), FacesOf(skinned), rigcook::bench::JointsByRole(*rigcook::bench::ArnaudRoles(arnaud), BindJointPositions(arnaud.skins[0])),
           rigcook::bench::AnatomicalFrame{}, true, "arnaud.anatomical.landmarks.json", &placement_error);
       if (!arnaud_landmarks) {
         std::fprintf(stderr, "quality: arnaud: the sparse layout cannot be placed: %s\n", placement_error.c_str());

@@ -174,6 +174,19 @@ ReferenceRig DescribeRig(const Scene& scene, int skin_index) {
   return rig;
 }
 
+// A surface as it was before a refinement: its vertex count, faces, how many
+// vertices had been inserted, and its mean edge.
+struct SurfaceLevel {
+  Eigen::Index vertices = 0;
+  Eigen::MatrixXi F;
+  size_t inserted = 0;
+  double mean_edge = 0;
+
+  static SurfaceLevel Of(const CharacterSurface& surface) {
+    return {surface.V.rows(), surface.F, surface.inserted.size(), MeanEdgeLength(surface)};
+  }
+};
+
 // FitSurface on a refined surface, at the resolution it had before: the
 // first base_vertices rows of V (faces base_F) are fitted, every vertex
 // inserted since (refinement midpoints, landmarks) moves by the interpolated
@@ -274,12 +287,10 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   // (only that one, so the two cannot leapfrog), so that both discrete
   // conformal maps resolve the surface alike.
   int reference_refinements = 0, target_refinements = 0;
-  // The reference as it was before refinement: the surface fit runs there
-  // (refined and inserted vertices follow their parents).
-  const Eigen::Index reference_base_vertices = reference_surface.V.rows();
-  const size_t reference_base_inserted = reference_surface.inserted.size();
-  const Eigen::MatrixXi reference_base_F = reference_surface.F;
-  const double reference_base_edge = MeanEdgeLength(reference_surface);
+  // The reference before each refinement: the surface fit runs on the
+  // coarsest of them that is fine enough (the vertices inserted since follow
+  // their parents).
+  std::vector<SurfaceLevel> reference_levels = {SurfaceLevel::Of(reference_surface)};
   if (options.refine_ratio > 0) {
     const bool reference_coarser = MeanEdgeLength(reference_surface) > MeanEdgeLength(target_surface);
     CharacterSurface& coarse = reference_coarser ? reference_surface : target_surface;
@@ -289,6 +300,7 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
            MeanEdgeLength(coarse) > options.refine_floor * coarse.diagonal) {
       Refine(&coarse);
       ++refinements;
+      if (reference_coarser) reference_levels.push_back(SurfaceLevel::Of(reference_surface));
     }
   }
   timings["prepare_surfaces"] = Since(start);
@@ -354,10 +366,15 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
     // The rest of the way onto the target's surface, the landmarks held.
     if (options.fit_reference_surface) {
       const auto fit_start = Clock::now();
+      // The coarsest level fine enough, if coarser than the surface itself.
+      const SurfaceLevel* fit_level = nullptr;
+      for (size_t level = 0; level + 1 < reference_levels.size() && fit_level == nullptr; ++level) {
+        if (reference_levels[level].mean_edge <= options.base_fit_max_edge * reference_surface.diagonal) fit_level = &reference_levels[level];
+      }
       const SurfaceFitResult fit =
-          reference_refinements > 0 && reference_base_edge <= options.base_fit_max_edge * reference_surface.diagonal
-              ? FitRefinedSurface(target_surface, reference_base_F, reference_base_vertices,
-                                  {reference_surface.inserted.begin() + static_cast<std::ptrdiff_t>(reference_base_inserted),
+          fit_level != nullptr
+              ? FitRefinedSurface(target_surface, fit_level->F, fit_level->vertices,
+                                  {reference_surface.inserted.begin() + static_cast<std::ptrdiff_t>(fit_level->inserted),
                                    reference_surface.inserted.end()},
                                   landmarks.reference_vertices, target_points, options.surface_fit, &warped_V)
               : FitSurface(target_surface.V, target_surface.F, reference_surface.F, landmarks.reference_vertices,

@@ -49,11 +49,11 @@ struct CloneOptions {
   // surface (fit_surface.h), the landmarks held.
   bool fit_reference_surface = true;
   SurfaceFitOptions surface_fit;
-  // A refined reference whose mean edge was at most this fraction of its
-  // bounding-box diagonal before refinement is fitted at that resolution (its
-  // inserted vertices following their parents): fine enough to carry the
+  // A refined reference is fitted at the coarsest of its resolutions whose
+  // mean edge is at most this fraction of its bounding-box diagonal (the
+  // vertices inserted since follow their parents): fine enough to carry the
   // shape, and on a 100k-vertex target the fit takes 0.17 s instead of 0.5 s.
-  // A coarser one (CesiumMan's 3.3k vertices, 2%) is fitted refined.
+  // CesiumMan's own 3.3k vertices (2%) are too coarse: it is fitted refined.
   double base_fit_max_edge = 0.01;
   // Each joint found by the chords is fused with the joint carried by the
   // affine map that best fits its landmark_fit_count nearest landmark pairs,
