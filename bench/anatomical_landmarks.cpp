@@ -36,6 +36,9 @@ std::optional<Eigen::Vector3d> Tip(const Eigen::MatrixXd& V, Keep keep, Score sc
   return nearest;
 }
 
+// Layers (clothes over a body) closer than this count as one surface.
+constexpr double kLayerDepth_m = 0.03;
+
 }  // namespace
 
 AnatomicalJoints JointsByRole(const JointRoles& roles, const std::vector<Eigen::Vector3d>& positions) {
@@ -123,12 +126,19 @@ std::optional<clone::LandmarkSet> PlaceAnatomicalLandmarks(const Eigen::MatrixXd
     }
     set.landmarks.push_back({name, *p});
   };
-  // Where the ray from a joint leaves the body.
+  // Where the ray from a joint leaves the body: its last crossing of a
+  // surface within kLayerDepth_m of the first, the outermost of layers (a
+  // shirt over the skin), which is the one a person clicks.
   auto exit = [&](const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) -> std::optional<Eigen::Vector3d> {
     const Eigen::Vector3d unit = direction.normalized();
-    const std::optional<clone::RayHit> hit = caster.Cast(origin, unit);
+    std::optional<clone::RayHit> hit = caster.Cast(origin, unit);
     if (!hit) return std::nullopt;
-    return origin + hit->distance * unit;
+    double distance = hit->distance;
+    for (std::optional<clone::RayHit> next = caster.Cast(origin, unit, distance + 1e-5);
+         next && next->distance < distance + kLayerDepth_m; next = caster.Cast(origin, unit, distance + 1e-5)) {
+      distance = next->distance;
+    }
+    return origin + distance * unit;
   };
   const Eigen::Vector3d& up = frame.up;
   const Eigen::Vector3d& forward = frame.forward;

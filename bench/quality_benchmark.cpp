@@ -1072,6 +1072,79 @@ bool MarkAnatomically(ReferenceCharacter* reference, const std::string& file) {
   return true;
 }
 
+// A humanoid case's target rebuilt of overlapping open pieces, as game
+// characters are: "pieces" (a head, a shirt with the arms 4 mm out over the
+// skin, trousers up to the hips; each piece runs 3% of the height past its
+// seam under the next), or "shells" (the whole body with a shirt 6 mm and
+// trousers 4 mm out over it). Every piece vertex keeps the truth of the body
+// vertex it was copied from.
+CaseInput PiecesCase(const CaseInput& whole, const std::string& kind) {
+  const ReferenceCharacter& reference = *whole.reference;
+  const rigcook::Primitive& body = whole.target.meshes[0].primitives[0];
+  const Eigen::Vector3d up = reference.frame.up;
+  const double neck = up.dot(whole.truth.joints[static_cast<size_t>(reference.roles.neck)]);
+  const double waist = up.dot(whole.truth.joints[static_cast<size_t>(reference.roles.hips)]);
+  const double band = 0.03 * whole.truth.height;
+  struct Piece {
+    std::function<bool(double)> keeps;  // by the face's centroid height
+    double offset_m;
+  };
+  std::vector<Piece> pieces;
+  if (kind == "pieces") {
+    pieces = {{[&](double h) { return h > neck - band; }, 0.0},
+              {[&](double h) { return h > waist - band && h < neck + band; }, 0.004},
+              {[&](double h) { return h < waist + band; }, 0.0}};
+  } else {
+    pieces = {{[](double) { return true; }, 0.0},
+              {[&](double h) { return h > waist - band && h < neck; }, 0.006},
+              {[&](double h) { return h < waist + band; }, 0.004}};
+  }
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<rigcook::Float3> normals;
+  std::vector<uint32_t> indices;
+  std::vector<int> source;
+  for (const Piece& piece : pieces) {
+    std::vector<int> copy_of(body.vertex_count(), -1);
+    for (size_t t = 0; t < body.triangle_count(); ++t) {
+      double height = 0;
+      for (int k = 0; k < 3; ++k) {
+        const rigcook::Float3& p = body.positions[body.indices[3 * t + k]];
+        height += up.dot(Eigen::Vector3d(p[0], p[1], p[2])) / 3;
+      }
+      if (!piece.keeps(height)) continue;
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t v = body.indices[3 * t + k];
+        if (copy_of[v] < 0) {
+          copy_of[v] = static_cast<int>(positions.size());
+          const rigcook::Float3& p = body.positions[v];
+          const rigcook::Float3& n = body.normals[v];
+          positions.push_back(Eigen::Vector3d(p[0], p[1], p[2]) + piece.offset_m * Eigen::Vector3d(n[0], n[1], n[2]));
+          normals.push_back(n);
+          source.push_back(static_cast<int>(v));
+        }
+        indices.push_back(static_cast<uint32_t>(copy_of[v]));
+      }
+    }
+  }
+  Eigen::MatrixXd V(static_cast<Eigen::Index>(positions.size()), 3);
+  for (size_t v = 0; v < positions.size(); ++v) V.row(static_cast<Eigen::Index>(v)) = positions[v].transpose();
+  CaseInput input;
+  input.name = whole.name + "_" + kind;
+  input.reference = whole.reference;
+  input.target = StaticScene(input.name, V, indices);
+  input.target.meshes[0].primitives[0].normals = normals;
+  input.truth.height = whole.truth.height;
+  input.truth.joints = whole.truth.joints;
+  input.truth.pre_images.resize(V.rows(), 3);
+  for (size_t v = 0; v < source.size(); ++v) {
+    input.truth.influences.push_back(whole.truth.influences[static_cast<size_t>(source[v])]);
+    input.truth.pre_images.row(static_cast<Eigen::Index>(v)) = whole.truth.pre_images.row(source[v]);
+  }
+  input.landmarks = whole.landmarks;
+  input.map = whole.map;
+  return input;
+}
+
 // The reference cloned onto its own mesh, stripped of its rig and exported in
 // world space as a user would (CesiumMan's node turns it Z up to Y up): the
 // truth is the reference itself.
@@ -1233,6 +1306,12 @@ int main(int argc, char** argv) {
     input.truth = HumanoidCaseTruth(truth, input.target, humanoid.scene, variant);
     input.map = [warp = *procedural::MakeBodyWarp(name)](const Eigen::Vector3d& p) { return warp.Apply(p); };
     inputs.push_back(std::move(input));
+  }
+  // Characters in pieces, from the taller and the heavier body.
+  for (size_t i = 0, count = inputs.size(); i < count; ++i) {
+    if (inputs[i].name != "tall_thin" && inputs[i].name != "heavy") continue;
+    inputs.push_back(PiecesCase(inputs[i], "pieces"));
+    inputs.push_back(PiecesCase(inputs[i], "shells"));
   }
   if (cases.empty()) inputs.push_back(SelfCase("self", humanoid));
 

@@ -12,6 +12,7 @@ add_library(rigcook_rig_clone_core STATIC
   src/geometry/closest_point.cpp
   src/geometry/conformal_map.cpp
   src/geometry/cut_along_loops.cpp
+  src/geometry/envelope_surface.cpp
   src/geometry/fit_surface.cpp
   src/geometry/insert_surface_points.cpp
   src/geometry/landmark_warp.cpp

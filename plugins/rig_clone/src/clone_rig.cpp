@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <optional>
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
@@ -11,11 +13,15 @@
 
 #include "assemble_rigged_scene.h"
 #include "character_surface.h"
+#include "geometry/envelope_surface.h"
 #include "geometry/fit_surface.h"
+#include "geometry/mesh_connectivity.h"
+#include "geometry/surface_topology.h"
 #include "geometry/landmark_warp.h"
 #include "geometry/ray_caster.h"
 #include "geometry/surface_closest_points.h"
 #include "rig_math.h"
+#include "rigcook/mesh_repair.h"
 #include "transfer_joints.h"
 #include "transfer_weights.h"
 
@@ -272,6 +278,147 @@ class DistanceToVertices {
   nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd> tree_;
 };
 
+// A piece is large when it holds at least this fraction of the target's faces.
+constexpr double kLargePieceFraction = 0.05;
+// The envelope's cell, as a fraction of the bounding-box diagonal: pieces up
+// to about two cells apart are enclosed together, a part farther off (a head
+// lifted 6 cm off the neck) stays separate. The scales are tried in turn.
+constexpr double kEnvelopeCellFraction = 0.004;
+constexpr double kEnvelopeCellScales[] = {1.0, 1.25, 0.8, 1.5};
+constexpr double kEnvelopeMaxCellFraction = 0.01;
+// Envelope components smaller than this fraction of its faces (an eye in
+// front of the face) are left out; the vertices around them project onto the body.
+constexpr double kEnvelopeMinComponentFraction = 0.05;
+
+// Two or more parts of at least kLargePieceFraction of the faces each.
+bool HasLargePieces(const CharacterSurface& surface) {
+  if (surface.part_count < 2) return false;
+  std::vector<int> faces(static_cast<size_t>(surface.part_count), 0);
+  for (Eigen::Index f = 0; f < surface.welded.F.rows(); ++f) {
+    const int part = surface.part_of_vertex[static_cast<size_t>(surface.welded.F(f, 0))];
+    if (part >= 0) ++faces[static_cast<size_t>(part)];
+  }
+  const double total = static_cast<double>(surface.welded.F.rows());
+  return std::count_if(faces.begin(), faces.end(), [&](int n) { return n >= kLargePieceFraction * total; }) >= 2;
+}
+
+// The envelope's largest connected part, or nullopt (with a warning) when the
+// pieces enclose no single body (a head floating well off the neck).
+std::optional<Envelope> EnvelopeFor(const CharacterSurface& surface, const std::string& file, plugin::Host& host) {
+  // A crease finer than the cells (an armpit under a sleeve) can leave a
+  // handle through the envelope, which no cut makes a disk: the next cell
+  // size is tried until the envelope is one sphere.
+  std::string error;
+  std::optional<Envelope> envelope;
+  EnvelopeOptions options;
+  for (const double scale : kEnvelopeCellScales) {
+    options.cell_size = scale * kEnvelopeCellFraction * surface.diagonal;
+    envelope = EnvelopeOfPieces(surface.welded.V, surface.welded.F, options, &error);
+    if (!envelope) {
+      host.Warn(file, "mesh", "its pieces could not be enclosed (" + error + "); cloned as separate parts");
+      return std::nullopt;
+    }
+    if (envelope->euler_characteristic == 2 * envelope->components) break;
+  }
+  if (envelope->euler_characteristic != 2 * envelope->components) {
+    host.Warn(file, "mesh", "the envelope of its pieces has handles at every cell size tried; cloned as separate parts");
+    return std::nullopt;
+  }
+  // Keep the components of at least kEnvelopeMinComponentFraction of the faces.
+  const MeshConnectivity connectivity(static_cast<int>(envelope->V.rows()), envelope->F);
+  int components = 0;
+  const std::vector<int> component = FaceComponents(connectivity, envelope->F, &components);
+  std::vector<int> faces(static_cast<size_t>(components), 0);
+  for (int c : component) ++faces[static_cast<size_t>(c)];
+  std::vector<int> kept;
+  for (int c = 0; c < components; ++c) {
+    if (faces[static_cast<size_t>(c)] >= kEnvelopeMinComponentFraction * static_cast<double>(envelope->F.rows())) kept.push_back(c);
+  }
+  if (kept.size() != 1) {
+    host.Warn(file, "mesh", "its " + std::to_string(kept.size()) +
+                                " large pieces do not enclose one body (they lie more than a cell of " +
+                                std::to_string(options.cell_size) + " apart); cloned as separate parts");
+    return std::nullopt;
+  }
+  std::vector<int> new_index(static_cast<size_t>(envelope->V.rows()), -1);
+  std::vector<Eigen::Vector3i> kept_faces;
+  for (Eigen::Index f = 0; f < envelope->F.rows(); ++f) {
+    if (component[static_cast<size_t>(f)] == kept[0]) kept_faces.push_back(envelope->F.row(f).transpose());
+  }
+  Envelope single;
+  single.cell_size = envelope->cell_size;
+  single.components = 1;
+  std::vector<Eigen::Vector3d> vertices;
+  for (Eigen::Vector3i& face : kept_faces) {
+    for (int k = 0; k < 3; ++k) {
+      int& index = new_index[static_cast<size_t>(face[k])];
+      if (index < 0) index = static_cast<int>(vertices.size()), vertices.push_back(envelope->V.row(face[k]).transpose());
+      face[k] = index;
+    }
+  }
+  single.V.resize(static_cast<Eigen::Index>(vertices.size()), 3);
+  for (size_t v = 0; v < vertices.size(); ++v) single.V.row(static_cast<Eigen::Index>(v)) = vertices[v].transpose();
+  single.F.resize(static_cast<Eigen::Index>(kept_faces.size()), 3);
+  for (size_t f = 0; f < kept_faces.size(); ++f) single.F.row(static_cast<Eigen::Index>(f)) = kept_faces[f].transpose();
+  host.Info(file, "mesh", std::to_string(surface.part_count) + " pieces cloned on one envelope of " +
+                              std::to_string(single.V.rows()) + " vertices (cells of " + std::to_string(single.cell_size) +
+                              "); every piece's vertices take their weights from it");
+  return single;
+}
+
+// A static scene of one mesh: the envelope, for TargetSurface.
+Scene EnvelopeScene(const Envelope& envelope) {
+  Scene scene;
+  Node node;
+  node.name = "envelope";
+  node.mesh = 0;
+  scene.nodes.push_back(node);
+  scene.roots.push_back(0);
+  Mesh mesh;
+  Primitive primitive;
+  for (Eigen::Index v = 0; v < envelope.V.rows(); ++v) {
+    primitive.positions.push_back({static_cast<float>(envelope.V(v, 0)), static_cast<float>(envelope.V(v, 1)),
+                                   static_cast<float>(envelope.V(v, 2))});
+  }
+  for (Eigen::Index f = 0; f < envelope.F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) primitive.indices.push_back(static_cast<uint32_t>(envelope.F(f, k)));
+  }
+  mesh.primitives.push_back(std::move(primitive));
+  scene.meshes.push_back(std::move(mesh));
+  return scene;
+}
+
+// Per welded vertex of the target as given: the weights at its closest point
+// on the envelope (its welded mesh, whose vertices the weights are of);
+// nearest gets that point's nearest envelope vertex.
+std::vector<Influences> WeightsFromEnvelope(const CharacterSurface& input, const CharacterSurface& envelope,
+                                            const std::vector<Influences>& envelope_weights, std::vector<int>* nearest) {
+  const SurfaceClosestPoints on_envelope(envelope.welded.V, envelope.welded.F);
+  std::vector<Influences> weights(static_cast<size_t>(input.welded.V.rows()));
+  nearest->assign(weights.size(), 0);
+  for (Eigen::Index v = 0; v < input.welded.V.rows(); ++v) {
+    const SurfaceClosestPoint closest = on_envelope.Find(input.welded.V.row(v).transpose());
+    if (closest.face < 0) continue;
+    std::map<uint32_t, float> blend;
+    int strongest = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int corner = envelope.welded.F(closest.face, k);
+      if (closest.barycentric[k] > closest.barycentric[strongest]) strongest = k;
+      const Influences& influences = envelope_weights[static_cast<size_t>(corner)];
+      for (int i = 0; i < 4; ++i) {
+        if (influences.weights[i] > 0) blend[influences.joints[i]] += static_cast<float>(closest.barycentric[k]) * influences.weights[i];
+      }
+    }
+    (*nearest)[static_cast<size_t>(v)] = envelope.welded.F(closest.face, strongest);
+    std::vector<uint32_t> joints;
+    std::vector<float> values;
+    for (const auto& [joint, weight] : blend) joints.push_back(joint), values.push_back(weight);
+    ReduceInfluences(joints.data(), values.data(), joints.size(), 0, &weights[static_cast<size_t>(v)].joints,
+                     &weights[static_cast<size_t>(v)].weights);
+  }
+  return weights;
+}
+
 }  // namespace
 
 StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
@@ -282,7 +429,20 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   auto start = Clock::now();
   RIGCOOK_ASSIGN_OR_RETURN(const int skin, ChooseSkin(reference));
   RIGCOOK_ASSIGN_OR_RETURN(CharacterSurface reference_surface, ReferenceSurface(reference, skin, host));
-  RIGCOOK_ASSIGN_OR_RETURN(CharacterSurface target_surface, TargetSurface(target, host));
+  RIGCOOK_ASSIGN_OR_RETURN(CharacterSurface input_surface, TargetSurface(target, host));
+  // A target built of large pieces is cloned on one closed envelope around
+  // them; its own vertices take their weights from it afterwards.
+  std::optional<Envelope> envelope;
+  if (options.envelope_pieces && HasLargePieces(input_surface)) {
+    envelope = EnvelopeFor(input_surface, target.source.path, host);
+  }
+  CharacterSurface target_surface;
+  if (envelope) {
+    plugin::Host quiet(nullptr);
+    RIGCOOK_ASSIGN_OR_RETURN(target_surface, TargetSurface(EnvelopeScene(*envelope), quiet));
+  } else {
+    target_surface = input_surface;
+  }
   // The coarser character refined until it is about as fine as the other
   // (only that one, so the two cannot leapfrog), so that both discrete
   // conformal maps resolve the surface alike.
@@ -483,17 +643,22 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   const double target_hip = joints[root].position.y() - FloorHeight(target_surface, Eigen::Matrix4d::Identity());
   placement.root_motion_scale = reference_hip > 1e-9 && target_hip > 0 ? target_hip / reference_hip : 1.0;
 
+  // Each welded vertex of the target as given: its weights, and (for the
+  // diagnostics) the envelope vertex it takes them from.
+  std::vector<Influences> input_weights = weights;
+  std::vector<int> envelope_vertex_of_input;
+  if (envelope) input_weights = WeightsFromEnvelope(input_surface, target_surface, weights, &envelope_vertex_of_input);
   // The target's meshes, skinned.
   std::vector<TargetMeshBinding> bindings;
-  for (const PrimitiveSpan& span : target_surface.primitives) {
+  for (const PrimitiveSpan& span : input_surface.primitives) {
     TargetMeshBinding binding;
     binding.node = span.node;
     binding.mesh = span.mesh;
     binding.primitive = span.primitive;
-    binding.positions = target_surface.input_V.middleRows(span.first_vertex, span.vertex_count);
+    binding.positions = input_surface.input_V.middleRows(span.first_vertex, span.vertex_count);
     binding.influences.resize(static_cast<size_t>(span.vertex_count));
     for (int v = 0; v < span.vertex_count; ++v) {
-      binding.influences[v] = weights[target_surface.welded.welded_of_input[span.first_vertex + v]];
+      binding.influences[v] = input_weights[input_surface.welded.welded_of_input[span.first_vertex + v]];
     }
     bindings.push_back(std::move(binding));
   }
@@ -501,17 +666,19 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   timings["retarget_and_assemble"] = Since(start);
 
   if (diagnostics != nullptr) {
-    const Eigen::Index count = target_surface.input_V.rows();
+    const Eigen::Index count = input_surface.input_V.rows();
     diagnostics->target_vertex_on_reference.setConstant(count, 3, std::numeric_limits<double>::quiet_NaN());
     for (Eigen::Index v = 0; v < count; ++v) {
-      const SurfacePoint& point = correspondence->TargetVertexOnReference(target_surface.welded.welded_of_input[v]);
+      const int welded = input_surface.welded.welded_of_input[v];
+      const SurfacePoint& point = correspondence->TargetVertexOnReference(
+          envelope ? envelope_vertex_of_input[static_cast<size_t>(welded)] : welded);
       if (point.face >= 0) diagnostics->target_vertex_on_reference.row(v) = PositionOf(reference_surface, point).transpose();
     }
     // The closest point of the reference as fitted onto the target, for comparison.
     const SurfaceClosestPoints on_shaped(shaped_reference.V, shaped_reference.F);
     diagnostics->target_vertex_closest_on_shaped_reference.setConstant(count, 3, std::numeric_limits<double>::quiet_NaN());
     for (Eigen::Index v = 0; v < count; ++v) {
-      const SurfaceClosestPoint found = on_shaped.Find(target_surface.input_V.row(v).transpose());
+      const SurfaceClosestPoint found = on_shaped.Find(input_surface.input_V.row(v).transpose());
       if (found.face >= 0) {
         diagnostics->target_vertex_closest_on_shaped_reference.row(v) =
             PositionOf(reference_surface, SurfacePoint{found.face, found.barycentric}).transpose();
@@ -567,9 +734,14 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
                             {"warped_part_vertices", weight_report.warped_part_vertices},
                             {"nearest_vertices", weight_report.nearest_vertices}};
     (*report)["root_motion_scale"] = placement.root_motion_scale;
-    (*report)["target_parts"] = target_surface.part_count;
-    (*report)["target_stitched_seams"] = target_surface.stitched_seams;
-    (*report)["target_filled_holes"] = target_surface.filled_holes;
+    (*report)["target_parts"] = input_surface.part_count;
+    (*report)["target_stitched_seams"] = input_surface.stitched_seams;
+    (*report)["target_filled_holes"] = input_surface.filled_holes;
+    if (envelope) {
+      (*report)["target_envelope"] = {{"vertices", envelope->V.rows()},
+                                      {"triangles", envelope->F.rows()},
+                                      {"cell_size", envelope->cell_size}};
+    }
     (*report)["refinements"] = {{"reference", reference_refinements}, {"target", target_refinements}};
   }
   return output;

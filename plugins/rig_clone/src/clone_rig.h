@@ -55,6 +55,9 @@ struct CloneOptions {
   // shape, and on a 100k-vertex target the fit takes 0.17 s instead of 0.5 s.
   // CesiumMan's own 3.3k vertices (2%) are too coarse: it is fitted refined.
   double base_fit_max_edge = 0.01;
+  // A target of two or more large pieces (each at least 5% of its faces) is
+  // cloned on one closed envelope around them (envelope_surface.h).
+  bool envelope_pieces = true;
   // Each joint found by the chords is fused with the joint carried by the
   // affine map that best fits its landmark_fit_count nearest landmark pairs,
   // weighted by their uncertainties: landmark_fit_sigma (a fraction of the

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <array>
+#include <functional>
 #include <map>
 
 #include <Eigen/LU>
@@ -468,4 +470,103 @@ TEST(CloneRig, ASeparateHeadWithItsOwnLandmarksTakesTheReferencesHeadWeights) {
 }
 
 }  // namespace
+
+// A character built of three overlapping open pieces, as game characters are:
+// a head, a shirt with the arms lying 4 mm out over the skin, and trousers,
+// each piece running 3% of the height past its seam under the next (SPEC.md's
+// inputs: they neither meet in a seam nor are separate parts to weight apart).
+// piece_source gets, per piece (primitive), each vertex's vertex in the whole.
+Scene OverlappingPieces(const Scene& whole, double neck_y, double waist_y, double band_m,
+                        std::vector<std::vector<uint32_t>>* piece_source) {
+  Scene pieces = whole;
+  const Primitive& body = whole.meshes[0].primitives[0];
+  const std::array<std::function<bool(double)>, 3> keeps = {
+      [&](double y) { return y > neck_y - band_m; }, [&](double y) { return y > waist_y - band_m && y < neck_y + band_m; },
+      [&](double y) { return y < waist_y + band_m; }};
+  const std::array<double, 3> offset_m = {0.0, 0.004, 0.0};
+  pieces.meshes[0].primitives.clear();
+  piece_source->assign(3, {});
+  for (int p = 0; p < 3; ++p) {
+    Primitive piece;
+    std::vector<int> remap(body.vertex_count(), -1);
+    for (size_t t = 0; t < body.triangle_count(); ++t) {
+      double y = 0;
+      for (int k = 0; k < 3; ++k) y += body.positions[body.indices[3 * t + k]][1] / 3.0;
+      if (!keeps[static_cast<size_t>(p)](y)) continue;
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t v = body.indices[3 * t + k];
+        if (remap[v] < 0) {
+          remap[v] = static_cast<int>(piece.positions.size());
+          const Float3& n = body.normals[v];
+          Float3 q = body.positions[v];
+          for (int c = 0; c < 3; ++c) q[c] += static_cast<float>(offset_m[static_cast<size_t>(p)] * n[c]);
+          piece.positions.push_back(q);
+          piece.normals.push_back(n);
+          (*piece_source)[static_cast<size_t>(p)].push_back(v);
+        }
+        piece.indices.push_back(static_cast<uint32_t>(remap[v]));
+      }
+    }
+    pieces.meshes[0].primitives.push_back(std::move(piece));
+  }
+  return pieces;
+}
+
+TEST(CloneRig, ACharacterInOverlappingPiecesIsClonedOnOneEnvelope) {
+  const std::string& folder = HeavyHumanoidFiles();
+  ASSERT_FALSE(folder.empty());
+  Loaded loaded;
+  const Scene reference = loaded.Read(folder + "/reference.gltf");
+  const Scene whole = loaded.Read(folder + "/heavy.obj");
+  ASSERT_FALSE(whole.meshes[0].primitives[0].normals.empty());
+  const json truth = json::parse(testing::ReadFileBytes(folder + "/heavy.truth.json"));
+  const double neck_y = truth["joints"].at("neck")[1].get<double>();
+  const double waist_y = truth["joints"].at("hips")[1].get<double>();
+  std::vector<std::vector<uint32_t>> piece_source;
+  const Scene pieces = OverlappingPieces(whole, neck_y, waist_y, 0.03 * truth["height_m"].get<double>(), &piece_source);
+  StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");
+  StatusOr<LandmarkSet> target_landmarks = ReadLandmarks(folder + "/heavy.landmarks.json");
+  ASSERT_TRUE(reference_landmarks.ok() && target_landmarks.ok());
+
+  plugin::Host host(nullptr);
+  json whole_report, pieces_report;
+  StatusOr<Scene> from_whole = CloneRig(reference, whole, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &whole_report);
+  StatusOr<Scene> from_pieces = CloneRig(reference, pieces, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &pieces_report);
+  ASSERT_TRUE(from_whole.ok()) << from_whole.status().message();
+  ASSERT_TRUE(from_pieces.ok()) << from_pieces.status().message();
+  EXPECT_EQ(pieces_report["target_parts"], 3);
+  ASSERT_TRUE(pieces_report.contains("target_envelope"));
+  EXPECT_EQ(pieces_report["foldovers"], 0);
+  EXPECT_TRUE(pieces_report["joints_outside_target"].empty());
+  ASSERT_TRUE(from_pieces->Validate().ok());
+  // The rig agrees with the whole body's clone: joints to 0.15% of the height,
+  // each piece vertex's weights with those of the body vertex it came from.
+  const JointScore whole_score = ScoreJoints(*from_whole, truth);
+  const JointScore pieces_score = ScoreJoints(*from_pieces, truth);
+  std::printf("joint error mean/max %% of height: whole %.3f/%.3f, pieces %.3f/%.3f\n", whole_score.mean, whole_score.max,
+              pieces_score.mean, pieces_score.max);
+  EXPECT_LT(pieces_score.mean, whole_score.mean + 0.15);
+  EXPECT_LT(pieces_score.max, whole_score.max + 0.3);
+  const Primitive& body = from_whole->meshes[0].primitives[0];
+  for (int p = 0; p < 3; ++p) {
+    const Primitive& piece = from_pieces->meshes[0].primitives[static_cast<size_t>(p)];
+    ASSERT_EQ(piece.vertex_count(), piece_source[static_cast<size_t>(p)].size());
+    double sum = 0;
+    for (size_t v = 0; v < piece.vertex_count(); ++v) {
+      const uint32_t source = piece_source[static_cast<size_t>(p)][v];
+      std::map<int, double> difference;
+      for (int k = 0; k < 4; ++k) {
+        difference[piece.joints[v][k]] += piece.weights[v][k];
+        difference[body.joints[source][k]] -= body.weights[source][k];
+      }
+      for (const auto& entry : difference) sum += 0.5 * std::fabs(entry.second);
+    }
+    const double mean = sum / static_cast<double>(piece.vertex_count());
+    std::printf("piece %d: %zu vertices, mean weight difference to the whole body's clone %.4f\n", p, piece.vertex_count(), mean);
+    EXPECT_LT(mean, 0.03) << "piece " << p;
+  }
+  const std::string output = testing::OutputPath("humanoid_heavy_in_pieces.glb");
+  ASSERT_TRUE(WriteSceneAtomically(loaded.registry, *from_pieces, output, {}, loaded.reporter).ok());
+}
+
 }  // namespace rigcook::clone
