@@ -264,6 +264,20 @@ Scores Score(const Scene& rigged, const Scene& truth_scene, const CaseTruth& tru
     sum += e;
     scores.animated_max = std::max(scores.animated_max, e);
   }
+  if (std::getenv("RIGCOOK_QUALITY_DEBUG") && !errors.empty()) {
+    // Mean animated error by the vertex's bind height, ten bands.
+    double low = 1e9, high = -1e9;
+    for (size_t v = 0; v < cloned.vertex_count(); ++v) low = std::min<double>(low, cloned.positions[v][1]), high = std::max<double>(high, cloned.positions[v][1]);
+    std::vector<double> band_sum(10, 0), band_count(10, 0);
+    for (size_t i = 0; i < errors.size(); ++i) {
+      const size_t v = i % cloned.vertex_count();
+      const int band = std::min(9, static_cast<int>(10 * (cloned.positions[v][1] - low) / std::max(1e-9, high - low)));
+      band_sum[static_cast<size_t>(band)] += errors[i], band_count[static_cast<size_t>(band)] += 1;
+    }
+    std::fprintf(stderr, "debug animated error by height band:");
+    for (int b = 0; b < 10; ++b) std::fprintf(stderr, " %.3f", band_count[static_cast<size_t>(b)] > 0 ? band_sum[static_cast<size_t>(b)] / band_count[static_cast<size_t>(b)] : 0.0);
+    std::fprintf(stderr, "\n");
+  }
   scores.animated_mean = errors.empty() ? 0 : sum / errors.size();
   scores.animated_p95 = Percentile(errors, 0.95);
   return scores;
