@@ -22,7 +22,7 @@ namespace rigcook::clone {
 struct RelaxationOptions {
   double effect_radius = 0.05;  // r, as a fraction of the domain's diameter
   double spring_exponent = 2.0;  // c
-  int max_sweeps = 500;
+  int max_sweeps = 60;
 };
 
 struct RelaxationResult {

@@ -18,7 +18,7 @@ constexpr int kMaxTested = 64;
 }  // namespace
 
 struct SurfaceClosestPoints::Impl {
-  static constexpr size_t kNeighbours = 6;
+  static constexpr size_t kNeighbours = 4;
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
   Eigen::MatrixXd face_normals;  // F by 3
@@ -54,7 +54,7 @@ SurfaceClosestPoints::SurfaceClosestPoints(const Eigen::MatrixXd& V, const Eigen
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     for (int k = 0; k < 3; ++k) impl.faces[static_cast<size_t>(count[static_cast<size_t>(F(f, k))]++)] = static_cast<int>(f);
   }
-  if (V.rows() > 0) impl.tree = std::make_unique<nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>>(3, std::cref(impl.V), 10);
+  if (V.rows() > 0) impl.tree = std::make_unique<nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>>(3, std::cref(impl.V), 16);
 }
 
 SurfaceClosestPoints::~SurfaceClosestPoints() = default;
