@@ -569,4 +569,69 @@ TEST(CloneRig, ACharacterInOverlappingPiecesIsClonedOnOneEnvelope) {
   ASSERT_TRUE(WriteSceneAtomically(loaded.registry, *from_pieces, output, {}, loaded.reporter).ok());
 }
 
+
+// A host that keeps the warnings it is given (not copyable: host points at abi).
+struct RecordingHost {
+  RecordingHost() = default;
+  RecordingHost(const RecordingHost&) = delete;
+  RecordingHost& operator=(const RecordingHost&) = delete;
+  std::vector<std::string> warnings;
+  rc_host abi = {RIGCOOK_PLUGIN_ABI_VERSION, this,
+                 [](void* context, int32_t severity, const char*, const char* object, const char* message) {
+                   if (severity == RC_SEVERITY_WARNING) {
+                     static_cast<RecordingHost*>(context)->warnings.push_back(std::string(object ? object : "") + ": " + message);
+                   }
+                 }};
+  plugin::Host host{&abi};
+};
+
+// SPEC.md's 6-anchor loop with the other silhouette landmarks left off it: the
+// ones the cut passes (shoulder tops, hip sides, outer ankles...) become
+// anchors of the loop, in order, instead of being dropped from the alignment,
+// and the report says what each landmark constrains.
+TEST(CloneRig, LandmarksNextToASparseLoopBecomeItsAnchors) {
+  const std::string& folder = HeavyHumanoidFiles();
+  ASSERT_FALSE(folder.empty());
+  Loaded loaded;
+  const Scene reference = loaded.Read(folder + "/reference.gltf");
+  const Scene target = loaded.Read(folder + "/heavy.obj");
+  StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");
+  StatusOr<LandmarkSet> target_landmarks = ReadLandmarks(folder + "/heavy.landmarks.json");
+  ASSERT_TRUE(reference_landmarks.ok() && target_landmarks.ok());
+  const std::vector<std::string> sparse_loop = {"head_top", "l_hand_tip", "l_toe", "crotch", "r_toe", "r_hand_tip"};
+  reference_landmarks->cuts = {sparse_loop};
+  target_landmarks->cuts = {sparse_loop};
+  for (const bool resolve : {false, true}) {
+    CloneOptions options;
+    options.correspondence.resolve_loop_landmarks = resolve;
+    RecordingHost host;
+    json report;
+    StatusOr<Scene> cloned = CloneRig(reference, target, *reference_landmarks, *target_landmarks, options, host.host, &report);
+    ASSERT_TRUE(cloned.ok()) << cloned.status().message();
+    const std::vector<std::string> loop = report["cut_loops"][0].get<std::vector<std::string>>();
+    size_t dropped = 0;
+    for (const std::string& warning : host.warnings) dropped += warning.find("not used for alignment") != std::string::npos;
+    if (!resolve) {
+      EXPECT_EQ(loop, sparse_loop);
+      EXPECT_GT(dropped, 0u) << "without resolution, landmarks next to the loop are dropped";
+      continue;
+    }
+    EXPECT_EQ(dropped, 0u) << "no landmark is dropped for lying next to the cut";
+    // The given anchors keep their order; the added ones sit between them.
+    std::vector<std::string> given_in_order;
+    for (const std::string& name : loop) {
+      if (std::find(sparse_loop.begin(), sparse_loop.end(), name) != sparse_loop.end()) given_in_order.push_back(name);
+    }
+    EXPECT_EQ(given_in_order, sparse_loop);
+    for (const char* name : {"l_shoulder_top", "r_shoulder_top", "l_hip_side", "r_hip_side", "l_ankle_outer", "r_ankle_outer"}) {
+      EXPECT_NE(std::find(loop.begin(), loop.end(), name), loop.end()) << name << " should join the loop";
+    }
+    for (const json& landmark : report["landmarks"]) {
+      const std::string role = landmark["constrains"].get<std::string>();
+      EXPECT_EQ(role.find("unused"), std::string::npos) << landmark["name"] << ": " << role;
+    }
+    EXPECT_EQ(report["foldovers"], 0);
+  }
+}
+
 }  // namespace rigcook::clone
