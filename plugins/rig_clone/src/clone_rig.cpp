@@ -543,6 +543,7 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
       timings["fit_reference"] = Since(fit_start);
       if (report != nullptr) {
         (*report)["reference_fit"] = {{"mean_distance_to_target", fitted_distance},
+                                      {"vertices", fit_level != nullptr ? fit_level->vertices : reference_surface.V.rows()},
                                       {"mean_distance_to_surface_before", fit.mean_distance_before},
                                       {"mean_distance_to_surface_after", fit.mean_distance_after},
                                       {"trusted_vertices", fit.trusted_vertices}};
