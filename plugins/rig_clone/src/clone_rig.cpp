@@ -583,7 +583,13 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
       RecordJoints(reference_surface, reference_caster, rig.positions, rig.bone_directions);
   LandmarkFit landmark_fit;
   landmark_fit.reference_points = &reference_points;
-  landmark_fit.target_points = &target_points;
+  // The target's landmarks where the user put them: on a target in pieces
+  // they lie on the pieces, not on the envelope their snapped points are on.
+  Eigen::MatrixXd given_target_points(static_cast<Eigen::Index>(ordered_target.landmarks.size()), 3);
+  for (size_t i = 0; i < ordered_target.landmarks.size(); ++i) {
+    given_target_points.row(static_cast<Eigen::Index>(i)) = ordered_target.landmarks[i].position.transpose();
+  }
+  landmark_fit.target_points = envelope ? &given_target_points : &target_points;
   landmark_fit.count = options.landmark_fit_count;
   landmark_fit.chord_sigma = options.landmark_fit_sigma * target_surface.diagonal;
   const std::vector<TransferredJoint> joints = TransferJoints(
