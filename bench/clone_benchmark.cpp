@@ -50,13 +50,26 @@ rigcook::clone::LandmarkSet Landmarks(const rigcook::Primitive& body, const rigc
 }
 
 std::string WriteLandmarks(const rigcook::clone::LandmarkSet& set, const std::string& path) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const auto& landmark : set.landmarks) {
-    list.push_back({{"name", landmark.name}, {"position", {landmark.position.x(), landmark.position.y(), landmark.position.z()}}});
-  }
-  const std::string text = nlohmann::json{{"landmarks", list}}.dump();
-  (void)rigcook::WriteFileBytes(path, text.data(), text.size());
+  std::string error;
+  rigcook::bench::WriteLandmarksFile(set, path, &error);
   return path;
+}
+
+// Clones as `rigcook clone` does on every iteration and puts the last run's
+// stage seconds into the counters; the report, or nullopt after a failure.
+std::optional<nlohmann::json> RunClone(benchmark::State& state, const rigcook::CloneRequest& request) {
+  rigcook::Reporter reporter;
+  for (auto _ : state) {
+    const rigcook::Status status = rigcook::Clone(Registry(), request, reporter);
+    if (!status.ok()) {
+      state.SkipWithError(status.message().c_str());
+      return std::nullopt;
+    }
+  }
+  std::vector<uint8_t> bytes = *rigcook::ReadFileBytes(request.report);
+  nlohmann::json report = nlohmann::json::parse(bytes.begin(), bytes.end());
+  for (const auto& [stage, seconds] : report["seconds"].items()) state.counters[stage + "_ms"] = seconds.get<double>() * 1e3;
+  return report;
 }
 
 void CloneEndToEnd(benchmark::State& state) {
@@ -73,16 +86,7 @@ void CloneEndToEnd(benchmark::State& state) {
   request.target_landmarks = WriteLandmarks(Landmarks(body, rigcook::ComputeWorldMatrices(*scene)[1]), Scratch("target.landmarks.json"));
   request.output = Scratch("clone.glb");
   request.report = Scratch("clone.report.json");
-  for (auto _ : state) {
-    const rigcook::Status status = rigcook::Clone(Registry(), request, reporter);
-    if (!status.ok()) {
-      state.SkipWithError(status.message().c_str());
-      return;
-    }
-  }
-  std::vector<uint8_t> bytes = *rigcook::ReadFileBytes(request.report);
-  const nlohmann::json report = nlohmann::json::parse(bytes.begin(), bytes.end());
-  for (const auto& [stage, seconds] : report["seconds"].items()) state.counters[stage + "_ms"] = seconds.get<double>() * 1e3;
+  RunClone(state, request);
 }
 
 BENCHMARK(CloneEndToEnd)->Unit(benchmark::kMillisecond)->MinTime(2.0);
@@ -95,7 +99,6 @@ void CloneRealBody100k(benchmark::State& state) {
     state.SkipWithError(("the real-like body could not be written: " + error).c_str());
     return;
   }
-  rigcook::Reporter reporter;
   rigcook::CloneRequest request;
   request.reference = CesiumMan();
   request.target = body->obj_path;
@@ -103,18 +106,10 @@ void CloneRealBody100k(benchmark::State& state) {
   request.target_landmarks = body->landmarks_path;
   request.output = Scratch("arnaud_100k.glb");
   request.report = Scratch("arnaud_100k.report.json");
-  for (auto _ : state) {
-    const rigcook::Status status = rigcook::Clone(Registry(), request, reporter);
-    if (!status.ok()) {
-      state.SkipWithError(status.message().c_str());
-      return;
-    }
-  }
-  std::vector<uint8_t> bytes = *rigcook::ReadFileBytes(request.report);
-  const nlohmann::json report = nlohmann::json::parse(bytes.begin(), bytes.end());
+  const std::optional<nlohmann::json> report = RunClone(state, request);
+  if (!report) return;
   state.counters["vertices"] = body->vertices;
-  state.counters["foldovers"] = report["foldovers"].get<double>();
-  for (const auto& [stage, seconds] : report["seconds"].items()) state.counters[stage + "_ms"] = seconds.get<double>() * 1e3;
+  state.counters["foldovers"] = (*report)["foldovers"].get<double>();
 }
 
 BENCHMARK(CloneRealBody100k)->Unit(benchmark::kMillisecond)->Iterations(3);

@@ -42,6 +42,20 @@ Eigen::MatrixXi Faces(const Primitive& primitive) {
   return F;
 }
 
+// Bind-pose joint positions of a skin (the translations of the inverse bind
+// matrices' inverses), in skin order.
+std::vector<Eigen::Vector3d> BindJoints(const Skin& skin) {
+  std::vector<Eigen::Vector3d> joints;
+  for (const Matrix4& inverse_bind : skin.inverse_bind_matrices) {
+    Eigen::Matrix4d m;
+    for (int c = 0; c < 4; ++c) {
+      for (int r = 0; r < 4; ++r) m(r, c) = inverse_bind[4 * c + r];
+    }
+    joints.push_back(m.inverse().block<3, 1>(0, 3));
+  }
+  return joints;
+}
+
 // One OpenMesh body from V, F with equal positions merged (arnaud's UV seams).
 OpenMeshBody Welded(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   OpenMeshBody mesh;
@@ -111,17 +125,9 @@ bool WriteCesiumLandmarks(const std::string& path, std::string* error) {
     return false;
   }
   const Primitive& body = cesium->meshes[0].primitives[0];
-  std::vector<Eigen::Vector3d> joints;
-  for (const Matrix4& inverse_bind : cesium->skins[0].inverse_bind_matrices) {
-    Eigen::Matrix4d m;
-    for (int c = 0; c < 4; ++c) {
-      for (int r = 0; r < 4; ++r) m(r, c) = inverse_bind[4 * c + r];
-    }
-    joints.push_back(m.inverse().block<3, 1>(0, 3));
-  }
   const AnatomicalFrame frame{Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX()};
   const std::optional<clone::LandmarkSet> set = PlaceAnatomicalLandmarks(
-      Positions(body), Faces(body), JointsByRole(CesiumRoles(), joints), frame, true, path, error);
+      Positions(body), Faces(body), JointsByRole(CesiumRoles(), BindJoints(cesium->skins[0])), frame, true, path, error);
   return set && WriteLandmarksFile(*set, path, error);
 }
 
@@ -160,15 +166,7 @@ std::optional<RealBody> WriteRealBody(const std::string& folder, std::string* er
   Eigen::MatrixXi body_F(static_cast<Eigen::Index>(F.size()), 3);
   for (size_t v = 0; v < V.size(); ++v) body_V.row(static_cast<Eigen::Index>(v)) = V[v].transpose();
   for (size_t f = 0; f < F.size(); ++f) body_F.row(static_cast<Eigen::Index>(f)) = F[f].transpose();
-  std::vector<Eigen::Vector3d> joints;
-  for (const Matrix4& inverse_bind : arnaud->skins[0].inverse_bind_matrices) {
-    Eigen::Matrix4d m;
-    for (int c = 0; c < 4; ++c) {
-      for (int r = 0; r < 4; ++r) m(r, c) = inverse_bind[4 * c + r];
-    }
-    joints.push_back(m.inverse().block<3, 1>(0, 3));
-  }
-  const AnatomicalJoints anatomical = JointsByRole(*roles, joints);
+  const AnatomicalJoints anatomical = JointsByRole(*roles, BindJoints(arnaud->skins[0]));
   RealBody body;
   body.landmarks_path = folder + "/arnaud_100k.landmarks.json";
   const std::optional<clone::LandmarkSet> landmarks =
