@@ -1,9 +1,9 @@
 #include "anatomical_landmarks.h"
 
-#include <cctype>
 #include <cmath>
 #include <limits>
 
+#include "bench_scene.h"
 #include "geometry/ray_caster.h"
 
 namespace rigcook::bench {
@@ -76,38 +76,44 @@ JointRoles CesiumRoles() {
   return roles;
 }
 
-std::optional<JointRoles> ArnaudRoles(const Scene& arnaud) {
-  if (arnaud.skins.empty()) return std::nullopt;
-  const Skin& skin = arnaud.skins[0];
-  auto lower = [](std::string text) {
-    for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return text;
-  };
-  bool missing = false;
+const RoleNames& HumanoidRoleNames() {
+  static const RoleNames names = {"hips", "spine", "chest", "neck", "head", {"l_", "r_"},
+                                  "shoulder", "elbow", "wrist", "hip", "knee", "ankle"};
+  return names;
+}
+
+const RoleNames& ArnaudRoleNames() {
+  static const RoleNames names = {"Pelvis", "Spine1", "Spine3", "Neck", "Head", {"Left", "Right"},
+                                  "Arm", "ForeArm", "Hand", "UpLeg", "Leg", "Foot"};
+  return names;
+}
+
+std::optional<JointRoles> RolesByName(const Scene& scene, const RoleNames& names, std::string* missing) {
+  bool complete = true;
   auto named = [&](const std::string& name) {
-    for (size_t j = 0; j < skin.joints.size(); ++j) {
-      if (lower(arnaud.nodes[static_cast<size_t>(skin.joints[j])].name) == lower(name)) return static_cast<int>(j);
+    const int joint = SkinJointNamed(scene, name);
+    if (joint < 0 && complete) {
+      complete = false;
+      if (missing != nullptr) *missing = name;
     }
-    missing = true;
-    return -1;
+    return joint;
   };
   JointRoles roles;
-  roles.hips = named("Pelvis");
-  roles.spine = named("Spine1");
-  roles.chest = named("Spine3");
-  roles.neck = named("Neck");
-  roles.head = named("Head");
-  const char* sides[2] = {"Left", "Right"};
+  roles.hips = named(names.hips);
+  roles.spine = named(names.spine);
+  roles.chest = named(names.chest);
+  roles.neck = named(names.neck);
+  roles.head = named(names.head);
   for (int side = 0; side < 2; ++side) {
-    const std::string prefix = sides[side];
-    roles.shoulder[side] = named(prefix + "Arm");
-    roles.elbow[side] = named(prefix + "ForeArm");
-    roles.wrist[side] = named(prefix + "Hand");
-    roles.upper_leg[side] = named(prefix + "UpLeg");
-    roles.knee[side] = named(prefix + "Leg");
-    roles.ankle[side] = named(prefix + "Foot");
+    const std::string& prefix = names.side_prefix[side];
+    roles.shoulder[side] = named(prefix + names.shoulder);
+    roles.elbow[side] = named(prefix + names.elbow);
+    roles.wrist[side] = named(prefix + names.wrist);
+    roles.upper_leg[side] = named(prefix + names.upper_leg);
+    roles.knee[side] = named(prefix + names.knee);
+    roles.ankle[side] = named(prefix + names.ankle);
   }
-  if (missing) return std::nullopt;
+  if (!complete) return std::nullopt;
   return roles;
 }
 

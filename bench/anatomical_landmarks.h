@@ -42,10 +42,22 @@ AnatomicalJoints JointsByRole(const JointRoles& roles, const std::vector<Eigen::
 
 // CesiumMan's unnamed joints (identified by their bind positions and parents).
 JointRoles CesiumRoles();
-// arnaud's, by its artist's names (Pelvis, Spine1, Spine3, Neck, Head,
-// LeftArm, LeftForeArm, LeftHand, LeftUpLeg, LeftLeg, LeftFoot and the
-// right side's), ignoring case; nullopt when one is missing.
-std::optional<JointRoles> ArnaudRoles(const Scene& arnaud);
+
+// A skeleton's joint names by role: the trunk's, then each limb joint's name
+// after the side's prefix ([0] left, [1] right).
+struct RoleNames {
+  std::string hips, spine, chest, neck, head;
+  std::string side_prefix[2];
+  std::string shoulder, elbow, wrist, upper_leg, knee, ankle;
+};
+// The procedural humanoid's (hips, ..., l_shoulder, l_elbow, l_wrist, l_hip, l_knee, l_ankle).
+const RoleNames& HumanoidRoleNames();
+// arnaud's artist's (Pelvis, Spine1, Spine3, Neck, Head, LeftArm, LeftForeArm,
+// LeftHand, LeftUpLeg, LeftLeg, LeftFoot and the right side's).
+const RoleNames& ArnaudRoleNames();
+// The roles of the scene's first skin by those names, ignoring case; nullopt
+// (with the first name missing in *missing) when one is absent.
+std::optional<JointRoles> RolesByName(const Scene& scene, const RoleNames& names, std::string* missing = nullptr);
 
 // The body's axes in the mesh's space: unit vectors, up, its left, its front.
 struct AnatomicalFrame {

@@ -61,11 +61,16 @@
 #include "geometry/closest_point.h"
 #include "geometry/ray_caster.h"
 #include "anatomical_landmarks.h"
+#include "bench_scene.h"
 #include "remesh_surface.h"
 
 namespace {
 
 using Json = nlohmann::json;
+using rigcook::bench::BindJointPositions;
+using rigcook::bench::FacesOf;
+using rigcook::bench::PositionsOf;
+using rigcook::bench::SkinJointNamed;
 using rigcook::Scene;
 using rigcook::clone::ClosestPointOnTriangle;
 
@@ -325,39 +330,25 @@ double HipHeight(const Eigen::Vector3d& hips, const Eigen::MatrixXd& positions, 
   return hips[up_axis] - positions.col(up_axis).minCoeff();
 }
 
-Eigen::MatrixXd PositionsOf(const rigcook::Primitive& primitive) {
-  Eigen::MatrixXd positions(static_cast<Eigen::Index>(primitive.vertex_count()), 3);
-  for (size_t v = 0; v < primitive.vertex_count(); ++v) {
-    for (int k = 0; k < 3; ++k) positions(static_cast<Eigen::Index>(v), k) = primitive.positions[v][k];
-  }
-  return positions;
-}
 
-// Bind-pose joint positions of a skin: the translation of each inverse bind
-// matrix's full inverse (the matrices may hold scale), in skin order.
-std::vector<Eigen::Vector3d> BindJointPositions(const rigcook::Skin& skin) {
-  std::vector<Eigen::Vector3d> positions;
-  for (const rigcook::Matrix4& inverse_bind : skin.inverse_bind_matrices) {
-    positions.push_back(rigcook::clone::ToEigen(inverse_bind).inverse().block<3, 1>(0, 3));
+
+// The affine map that best fits the landmark pairs (the baseline's alignment).
+PointMap AffineLandmarkMap(const rigcook::clone::LandmarkSet& from, const rigcook::clone::LandmarkSet& to) {
+  const size_t count = from.landmarks.size();
+  Eigen::MatrixXd design(static_cast<Eigen::Index>(count), 4), goal(static_cast<Eigen::Index>(count), 3);
+  for (size_t i = 0; i < count; ++i) {
+    const Eigen::Vector3d& p = from.landmarks[i].position;
+    design.row(static_cast<Eigen::Index>(i)) << p.x(), p.y(), p.z(), 1;
+    goal.row(static_cast<Eigen::Index>(i)) = to.landmarks[static_cast<size_t>(to.IndexOf(from.landmarks[i].name))].position.transpose();
   }
-  return positions;
+  const Eigen::MatrixXd affine = design.colPivHouseholderQr().solve(goal);
+  return [affine](const Eigen::Vector3d& p) -> Eigen::Vector3d { return (Eigen::RowVector4d(p.x(), p.y(), p.z(), 1) * affine).transpose(); };
 }
 
 // The closest-point baseline: affine landmark fit, then closest-point weights.
 Scene Baseline(const Scene& reference, const Scene& target, const rigcook::clone::LandmarkSet& reference_landmarks,
                const rigcook::clone::LandmarkSet& target_landmarks, const rigcook::clone::RigPlacement& cloned_placement) {
-  const size_t count = reference_landmarks.landmarks.size();
-  Eigen::MatrixXd design(static_cast<Eigen::Index>(count), 4), goal(static_cast<Eigen::Index>(count), 3);
-  for (size_t i = 0; i < count; ++i) {
-    const auto& from = reference_landmarks.landmarks[i].position;
-    const auto& to = target_landmarks.landmarks[target_landmarks.IndexOf(reference_landmarks.landmarks[i].name)].position;
-    design.row(static_cast<Eigen::Index>(i)) << from.x(), from.y(), from.z(), 1;
-    goal.row(static_cast<Eigen::Index>(i)) = to.transpose();
-  }
-  const Eigen::MatrixXd affine = design.colPivHouseholderQr().solve(goal);  // 4 by 3
-  auto apply = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d {
-    return (Eigen::RowVector4d(p.x(), p.y(), p.z(), 1) * affine).transpose();
-  };
+  const PointMap apply = AffineLandmarkMap(reference_landmarks, target_landmarks);
   const rigcook::Primitive& body = reference.meshes[0].primitives[0];
   Eigen::MatrixXd aligned(static_cast<Eigen::Index>(body.vertex_count()), 3);
   for (size_t v = 0; v < body.vertex_count(); ++v) {
@@ -550,13 +541,6 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
   return result;
 }
 
-Eigen::MatrixXi FacesOf(const rigcook::Primitive& primitive) {
-  Eigen::MatrixXi F(static_cast<Eigen::Index>(primitive.triangle_count()), 3);
-  for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    for (int k = 0; k < 3; ++k) F(t, k) = static_cast<int>(primitive.indices[3 * static_cast<size_t>(t) + k]);
-  }
-  return F;
-}
 
 // The reference's and the target's landmarks in a layout (LayoutNames());
 // nullopt, after printing why, when a landmark cannot be placed.
@@ -854,32 +838,8 @@ struct ArnaudResult {
   std::vector<LimbJointError> joints;
 };
 
-// The index of a skin joint by name, ignoring case (arnaud spells "Lefthand"); -1 when absent.
-int SkinJointNamed(const Scene& scene, const std::string& name) {
-  auto lower = [](std::string s) {
-    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-  };
-  const rigcook::Skin& skin = scene.skins[0];
-  for (size_t j = 0; j < skin.joints.size(); ++j) {
-    if (lower(scene.nodes[skin.joints[j]].name) == lower(name)) return static_cast<int>(j);
-  }
-  return -1;
-}
 
 // CesiumMan cloned onto arnaud with its rig stripped; limb joints against the artist's.
-// The affine map that best fits the landmark pairs (the baseline's alignment).
-PointMap AffineLandmarkMap(const rigcook::clone::LandmarkSet& from, const rigcook::clone::LandmarkSet& to) {
-  const size_t count = from.landmarks.size();
-  Eigen::MatrixXd design(static_cast<Eigen::Index>(count), 4), goal(static_cast<Eigen::Index>(count), 3);
-  for (size_t i = 0; i < count; ++i) {
-    const Eigen::Vector3d& p = from.landmarks[i].position;
-    design.row(static_cast<Eigen::Index>(i)) << p.x(), p.y(), p.z(), 1;
-    goal.row(static_cast<Eigen::Index>(i)) = to.landmarks[static_cast<size_t>(to.IndexOf(from.landmarks[i].name))].position.transpose();
-  }
-  const Eigen::MatrixXd affine = design.colPivHouseholderQr().solve(goal);
-  return [affine](const Eigen::Vector3d& p) -> Eigen::Vector3d { return (Eigen::RowVector4d(p.x(), p.y(), p.z(), 1) * affine).transpose(); };
-}
 
 ArnaudResult CesiumOntoArnaudCase(const ReferenceCharacter& cesium, const Scene& arnaud,
                                   const rigcook::clone::LandmarkSet& reference_landmarks,
@@ -1043,33 +1003,6 @@ void PrintTables(const std::vector<CaseResult>& results, int reference_vertices)
   std::printf("\ncases meeting every target: %d of %d\n", met, cases);
 }
 
-// The procedural humanoid's joints by role, by name.
-rigcook::bench::JointRoles HumanoidRoles(const Scene& scene) {
-  const rigcook::Skin& skin = scene.skins[0];
-  auto named = [&](const std::string& name) {
-    for (size_t j = 0; j < skin.joints.size(); ++j) {
-      if (scene.nodes[skin.joints[j]].name == name) return static_cast<int>(j);
-    }
-    std::fprintf(stderr, "quality: the humanoid reference has no joint %s\n", name.c_str());
-    std::exit(1);
-  };
-  rigcook::bench::JointRoles roles;
-  roles.hips = named("hips");
-  roles.spine = named("spine");
-  roles.chest = named("chest");
-  roles.neck = named("neck");
-  roles.head = named("head");
-  for (int side = 0; side < 2; ++side) {
-    const std::string prefix = side == 0 ? "l_" : "r_";
-    roles.shoulder[side] = named(prefix + "shoulder");
-    roles.elbow[side] = named(prefix + "elbow");
-    roles.wrist[side] = named(prefix + "wrist");
-    roles.upper_leg[side] = named(prefix + "hip");
-    roles.knee[side] = named(prefix + "knee");
-    roles.ankle[side] = named(prefix + "ankle");
-  }
-  return roles;
-}
 
 // The reference's own anatomical landmarks (with the loop), from its mesh and bind joints.
 bool MarkAnatomically(ReferenceCharacter* reference, const std::string& file) {
@@ -1305,7 +1238,14 @@ int main(int argc, char** argv) {
   const Eigen::MatrixXd reference_positions = PositionsOf(humanoid.scene.meshes[0].primitives[0]);
   humanoid.hip_height = HipHeight(BindJointPositions(humanoid.scene.skins[0])[0], reference_positions, humanoid.up_axis);
 
-  humanoid.roles = HumanoidRoles(humanoid.scene);
+  std::string missing_joint;
+  const std::optional<rigcook::bench::JointRoles> humanoid_roles =
+      rigcook::bench::RolesByName(humanoid.scene, rigcook::bench::HumanoidRoleNames(), &missing_joint);
+  if (!humanoid_roles) {
+    std::fprintf(stderr, "quality: the humanoid reference has no joint %s\n", missing_joint.c_str());
+    return 1;
+  }
+  humanoid.roles = *humanoid_roles;
   if (!MarkAnatomically(&humanoid, "reference.anatomical.landmarks.json")) return 1;
 
   std::vector<CaseInput> inputs;
@@ -1389,8 +1329,9 @@ int main(int argc, char** argv) {
       // The sparse layout placed by anatomical rules from arnaud's artist joints.
       const rigcook::Primitive& skinned = arnaud.meshes[0].primitives[0];
       std::string placement_error = "its joints are not named as expected";
-      const std::optional<rigcook::clone::LandmarkSet> arnaud_landmarks = !rigcook::bench::ArnaudRoles(arnaud) ? std::nullopt : rigcook::bench::PlaceAnatomicalLandmarks(
-          PositionsOf(skinned), FacesOf(skinned), rigcook::bench::JointsByRole(*rigcook::bench::ArnaudRoles(arnaud), BindJointPositions(arnaud.skins[0])),
+      const std::optional<rigcook::bench::JointRoles> arnaud_roles = rigcook::bench::RolesByName(arnaud, rigcook::bench::ArnaudRoleNames());
+      const std::optional<rigcook::clone::LandmarkSet> arnaud_landmarks = !arnaud_roles ? std::nullopt : rigcook::bench::PlaceAnatomicalLandmarks(
+          PositionsOf(skinned), FacesOf(skinned), rigcook::bench::JointsByRole(*arnaud_roles, BindJointPositions(arnaud.skins[0])),
           rigcook::bench::AnatomicalFrame{}, true, "arnaud.anatomical.landmarks.json", &placement_error);
       if (!arnaud_landmarks) {
         std::fprintf(stderr, "quality: arnaud: the sparse layout cannot be placed: %s\n", placement_error.c_str());

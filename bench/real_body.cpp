@@ -3,7 +3,6 @@
 #include <cmath>
 #include <map>
 
-#include <Eigen/LU>
 // OpenMesh's property containers trip GCC 12's -Wmaybe-uninitialized where
 // this file instantiates them (a false positive inside the library).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -12,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "anatomical_landmarks.h"
+#include "bench_scene.h"
 #include "bench_support.h"
 #include "rigcook/file_io.h"
 #include "rigcook/pipeline.h"
@@ -26,35 +26,8 @@ constexpr double kEyeRadius_m = 0.012;
 
 std::string Arnaud() { return std::string(RIGCOOK_BENCH_SHARED_DIR) + "/assets/pab/arnaud.glb"; }
 
-Eigen::MatrixXd Positions(const Primitive& primitive) {
-  Eigen::MatrixXd V(static_cast<Eigen::Index>(primitive.vertex_count()), 3);
-  for (size_t v = 0; v < primitive.vertex_count(); ++v) {
-    for (int k = 0; k < 3; ++k) V(static_cast<Eigen::Index>(v), k) = primitive.positions[v][k];
-  }
-  return V;
-}
 
-Eigen::MatrixXi Faces(const Primitive& primitive) {
-  Eigen::MatrixXi F(static_cast<Eigen::Index>(primitive.triangle_count()), 3);
-  for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    for (int k = 0; k < 3; ++k) F(t, k) = static_cast<int>(primitive.indices[3 * static_cast<size_t>(t) + k]);
-  }
-  return F;
-}
 
-// Bind-pose joint positions of a skin (the translations of the inverse bind
-// matrices' inverses), in skin order.
-std::vector<Eigen::Vector3d> BindJoints(const Skin& skin) {
-  std::vector<Eigen::Vector3d> joints;
-  for (const Matrix4& inverse_bind : skin.inverse_bind_matrices) {
-    Eigen::Matrix4d m;
-    for (int c = 0; c < 4; ++c) {
-      for (int r = 0; r < 4; ++r) m(r, c) = inverse_bind[4 * c + r];
-    }
-    joints.push_back(m.inverse().block<3, 1>(0, 3));
-  }
-  return joints;
-}
 
 // One OpenMesh body from V, F with equal positions merged (arnaud's UV seams).
 OpenMeshBody Welded(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
@@ -127,7 +100,7 @@ bool WriteCesiumLandmarks(const std::string& path, std::string* error) {
   const Primitive& body = cesium->meshes[0].primitives[0];
   const AnatomicalFrame frame{Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX()};
   const std::optional<clone::LandmarkSet> set = PlaceAnatomicalLandmarks(
-      Positions(body), Faces(body), JointsByRole(CesiumRoles(), BindJoints(cesium->skins[0])), frame, true, path, error);
+      PositionsOf(body), FacesOf(body), JointsByRole(CesiumRoles(), BindJointPositions(cesium->skins[0])), frame, true, path, error);
   return set && WriteLandmarksFile(*set, path, error);
 }
 
@@ -138,14 +111,14 @@ std::optional<RealBody> WriteRealBody(const std::string& folder, std::string* er
     if (error != nullptr) *error = arnaud.status().message();
     return std::nullopt;
   }
-  const std::optional<JointRoles> roles = ArnaudRoles(*arnaud);
+  const std::optional<JointRoles> roles = RolesByName(*arnaud, ArnaudRoleNames());
   if (!roles) {
     if (error != nullptr) *error = "arnaud's joints are not named as expected";
     return std::nullopt;
   }
   // Bind space is arnaud's world space (its joints' world times inverse bind is the identity).
   const Primitive& skinned = arnaud->meshes[0].primitives[0];
-  OpenMeshBody mesh = Welded(Positions(skinned), Faces(skinned));
+  OpenMeshBody mesh = Welded(PositionsOf(skinned), FacesOf(skinned));
   OpenMesh::Subdivider::Uniform::Sqrt3T<OpenMeshBody> sqrt3;
   sqrt3.attach(mesh);
   sqrt3(kSubdivisionRounds);
@@ -166,7 +139,7 @@ std::optional<RealBody> WriteRealBody(const std::string& folder, std::string* er
   Eigen::MatrixXi body_F(static_cast<Eigen::Index>(F.size()), 3);
   for (size_t v = 0; v < V.size(); ++v) body_V.row(static_cast<Eigen::Index>(v)) = V[v].transpose();
   for (size_t f = 0; f < F.size(); ++f) body_F.row(static_cast<Eigen::Index>(f)) = F[f].transpose();
-  const AnatomicalJoints anatomical = JointsByRole(*roles, BindJoints(arnaud->skins[0]));
+  const AnatomicalJoints anatomical = JointsByRole(*roles, BindJointPositions(arnaud->skins[0]));
   RealBody body;
   body.landmarks_path = folder + "/arnaud_100k.landmarks.json";
   const std::optional<clone::LandmarkSet> landmarks =

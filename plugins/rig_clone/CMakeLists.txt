@@ -25,6 +25,7 @@ add_library(rigcook_rig_clone_core STATIC
   src/geometry/subdivide_midpoints.cpp
   src/geometry/surface_closest_points.cpp
   src/geometry/surface_topology.cpp
+  src/geometry/vertex_normals.cpp
   src/geometry/weld_vertices.cpp)
 target_include_directories(rigcook_rig_clone_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_link_libraries(rigcook_rig_clone_core

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <optional>
 
 #include <Eigen/Geometry>
@@ -15,13 +14,10 @@
 #include "character_surface.h"
 #include "geometry/envelope_surface.h"
 #include "geometry/fit_surface.h"
-#include "geometry/mesh_connectivity.h"
-#include "geometry/surface_topology.h"
 #include "geometry/landmark_warp.h"
 #include "geometry/ray_caster.h"
 #include "geometry/surface_closest_points.h"
 #include "rig_math.h"
-#include "rigcook/mesh_repair.h"
 #include "transfer_joints.h"
 #include "transfer_weights.h"
 
@@ -199,12 +195,12 @@ struct SurfaceLevel {
 // displacement of its parents, and the landmark vertices are then placed on
 // their targets. The refined surface has four or sixteen times the vertices
 // and no more shape to fit than its parents.
-SurfaceFitResult FitRefinedSurface(const CharacterSurface& target, const Eigen::MatrixXi& base_F, Eigen::Index base_vertices,
+SurfaceFitResult FitRefinedSurface(const SurfaceClosestPoints& target, const Eigen::MatrixXi& base_F, Eigen::Index base_vertices,
                                    const std::vector<InsertedVertex>& inserted, const std::vector<int>& pinned,
                                    const Eigen::MatrixXd& pinned_positions, const SurfaceFitOptions& options,
                                    Eigen::MatrixXd* V) {
   Eigen::MatrixXd base = V->topRows(base_vertices);
-  const SurfaceFitResult result = FitSurface(target.V, target.F, base_F, {}, Eigen::MatrixXd(0, 3), options, &base);
+  const SurfaceFitResult result = FitSurface(target, base_F, {}, Eigen::MatrixXd(0, 3), options, &base);
   Eigen::MatrixXd displacement = Eigen::MatrixXd::Zero(V->rows(), 3);
   displacement.topRows(base_vertices) = base - V->topRows(base_vertices);
   for (const InsertedVertex& vertex : inserted) {
@@ -251,32 +247,18 @@ constexpr double kOnSurfaceFraction = 0.01;
 // Midpoint subdivisions of either surface at most (each quadruples its faces).
 constexpr int kMaxRefinements = 3;
 
-// Mean distance from each row of a point set to the nearest vertex of a
-// surface, the vertices' k-d tree built once for every set measured.
-class DistanceToVertices {
- public:
-  explicit DistanceToVertices(const Eigen::MatrixXd& V) : tree_(3, std::cref(V), 10) {}
+// Mean distance from the rows of a point set to the nearest vertex of a
+// surface, over every stride-th point, at most kDistanceSamples of them (the
+// mean only decides whether the reference lies on the target).
+constexpr Eigen::Index kDistanceSamples = 20000;
 
-  // Over every stride-th point at most kSamples of them (the mean only
-  // decides whether the reference lies on the target).
-  double Mean(const Eigen::MatrixXd& points) const {
-    const Eigen::Index stride = std::max<Eigen::Index>(1, points.rows() / kSamples);
-    double sum = 0;
-    Eigen::Index count = 0;
-    for (Eigen::Index i = 0; i < points.rows(); i += stride, ++count) {
-      const Eigen::Vector3d query = points.row(i).transpose();
-      Eigen::Index nearest = 0;
-      double distance_squared = 0;
-      tree_.query(query.data(), 1, &nearest, &distance_squared);
-      sum += std::sqrt(distance_squared);
-    }
-    return count > 0 ? sum / static_cast<double>(count) : 0.0;
-  }
-
- private:
-  static constexpr Eigen::Index kSamples = 20000;
-  nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd> tree_;
-};
+double MeanDistanceToVertices(const SurfaceClosestPoints& surface, const Eigen::MatrixXd& points) {
+  const Eigen::Index stride = std::max<Eigen::Index>(1, points.rows() / kDistanceSamples);
+  double sum = 0;
+  Eigen::Index count = 0;
+  for (Eigen::Index i = 0; i < points.rows(); i += stride, ++count) sum += surface.NearestVertexDistance(points.row(i).transpose());
+  return count > 0 ? sum / static_cast<double>(count) : 0.0;
+}
 
 // A piece is large when it holds at least this fraction of the target's faces.
 constexpr double kLargePieceFraction = 0.05;
@@ -285,7 +267,6 @@ constexpr double kLargePieceFraction = 0.05;
 // lifted 6 cm off the neck) stays separate. The scales are tried in turn.
 constexpr double kEnvelopeCellFraction = 0.004;
 constexpr double kEnvelopeCellScales[] = {1.0, 1.25, 0.8, 1.5};
-constexpr double kEnvelopeMaxCellFraction = 0.01;
 // Envelope components smaller than this fraction of its faces (an eye in
 // front of the face) are left out; the vertices around them project onto the body.
 constexpr double kEnvelopeMinComponentFraction = 0.05;
@@ -302,8 +283,8 @@ bool HasLargePieces(const CharacterSurface& surface) {
   return std::count_if(faces.begin(), faces.end(), [&](int n) { return n >= kLargePieceFraction * total; }) >= 2;
 }
 
-// The envelope's largest connected part, or nullopt (with a warning) when the
-// pieces enclose no single body (a head floating well off the neck).
+// The envelope of the pieces, or nullopt (with a warning) when they enclose
+// no single body (a head floating well off the neck).
 std::optional<Envelope> EnvelopeFor(const CharacterSurface& surface, const std::string& file, plugin::Host& host) {
   // A crease finer than the cells (an armpit under a sleeve) can leave a
   // handle through the envelope, which no cut makes a disk: the next cell
@@ -311,6 +292,7 @@ std::optional<Envelope> EnvelopeFor(const CharacterSurface& surface, const std::
   std::string error;
   std::optional<Envelope> envelope;
   EnvelopeOptions options;
+  options.min_component_fraction = kEnvelopeMinComponentFraction;
   for (const double scale : kEnvelopeCellScales) {
     options.cell_size = scale * kEnvelopeCellFraction * surface.diagonal;
     envelope = EnvelopeOfPieces(surface.welded.V, surface.welded.F, options, &error);
@@ -324,46 +306,16 @@ std::optional<Envelope> EnvelopeFor(const CharacterSurface& surface, const std::
     host.Warn(file, "mesh", "the envelope of its pieces has handles at every cell size tried; cloned as separate parts");
     return std::nullopt;
   }
-  // Keep the components of at least kEnvelopeMinComponentFraction of the faces.
-  const MeshConnectivity connectivity(static_cast<int>(envelope->V.rows()), envelope->F);
-  int components = 0;
-  const std::vector<int> component = FaceComponents(connectivity, envelope->F, &components);
-  std::vector<int> faces(static_cast<size_t>(components), 0);
-  for (int c : component) ++faces[static_cast<size_t>(c)];
-  std::vector<int> kept;
-  for (int c = 0; c < components; ++c) {
-    if (faces[static_cast<size_t>(c)] >= kEnvelopeMinComponentFraction * static_cast<double>(envelope->F.rows())) kept.push_back(c);
-  }
-  if (kept.size() != 1) {
-    host.Warn(file, "mesh", "its " + std::to_string(kept.size()) +
+  if (envelope->components != 1) {
+    host.Warn(file, "mesh", "its " + std::to_string(envelope->components) +
                                 " large pieces do not enclose one body (they lie more than a cell of " +
                                 std::to_string(options.cell_size) + " apart); cloned as separate parts");
     return std::nullopt;
   }
-  std::vector<int> new_index(static_cast<size_t>(envelope->V.rows()), -1);
-  std::vector<Eigen::Vector3i> kept_faces;
-  for (Eigen::Index f = 0; f < envelope->F.rows(); ++f) {
-    if (component[static_cast<size_t>(f)] == kept[0]) kept_faces.push_back(envelope->F.row(f).transpose());
-  }
-  Envelope single;
-  single.cell_size = envelope->cell_size;
-  single.components = 1;
-  std::vector<Eigen::Vector3d> vertices;
-  for (Eigen::Vector3i& face : kept_faces) {
-    for (int k = 0; k < 3; ++k) {
-      int& index = new_index[static_cast<size_t>(face[k])];
-      if (index < 0) index = static_cast<int>(vertices.size()), vertices.push_back(envelope->V.row(face[k]).transpose());
-      face[k] = index;
-    }
-  }
-  single.V.resize(static_cast<Eigen::Index>(vertices.size()), 3);
-  for (size_t v = 0; v < vertices.size(); ++v) single.V.row(static_cast<Eigen::Index>(v)) = vertices[v].transpose();
-  single.F.resize(static_cast<Eigen::Index>(kept_faces.size()), 3);
-  for (size_t f = 0; f < kept_faces.size(); ++f) single.F.row(static_cast<Eigen::Index>(f)) = kept_faces[f].transpose();
   host.Info(file, "mesh", std::to_string(surface.part_count) + " pieces cloned on one envelope of " +
-                              std::to_string(single.V.rows()) + " vertices (cells of " + std::to_string(single.cell_size) +
-                              "); every piece's vertices take their weights from it");
-  return single;
+                              std::to_string(envelope->V.rows()) + " vertices (cells of " +
+                              std::to_string(envelope->cell_size) + "); every piece's vertices take their weights from it");
+  return envelope;
 }
 
 // A static scene of one mesh: the envelope, for TargetSurface.
@@ -386,37 +338,6 @@ Scene EnvelopeScene(const Envelope& envelope) {
   mesh.primitives.push_back(std::move(primitive));
   scene.meshes.push_back(std::move(mesh));
   return scene;
-}
-
-// Per welded vertex of the target as given: the weights at its closest point
-// on the envelope (its welded mesh, whose vertices the weights are of);
-// nearest gets that point's nearest envelope vertex.
-std::vector<Influences> WeightsFromEnvelope(const CharacterSurface& input, const CharacterSurface& envelope,
-                                            const std::vector<Influences>& envelope_weights, std::vector<int>* nearest) {
-  const SurfaceClosestPoints on_envelope(envelope.welded.V, envelope.welded.F);
-  std::vector<Influences> weights(static_cast<size_t>(input.welded.V.rows()));
-  nearest->assign(weights.size(), 0);
-  for (Eigen::Index v = 0; v < input.welded.V.rows(); ++v) {
-    const SurfaceClosestPoint closest = on_envelope.Find(input.welded.V.row(v).transpose());
-    if (closest.face < 0) continue;
-    std::map<uint32_t, float> blend;
-    int strongest = 0;
-    for (int k = 0; k < 3; ++k) {
-      const int corner = envelope.welded.F(closest.face, k);
-      if (closest.barycentric[k] > closest.barycentric[strongest]) strongest = k;
-      const Influences& influences = envelope_weights[static_cast<size_t>(corner)];
-      for (int i = 0; i < 4; ++i) {
-        if (influences.weights[i] > 0) blend[influences.joints[i]] += static_cast<float>(closest.barycentric[k]) * influences.weights[i];
-      }
-    }
-    (*nearest)[static_cast<size_t>(v)] = envelope.welded.F(closest.face, strongest);
-    std::vector<uint32_t> joints;
-    std::vector<float> values;
-    for (const auto& [joint, weight] : blend) joints.push_back(joint), values.push_back(weight);
-    ReduceInfluences(joints.data(), values.data(), joints.size(), 0, &weights[static_cast<size_t>(v)].joints,
-                     &weights[static_cast<size_t>(v)].weights);
-  }
-  return weights;
 }
 
 }  // namespace
@@ -507,8 +428,10 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   CharacterSurface shaped_reference = reference_surface;
   shaped_reference.V = Transformed(reference_surface.V, similarity);
   const double on_target_limit = kOnSurfaceFraction * target_surface.diagonal;
-  const DistanceToVertices distance_to_target(target_surface.V);
-  double distance = distance_to_target.Mean(shaped_reference.V);
+  // One closest-point query of the target for all that measures against it:
+  // the distances here, the surface fit, the correspondence's refinement.
+  const SurfaceClosestPoints target_closest(target_surface.V, target_surface.F);
+  double distance = MeanDistanceToVertices(target_closest, shaped_reference.V);
   bool warped = false;
   if (options.warp_reference_metric) {
     Eigen::MatrixXd warped_V = shaped_reference.V;
@@ -516,7 +439,7 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
     if (const std::optional<LandmarkWarp> warp =
             LandmarkWarp::Fit(reference_points, target_points, options.warp_stiffness * target_surface.diagonal)) {
       Eigen::MatrixXd landmark_warped = warp->Apply(reference_surface.V);
-      const double landmark_distance = distance_to_target.Mean(landmark_warped);
+      const double landmark_distance = MeanDistanceToVertices(target_closest, landmark_warped);
       if (report != nullptr) {
         (*report)["reference_warp"] = {{"mean_distance_to_target", landmark_distance},
                                        {"similarity_mean_distance_to_target", distance}};
@@ -533,13 +456,13 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
       }
       const SurfaceFitResult fit =
           fit_level != nullptr
-              ? FitRefinedSurface(target_surface, fit_level->F, fit_level->vertices,
+              ? FitRefinedSurface(target_closest, fit_level->F, fit_level->vertices,
                                   {reference_surface.inserted.begin() + static_cast<std::ptrdiff_t>(fit_level->inserted),
                                    reference_surface.inserted.end()},
                                   landmarks.reference_vertices, target_points, options.surface_fit, &warped_V)
-              : FitSurface(target_surface.V, target_surface.F, reference_surface.F, landmarks.reference_vertices,
-                           target_points, options.surface_fit, &warped_V);
-      const double fitted_distance = distance_to_target.Mean(warped_V);
+              : FitSurface(target_closest, reference_surface.F, landmarks.reference_vertices, target_points,
+                           options.surface_fit, &warped_V);
+      const double fitted_distance = MeanDistanceToVertices(target_closest, warped_V);
       timings["fit_reference"] = Since(fit_start);
       if (report != nullptr) {
         (*report)["reference_fit"] = {{"mean_distance_to_target", fitted_distance},
@@ -571,7 +494,7 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   // and only a reference on the target's surface can follow the target's cut.
   correspondence_options.reference_in_target_space = distance <= on_target_limit;
   RIGCOOK_ASSIGN_OR_RETURN(std::unique_ptr<SurfaceCorrespondence> correspondence,
-                           SurfaceCorrespondence::Build(shaped_reference, target_surface, landmarks, loops,
+                           SurfaceCorrespondence::Build(shaped_reference, target_surface, target_closest, landmarks, loops,
                                                         correspondence_options, host));
   for (const auto& [stage, seconds] : correspondence->stage_seconds()) timings[stage] = seconds;
 
@@ -583,13 +506,17 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
       RecordJoints(reference_surface, reference_caster, rig.positions, rig.bone_directions);
   LandmarkFit landmark_fit;
   landmark_fit.reference_points = &reference_points;
+  landmark_fit.target_points = &target_points;
   // The target's landmarks where the user put them: on a target in pieces
   // they lie on the pieces, not on the envelope their snapped points are on.
-  Eigen::MatrixXd given_target_points(static_cast<Eigen::Index>(ordered_target.landmarks.size()), 3);
-  for (size_t i = 0; i < ordered_target.landmarks.size(); ++i) {
-    given_target_points.row(static_cast<Eigen::Index>(i)) = ordered_target.landmarks[i].position.transpose();
+  Eigen::MatrixXd given_target_points;
+  if (envelope) {
+    given_target_points.resize(static_cast<Eigen::Index>(ordered_target.landmarks.size()), 3);
+    for (size_t i = 0; i < ordered_target.landmarks.size(); ++i) {
+      given_target_points.row(static_cast<Eigen::Index>(i)) = ordered_target.landmarks[i].position.transpose();
+    }
+    landmark_fit.target_points = &given_target_points;
   }
-  landmark_fit.target_points = envelope ? &given_target_points : &target_points;
   landmark_fit.count = options.landmark_fit_count;
   landmark_fit.chord_sigma = options.landmark_fit_sigma * target_surface.diagonal;
   const std::vector<TransferredJoint> joints = TransferJoints(
@@ -654,7 +581,10 @@ StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
   // diagnostics) the envelope vertex it takes them from.
   std::vector<Influences> input_weights = weights;
   std::vector<int> envelope_vertex_of_input;
-  if (envelope) input_weights = WeightsFromEnvelope(input_surface, target_surface, weights, &envelope_vertex_of_input);
+  if (envelope) {
+    input_weights = InfluencesAtClosestPoints(input_surface.welded.V, target_surface.welded.V, target_surface.welded.F,
+                                              weights, &envelope_vertex_of_input);
+  }
   // The target's meshes, skinned.
   std::vector<TargetMeshBinding> bindings;
   for (const PrimitiveSpan& span : input_surface.primitives) {

@@ -18,6 +18,7 @@
 #include "geometry/parallel_for.h"
 #include "geometry/shortest_paths.h"
 #include "geometry/surface_closest_points.h"
+#include "geometry/vertex_normals.h"
 
 namespace rigcook::clone {
 namespace {
@@ -340,34 +341,6 @@ std::vector<std::vector<int>> PatchKeys(const TracedSurface& traced, const std::
   return keys;
 }
 
-double MeanEdge(const CharacterSurface& surface) {
-  double sum = 0;
-  for (Eigen::Index f = 0; f < surface.F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) sum += (surface.V.row(surface.F(f, k)) - surface.V.row(surface.F(f, (k + 1) % 3))).norm();
-  }
-  return surface.F.rows() > 0 ? sum / static_cast<double>(3 * surface.F.rows()) : 0.0;
-}
-
-// Area-weighted unit vertex normals of a closed surface.
-Eigen::MatrixXd VertexNormals(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
-  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(V.rows(), 3);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    const Eigen::RowVector3d area_normal = (b - a).cross(c - a).transpose();
-    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += area_normal;
-  }
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
-    if (N.row(v).norm() > 0) N.row(v).normalize();
-  }
-  return N;
-}
-
-Eigen::Vector3d PointOn(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const SurfacePoint& point) {
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  for (int k = 0; k < 3; ++k) p += point.barycentric[k] * V.row(F(point.face, k)).transpose();
-  return p;
-}
-
 // A closest point replaces the overlay's only where the surfaces face alike.
 constexpr double kRefineMinNormalCosine = 0.5;
 
@@ -391,24 +364,23 @@ Status ResolveLoops(const CharacterSurface& reference, const CharacterSurface& t
   std::vector<int> marker_landmark(count);
   for (size_t i = 0; i < count; ++i) marker_landmark[i] = static_cast<int>(i);
   std::vector<std::string> added_why(count);
-  const double reference_near = std::max(kNearLoopEdges * MeanEdge(reference), kNearLoopFraction * reference.diagonal);
-  const double target_near = std::max(kNearLoopEdges * MeanEdge(target), kNearLoopFraction * target.diagonal);
+  const double reference_near = std::max(kNearLoopEdges * MeanEdgeLength(reference), kNearLoopFraction * reference.diagonal);
+  const double target_near = std::max(kNearLoopEdges * MeanEdgeLength(target), kNearLoopFraction * target.diagonal);
   std::vector<std::vector<int>> last_traced = *loops;
   for (int round = 0;; ++round) {
     const Status traced = TraceBoth(reference, target, landmarks, *loops, options, host, reference_cut, target_cut);
     if (!traced.ok()) {
       if (round == 0) return traced;
       // The landmarks added last leave no path: cut along the loops before them.
+      std::vector<char> kept(count, 0);
+      for (const auto& loop : last_traced) {
+        for (int landmark : loop) kept[static_cast<size_t>(landmark)] = 1;
+      }
       std::string names;
       for (size_t i = 0; i < count; ++i) {
-        if (!added_why[i].empty() && std::find(last_traced[0].begin(), last_traced[0].end(), static_cast<int>(i)) == last_traced[0].end()) {
-          bool in_any = false;
-          for (const auto& loop : last_traced) in_any |= std::find(loop.begin(), loop.end(), static_cast<int>(i)) != loop.end();
-          if (!in_any) {
-            names += (names.empty() ? "'" : ", '") + landmarks.names[i] + "'";
-            added_why[i].clear();
-          }
-        }
+        if (added_why[i].empty() || kept[i]) continue;
+        names += (names.empty() ? "'" : ", '") + landmarks.names[i] + "'";
+        added_why[i].clear();
       }
       host.Warn("", "cut loops", "landmarks " + names + " lie next to the cut but cannot join it (" + traced.message() +
                                      "); cut without them");
@@ -493,10 +465,14 @@ Status ResolveLoops(const CharacterSurface& reference, const CharacterSurface& t
 
 }  // namespace
 
-Eigen::Vector3d PositionOf(const CharacterSurface& surface, const SurfacePoint& point) {
+Eigen::Vector3d PositionOf(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const SurfacePoint& point) {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  for (int k = 0; k < 3; ++k) p += point.barycentric[k] * surface.V.row(surface.F(point.face, k)).transpose();
+  for (int k = 0; k < 3; ++k) p += point.barycentric[k] * V.row(F(point.face, k)).transpose();
   return p;
+}
+
+Eigen::Vector3d PositionOf(const CharacterSurface& surface, const SurfacePoint& point) {
+  return PositionOf(surface.V, surface.F, point);
 }
 
 struct SurfaceCorrespondence::Impl {
@@ -513,11 +489,10 @@ struct SurfaceCorrespondence::Impl {
   std::vector<std::vector<int>> loops;      // as cut, with the landmarks added to them
   std::vector<std::string> landmark_roles;  // per landmark
   // The closest-point refinement (CorrespondenceOptions::refine_by_closest_point):
-  // both surfaces as given, their closest-point queries, and how far a
-  // refined point may lie from the overlay's.
-  Eigen::MatrixXd reference_V, target_V;
-  Eigen::MatrixXi reference_F, target_F;
-  std::unique_ptr<SurfaceClosestPoints> reference_closest, target_closest;
+  // the closest-point queries of both surfaces (the target's is the caller's)
+  // and how far a refined point may lie from the overlay's.
+  std::unique_ptr<SurfaceClosestPoints> reference_closest;
+  const SurfaceClosestPoints* target_closest = nullptr;
   double refine_radius = 0;
   int refined_vertices = 0;
 };
@@ -526,7 +501,8 @@ SurfaceCorrespondence::SurfaceCorrespondence() : impl_(new Impl) {}
 SurfaceCorrespondence::~SurfaceCorrespondence() = default;
 
 StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
-    const CharacterSurface& reference, const CharacterSurface& target, const Landmarks3& landmarks,
+    const CharacterSurface& reference, const CharacterSurface& target, const SurfaceClosestPoints& target_closest,
+    const Landmarks3& landmarks,
     const std::vector<std::vector<int>>& loops, const CorrespondenceOptions& options,
     plugin::Host& host) {
   std::unique_ptr<SurfaceCorrespondence> result(new SurfaceCorrespondence);
@@ -690,12 +666,8 @@ StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
   // exact where the surfaces coincide and removes the maps' own scatter).
   start = Clock::now();
   if (options.reference_in_target_space && options.refine_by_closest_point) {
-    impl.reference_V = reference.V;
-    impl.reference_F = reference.F;
-    impl.target_V = target.V;
-    impl.target_F = target.F;
     impl.reference_closest = std::make_unique<SurfaceClosestPoints>(reference.V, reference.F);
-    impl.target_closest = std::make_unique<SurfaceClosestPoints>(target.V, target.F);
+    impl.target_closest = &target_closest;
     impl.refine_radius = options.refine_radius * target.diagonal;
     const Eigen::MatrixXd target_normals = VertexNormals(target.V, target.F);
     std::vector<char> refined(static_cast<size_t>(target.V.rows()), 0);
@@ -739,9 +711,10 @@ SurfacePoint SurfaceCorrespondence::ReferencePointOnTarget(const SurfacePoint& p
   if (location.triangle < 0) return SurfacePoint{};
   const SurfacePoint overlaid{pair.target.mesh_face[location.triangle], location.barycentric};
   if (!impl_->target_closest) return overlaid;
-  const Eigen::Vector3d p = PointOn(impl_->reference_V, impl_->reference_F, point);
-  const SurfaceClosestPoint closest = impl_->target_closest->Find(p);
-  if (closest.face < 0 || (closest.point - PointOn(impl_->target_V, impl_->target_F, overlaid)).norm() > impl_->refine_radius) {
+  const SurfaceClosestPoints& reference = *impl_->reference_closest;
+  const SurfaceClosestPoints& target = *impl_->target_closest;
+  const SurfaceClosestPoint closest = target.Find(PositionOf(reference.V(), reference.F(), point));
+  if (closest.face < 0 || (closest.point - PositionOf(target.V(), target.F(), overlaid)).norm() > impl_->refine_radius) {
     return overlaid;
   }
   return SurfacePoint{closest.face, closest.barycentric};

@@ -14,6 +14,7 @@
 #include "character_surface.h"
 #include "geometry/conformal_map.h"
 #include "geometry/relax_foldovers.h"
+#include "geometry/surface_closest_points.h"
 #include "rigcook/plugin_sdk.h"
 
 namespace rigcook::clone {
@@ -25,6 +26,8 @@ struct SurfacePoint {
 };
 
 Eigen::Vector3d PositionOf(const CharacterSurface& surface, const SurfacePoint& point);
+// The same on a mesh V (V by 3), F (F by 3).
+Eigen::Vector3d PositionOf(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const SurfacePoint& point);
 
 struct CorrespondenceOptions {
   ConformalMapOptions conformal;
@@ -70,9 +73,11 @@ struct Landmarks3 {
 class SurfaceCorrespondence {
  public:
   // loops: landmark indices (into landmarks) of each closed cut loop.
+  // target_closest: the closest-point query of target's V and F, which must
+  // outlive the correspondence (its refinement uses it).
   static StatusOr<std::unique_ptr<SurfaceCorrespondence>> Build(
       const CharacterSurface& reference, const CharacterSurface& target,
-      const Landmarks3& landmarks, const std::vector<std::vector<int>>& loops,
+      const SurfaceClosestPoints& target_closest, const Landmarks3& landmarks, const std::vector<std::vector<int>>& loops,
       const CorrespondenceOptions& options, plugin::Host& host);
   ~SurfaceCorrespondence();
 

@@ -5,12 +5,15 @@
 
 #include <nanoflann.hpp>
 
-#include "geometry/closest_point.h"
-
+#include "geometry/surface_closest_points.h"
 #include "rigcook/mesh_repair.h"
 
 namespace rigcook::clone {
 namespace {
+
+// A separate part's vertices look for the warped reference's closest face
+// around this many nearest vertices.
+constexpr int kSeparatePartNeighbours = 8;
 
 // Sums weighted influences into at most 4, renormalized.
 class InfluenceBlend {
@@ -72,62 +75,6 @@ std::vector<Influences> ReferenceInfluences(const Scene& scene, const CharacterS
   return influences;
 }
 
-namespace {
-
-// Closest points on a surface's real faces: a k-d tree over its vertices
-// proposes the faces around the nearest few, the closest of those wins.
-class ClosestSurfacePoint {
- public:
-  ClosestSurfacePoint(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, Eigen::Index face_count)
-      : V_(V), F_(F), tree_(3, std::cref(V), 10) {
-    face_start_.assign(static_cast<size_t>(V.rows()) + 1, 0);
-    for (Eigen::Index f = 0; f < face_count; ++f) {
-      for (int k = 0; k < 3; ++k) ++face_start_[static_cast<size_t>(F(f, k)) + 1];
-    }
-    for (size_t v = 0; v < static_cast<size_t>(V.rows()); ++v) face_start_[v + 1] += face_start_[v];
-    faces_.resize(face_start_.back());
-    std::vector<int> fill(face_start_.begin(), face_start_.end() - 1);
-    for (Eigen::Index f = 0; f < face_count; ++f) {
-      for (int k = 0; k < 3; ++k) faces_[static_cast<size_t>(fill[static_cast<size_t>(F(f, k))]++)] = static_cast<int>(f);
-    }
-  }
-
-  // The face and barycentric weights of the closest point to p (face -1 if none).
-  int Find(const Eigen::Vector3d& p, Eigen::Vector3d* barycentric) const {
-    constexpr size_t kNeighbours = 8;
-    Eigen::Index nearest[kNeighbours];
-    double distance_squared[kNeighbours];
-    const size_t found = std::min(kNeighbours, static_cast<size_t>(V_.rows()));
-    tree_.query(p.data(), found, nearest, distance_squared);
-    int best_face = -1;
-    double best = std::numeric_limits<double>::infinity();
-    for (size_t n = 0; n < found; ++n) {
-      const size_t v = static_cast<size_t>(nearest[n]);
-      for (int i = face_start_[v]; i < face_start_[v + 1]; ++i) {
-        const int f = faces_[static_cast<size_t>(i)];
-        Eigen::Vector3d w;
-        const Eigen::Vector3d q = ClosestPointOnTriangle(p, V_.row(F_(f, 0)).transpose(), V_.row(F_(f, 1)).transpose(),
-                                                         V_.row(F_(f, 2)).transpose(), &w);
-        const double d = (q - p).squaredNorm();
-        if (d < best) {
-          best = d;
-          best_face = f;
-          *barycentric = w;
-        }
-      }
-    }
-    return best_face;
-  }
-
- private:
-  const Eigen::MatrixXd& V_;
-  const Eigen::MatrixXi& F_;
-  nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd> tree_;
-  std::vector<int> face_start_, faces_;
-};
-
-}  // namespace
-
 std::vector<Influences> TransferWeights(const std::vector<Influences>& reference_influences,
                                         const CharacterSurface& reference,
                                         const SurfaceCorrespondence& correspondence,
@@ -153,14 +100,14 @@ std::vector<Influences> TransferWeights(const std::vector<Influences>& reference
   }
   if (parts != nullptr && parts->warped_reference_V != nullptr &&
       std::find(parts->mapped_part.begin(), parts->mapped_part.end(), 1) != parts->mapped_part.end()) {
-    const ClosestSurfacePoint closest(*parts->warped_reference_V, reference.F, reference.fill_face_begin);
+    const SurfaceClosestPoints closest(*parts->warped_reference_V, reference.F, reference.fill_face_begin,
+                                       kSeparatePartNeighbours);
     for (int v = 0; v < welded; ++v) {
       const int part = target.part_of_vertex[static_cast<size_t>(v)];
       if (done[v] || part < 0 || static_cast<size_t>(part) >= parts->mapped_part.size() || !parts->mapped_part[part]) continue;
-      Eigen::Vector3d barycentric;
-      const int face = closest.Find(target.welded.V.row(v).transpose(), &barycentric);
-      if (face < 0) continue;
-      result[v] = blend_face(face, barycentric);
+      const SurfaceClosestPoint found = closest.Find(target.welded.V.row(v).transpose());
+      if (found.face < 0) continue;
+      result[v] = blend_face(found.face, found.barycentric);
       done[v] = 1;
       placed.push_back(v);
       ++report->warped_part_vertices;
@@ -179,6 +126,27 @@ std::vector<Influences> TransferWeights(const std::vector<Influences>& reference
     tree.query(query.data(), 1, &nearest, &distance_squared);
     result[v] = result[placed[static_cast<size_t>(nearest)]];
     ++report->nearest_vertices;
+  }
+  return result;
+}
+
+std::vector<Influences> InfluencesAtClosestPoints(const Eigen::MatrixXd& points, const Eigen::MatrixXd& V,
+                                                  const Eigen::MatrixXi& F, const std::vector<Influences>& influences,
+                                                  std::vector<int>* nearest_vertex) {
+  const SurfaceClosestPoints surface(V, F);
+  std::vector<Influences> result(static_cast<size_t>(points.rows()));
+  nearest_vertex->assign(result.size(), 0);
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const SurfaceClosestPoint closest = surface.Find(points.row(i).transpose());
+    if (closest.face < 0) continue;
+    InfluenceBlend blend;
+    int strongest = 0;
+    for (int k = 0; k < 3; ++k) {
+      blend.Add(influences[static_cast<size_t>(F(closest.face, k))], closest.barycentric[k]);
+      if (closest.barycentric[k] > closest.barycentric[strongest]) strongest = k;
+    }
+    result[static_cast<size_t>(i)] = blend.Result();
+    (*nearest_vertex)[static_cast<size_t>(i)] = F(closest.face, strongest);
   }
   return result;
 }

@@ -46,4 +46,11 @@ std::vector<Influences> TransferWeights(const std::vector<Influences>& reference
                                         const CharacterSurface& target, const SeparatePartMapping* parts,
                                         WeightTransferReport* report);
 
+// Per row of points (P by 3): the influences at its closest point on the
+// surface V, F (the blend of its face's corners, which `influences` gives per
+// vertex of V); nearest_vertex gets the corner of that face weighing most.
+std::vector<Influences> InfluencesAtClosestPoints(const Eigen::MatrixXd& points, const Eigen::MatrixXd& V,
+                                                  const Eigen::MatrixXi& F, const std::vector<Influences>& influences,
+                                                  std::vector<int>* nearest_vertex);
+
 }  // namespace rigcook::clone

@@ -214,18 +214,40 @@ const std::string& HeavyHumanoidFiles() {
   return folder;
 }
 
-TEST(CloneRig, ProceduralHumanoidOntoAHeavierVariant) {
-  const std::string& folder = HeavyHumanoidFiles();
-  ASSERT_FALSE(folder.empty());
+// The coarse heavy humanoid as the tests read it: the reference, the heavy
+// target, its truth and both landmark sets.
+struct HeavyCase {
   Loaded loaded;
-  const Scene reference = loaded.Read(folder + "/reference.gltf");
-  const Scene target = loaded.Read(folder + "/heavy.obj");
-  StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");
-  StatusOr<LandmarkSet> target_landmarks = ReadLandmarks(folder + "/heavy.landmarks.json");
-  ASSERT_TRUE(reference_landmarks.ok() && target_landmarks.ok());
+  Scene reference, target;
+  json truth;
+  LandmarkSet reference_landmarks, target_landmarks;
+
+  // False (with the failure recorded) when any of it cannot be read.
+  bool Read() {
+    const std::string& folder = HeavyHumanoidFiles();
+    if (folder.empty()) return false;
+    reference = loaded.Read(folder + "/reference.gltf");
+    target = loaded.Read(folder + "/heavy.obj");
+    truth = json::parse(testing::ReadFileBytes(folder + "/heavy.truth.json"));
+    StatusOr<LandmarkSet> read_reference = ReadLandmarks(folder + "/reference.landmarks.json");
+    StatusOr<LandmarkSet> read_target = ReadLandmarks(folder + "/heavy.landmarks.json");
+    EXPECT_TRUE(read_reference.ok() && read_target.ok());
+    if (!read_reference.ok() || !read_target.ok()) return false;
+    reference_landmarks = std::move(read_reference).value();
+    target_landmarks = std::move(read_target).value();
+    return true;
+  }
+};
+
+TEST(CloneRig, ProceduralHumanoidOntoAHeavierVariant) {
+  HeavyCase heavy;
+  ASSERT_TRUE(heavy.Read());
+  Loaded& loaded = heavy.loaded;
+  const Scene& reference = heavy.reference;
   plugin::Host host(nullptr);
   json report;
-  StatusOr<Scene> cloned = CloneRig(reference, target, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &report);
+  StatusOr<Scene> cloned =
+      CloneRig(reference, heavy.target, heavy.reference_landmarks, heavy.target_landmarks, CloneOptions{}, host, &report);
   ASSERT_TRUE(cloned.ok()) << cloned.status().message();
   EXPECT_EQ(report["foldovers"], 0);
   EXPECT_LT(report["max_landmark_residual"].get<double>(), 1e-6);
@@ -370,25 +392,22 @@ double HeadWeightDifference(const Scene& whole_clone, const Scene& split_clone, 
 }
 
 TEST(CloneRig, AHeadModelledApartIsStitchedToTheBody) {
-  const std::string& folder = HeavyHumanoidFiles();
-  ASSERT_FALSE(folder.empty());
-  Loaded loaded;
-  const Scene reference = loaded.Read(folder + "/reference.gltf");
-  const Scene whole = loaded.Read(folder + "/heavy.obj");
+  HeavyCase heavy;
+  ASSERT_TRUE(heavy.Read());
+  Loaded& loaded = heavy.loaded;
+  const Scene& reference = heavy.reference;
+  const Scene& whole = heavy.target;
   ASSERT_EQ(whole.meshes.size(), 1u);
   ASSERT_EQ(whole.meshes[0].primitives.size(), 1u);
-  const json truth = json::parse(testing::ReadFileBytes(folder + "/heavy.truth.json"));
+  const json& truth = heavy.truth;
   const std::vector<double> neck = truth["joints"].at("neck").get<std::vector<double>>();
   const std::vector<double> head = truth["joints"].at("head").get<std::vector<double>>();
   const Scene split = SplitAtHeight(whole, 0.5 * (neck[1] + head[1]), 0.001, 0.0);
-  StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");
-  StatusOr<LandmarkSet> target_landmarks = ReadLandmarks(folder + "/heavy.landmarks.json");
-  ASSERT_TRUE(reference_landmarks.ok() && target_landmarks.ok());
 
   plugin::Host host(nullptr);
   json whole_report, split_report;
-  StatusOr<Scene> from_whole = CloneRig(reference, whole, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &whole_report);
-  StatusOr<Scene> from_split = CloneRig(reference, split, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &split_report);
+  StatusOr<Scene> from_whole = CloneRig(reference, whole, heavy.reference_landmarks, heavy.target_landmarks, CloneOptions{}, host, &whole_report);
+  StatusOr<Scene> from_split = CloneRig(reference, split, heavy.reference_landmarks, heavy.target_landmarks, CloneOptions{}, host, &split_report);
   ASSERT_TRUE(from_whole.ok()) << from_whole.status().message();
   ASSERT_TRUE(from_split.ok()) << from_split.status().message();
   EXPECT_EQ(split_report["target_stitched_seams"], 1) << split_report.dump(2);
@@ -430,20 +449,17 @@ TEST(CloneRig, AHeadModelledApartIsStitchedToTheBody) {
 // head, the neck's sides), so its weights come from the reference warped onto
 // them, and match the whole body's clone.
 TEST(CloneRig, ASeparateHeadWithItsOwnLandmarksTakesTheReferencesHeadWeights) {
-  const std::string& folder = HeavyHumanoidFiles();
-  ASSERT_FALSE(folder.empty());
-  Loaded loaded;
-  const Scene reference = loaded.Read(folder + "/reference.gltf");
-  const Scene whole = loaded.Read(folder + "/heavy.obj");
-  const json truth = json::parse(testing::ReadFileBytes(folder + "/heavy.truth.json"));
+  HeavyCase heavy;
+  ASSERT_TRUE(heavy.Read());
+  Loaded& loaded = heavy.loaded;
+  const Scene& reference = heavy.reference;
+  const Scene& whole = heavy.target;
+  const json& truth = heavy.truth;
   const double cut = 0.5 * (truth["joints"].at("neck")[1].get<double>() + truth["joints"].at("head")[1].get<double>());
   const double lift = 0.06;
   std::vector<uint32_t> head_vertex_of_part;
   const Scene split = SplitAtHeight(whole, cut, 0.0, lift, &head_vertex_of_part);
-  StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");
-  StatusOr<LandmarkSet> target_landmarks = ReadLandmarks(folder + "/heavy.landmarks.json");
-  ASSERT_TRUE(reference_landmarks.ok() && target_landmarks.ok());
-  LandmarkSet lifted = *target_landmarks;
+  LandmarkSet lifted = heavy.target_landmarks;
   int on_head = 0;
   for (Landmark& landmark : lifted.landmarks) {
     if (landmark.position.y() > cut) landmark.position.y() += lift, ++on_head;
@@ -452,8 +468,8 @@ TEST(CloneRig, ASeparateHeadWithItsOwnLandmarksTakesTheReferencesHeadWeights) {
 
   plugin::Host host(nullptr);
   json whole_report, split_report;
-  StatusOr<Scene> from_whole = CloneRig(reference, whole, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &whole_report);
-  StatusOr<Scene> from_split = CloneRig(reference, split, *reference_landmarks, lifted, CloneOptions{}, host, &split_report);
+  StatusOr<Scene> from_whole = CloneRig(reference, whole, heavy.reference_landmarks, heavy.target_landmarks, CloneOptions{}, host, &whole_report);
+  StatusOr<Scene> from_split = CloneRig(reference, split, heavy.reference_landmarks, lifted, CloneOptions{}, host, &split_report);
   ASSERT_TRUE(from_whole.ok()) << from_whole.status().message();
   ASSERT_TRUE(from_split.ok()) << from_split.status().message();
   EXPECT_EQ(split_report["target_stitched_seams"], 0) << "6 cm is too far to stitch";
@@ -513,25 +529,22 @@ Scene OverlappingPieces(const Scene& whole, double neck_y, double waist_y, doubl
 }
 
 TEST(CloneRig, ACharacterInOverlappingPiecesIsClonedOnOneEnvelope) {
-  const std::string& folder = HeavyHumanoidFiles();
-  ASSERT_FALSE(folder.empty());
-  Loaded loaded;
-  const Scene reference = loaded.Read(folder + "/reference.gltf");
-  const Scene whole = loaded.Read(folder + "/heavy.obj");
+  HeavyCase heavy;
+  ASSERT_TRUE(heavy.Read());
+  Loaded& loaded = heavy.loaded;
+  const Scene& reference = heavy.reference;
+  const Scene& whole = heavy.target;
   ASSERT_FALSE(whole.meshes[0].primitives[0].normals.empty());
-  const json truth = json::parse(testing::ReadFileBytes(folder + "/heavy.truth.json"));
+  const json& truth = heavy.truth;
   const double neck_y = truth["joints"].at("neck")[1].get<double>();
   const double waist_y = truth["joints"].at("hips")[1].get<double>();
   std::vector<std::vector<uint32_t>> piece_source;
   const Scene pieces = OverlappingPieces(whole, neck_y, waist_y, 0.03 * truth["height_m"].get<double>(), &piece_source);
-  StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");
-  StatusOr<LandmarkSet> target_landmarks = ReadLandmarks(folder + "/heavy.landmarks.json");
-  ASSERT_TRUE(reference_landmarks.ok() && target_landmarks.ok());
 
   plugin::Host host(nullptr);
   json whole_report, pieces_report;
-  StatusOr<Scene> from_whole = CloneRig(reference, whole, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &whole_report);
-  StatusOr<Scene> from_pieces = CloneRig(reference, pieces, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &pieces_report);
+  StatusOr<Scene> from_whole = CloneRig(reference, whole, heavy.reference_landmarks, heavy.target_landmarks, CloneOptions{}, host, &whole_report);
+  StatusOr<Scene> from_pieces = CloneRig(reference, pieces, heavy.reference_landmarks, heavy.target_landmarks, CloneOptions{}, host, &pieces_report);
   ASSERT_TRUE(from_whole.ok()) << from_whole.status().message();
   ASSERT_TRUE(from_pieces.ok()) << from_pieces.status().message();
   EXPECT_EQ(pieces_report["target_parts"], 3);
@@ -590,23 +603,19 @@ struct RecordingHost {
 // anchors of the loop, in order, instead of being dropped from the alignment,
 // and the report says what each landmark constrains.
 TEST(CloneRig, LandmarksNextToASparseLoopBecomeItsAnchors) {
-  const std::string& folder = HeavyHumanoidFiles();
-  ASSERT_FALSE(folder.empty());
-  Loaded loaded;
-  const Scene reference = loaded.Read(folder + "/reference.gltf");
-  const Scene target = loaded.Read(folder + "/heavy.obj");
-  StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");
-  StatusOr<LandmarkSet> target_landmarks = ReadLandmarks(folder + "/heavy.landmarks.json");
-  ASSERT_TRUE(reference_landmarks.ok() && target_landmarks.ok());
+  HeavyCase heavy;
+  ASSERT_TRUE(heavy.Read());
+  const Scene& reference = heavy.reference;
+  const Scene& target = heavy.target;
   const std::vector<std::string> sparse_loop = {"head_top", "l_hand_tip", "l_toe", "crotch", "r_toe", "r_hand_tip"};
-  reference_landmarks->cuts = {sparse_loop};
-  target_landmarks->cuts = {sparse_loop};
+  heavy.reference_landmarks.cuts = {sparse_loop};
+  heavy.target_landmarks.cuts = {sparse_loop};
   for (const bool resolve : {false, true}) {
     CloneOptions options;
     options.correspondence.resolve_loop_landmarks = resolve;
     RecordingHost host;
     json report;
-    StatusOr<Scene> cloned = CloneRig(reference, target, *reference_landmarks, *target_landmarks, options, host.host, &report);
+    StatusOr<Scene> cloned = CloneRig(reference, target, heavy.reference_landmarks, heavy.target_landmarks, options, host.host, &report);
     ASSERT_TRUE(cloned.ok()) << cloned.status().message();
     const std::vector<std::string> loop = report["cut_loops"][0].get<std::vector<std::string>>();
     size_t dropped = 0;

@@ -34,11 +34,28 @@ void AppendSphereBand(double radius, Keep keep, std::vector<Eigen::Vector3d>* V,
   }
 }
 
+constexpr double kCell = 0.04;
+
 void ToMatrices(const std::vector<Eigen::Vector3d>& V, const std::vector<Eigen::Vector3i>& F, Eigen::MatrixXd* out_V, Eigen::MatrixXi* out_F) {
   out_V->resize(static_cast<Eigen::Index>(V.size()), 3);
   out_F->resize(static_cast<Eigen::Index>(F.size()), 3);
   for (size_t v = 0; v < V.size(); ++v) out_V->row(static_cast<Eigen::Index>(v)) = V[v].transpose();
   for (size_t f = 0; f < F.size(); ++f) out_F->row(static_cast<Eigen::Index>(f)) = F[f].transpose();
+}
+
+// The envelope of the pieces at 4 cm cells; fails the test when there is none.
+std::optional<Envelope> Enclose(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3i>& faces,
+                                double min_component_fraction = 0) {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  ToMatrices(points, faces, &V, &F);
+  EnvelopeOptions options;
+  options.cell_size = kCell;
+  options.min_component_fraction = min_component_fraction;
+  std::string error;
+  std::optional<Envelope> envelope = EnvelopeOfPieces(V, F, options, &error);
+  EXPECT_TRUE(envelope.has_value()) << error;
+  return envelope;
 }
 
 // Every edge in exactly two faces, once in each direction: closed and consistently oriented.
@@ -62,14 +79,8 @@ TEST(EnvelopeOfPieces, EnclosesOverlappingOpenShellsInOneSphere) {
   std::vector<Eigen::Vector3i> faces;
   AppendSphereBand(1.0, [](double y) { return y > -0.1; }, &points, &faces);
   AppendSphereBand(0.995, [](double y) { return y < 0.1; }, &points, &faces);
-  Eigen::MatrixXd V;
-  Eigen::MatrixXi F;
-  ToMatrices(points, faces, &V, &F);
-  EnvelopeOptions options;
-  options.cell_size = 0.04;
-  std::string error;
-  const std::optional<Envelope> envelope = EnvelopeOfPieces(V, F, options, &error);
-  ASSERT_TRUE(envelope.has_value()) << error;
+  const std::optional<Envelope> envelope = Enclose(points, faces);
+  ASSERT_TRUE(envelope.has_value());
   EXPECT_EQ(envelope->components, 1);
   EXPECT_EQ(envelope->euler_characteristic, 2);
   EXPECT_TRUE(ClosedAndOriented(envelope->F));
@@ -80,7 +91,7 @@ TEST(EnvelopeOfPieces, EnclosesOverlappingOpenShellsInOneSphere) {
   }
   EXPECT_GT(outward, 0) << "faces turn outwards";
   for (Eigen::Index v = 0; v < envelope->V.rows(); ++v) {
-    EXPECT_NEAR(envelope->V.row(v).norm(), 1.0, options.cell_size) << "vertex " << v;
+    EXPECT_NEAR(envelope->V.row(v).norm(), 1.0, kCell) << "vertex " << v;
   }
 }
 
@@ -92,16 +103,28 @@ TEST(EnvelopeOfPieces, LeavesDistantPiecesApart) {
   const size_t first = points.size();
   AppendSphereBand(0.5, [](double) { return true; }, &points, &faces);
   for (size_t v = first; v < points.size(); ++v) points[v].x() += 1.3;
-  Eigen::MatrixXd V;
-  Eigen::MatrixXi F;
-  ToMatrices(points, faces, &V, &F);
-  EnvelopeOptions options;
-  options.cell_size = 0.04;
-  std::string error;
-  const std::optional<Envelope> envelope = EnvelopeOfPieces(V, F, options, &error);
-  ASSERT_TRUE(envelope.has_value()) << error;
+  const std::optional<Envelope> envelope = Enclose(points, faces);
+  ASSERT_TRUE(envelope.has_value());
   EXPECT_EQ(envelope->components, 2);
   EXPECT_EQ(envelope->euler_characteristic, 4);
+}
+
+// A small part (an eye beside the head) is left out below the fraction asked for.
+TEST(EnvelopeOfPieces, LeavesOutSmallParts) {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector3i> faces;
+  AppendSphereBand(0.5, [](double) { return true; }, &points, &faces);
+  const size_t first = points.size();
+  AppendSphereBand(0.1, [](double) { return true; }, &points, &faces);
+  for (size_t v = first; v < points.size(); ++v) points[v].x() += 1.0;
+  const std::optional<Envelope> all = Enclose(points, faces);
+  const std::optional<Envelope> large = Enclose(points, faces, 0.2);
+  ASSERT_TRUE(all.has_value() && large.has_value());
+  EXPECT_EQ(all->components, 2);
+  EXPECT_EQ(large->components, 1);
+  EXPECT_EQ(large->euler_characteristic, 2);
+  EXPECT_LT(large->V.col(0).maxCoeff(), 0.5 + kCell) << "only the large sphere is kept";
+  EXPECT_TRUE(ClosedAndOriented(large->F));
 }
 
 TEST(EnvelopeOfPieces, RefusesNothingToEnclose) {

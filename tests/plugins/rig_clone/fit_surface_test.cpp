@@ -72,12 +72,12 @@ TEST(FitSurface, MovesAnEllipsoidOntoASphere) {
   const double before = MeanDistance(V, target_V, target_F);
   // Holding the shape given keeps its curvature: part of the way.
   Eigen::MatrixXd held = V;
-  FitSurface(target_V, target_F, F, pinned, pinned_positions, SurfaceFitOptions{}, &held);
+  FitSurface(SurfaceClosestPoints(target_V, target_F), F, pinned, pinned_positions, SurfaceFitOptions{}, &held);
   EXPECT_LT(MeanDistance(held, target_V, target_F), before / 3);
   // Following the fitted shape round by round: all of it.
   SurfaceFitOptions follow;
   follow.follow_fitted_shape = true;
-  const SurfaceFitResult result = FitSurface(target_V, target_F, F, pinned, pinned_positions, follow, &V);
+  const SurfaceFitResult result = FitSurface(SurfaceClosestPoints(target_V, target_F), F, pinned, pinned_positions, follow, &V);
   const double after = MeanDistance(V, target_V, target_F);
   EXPECT_GT(before, 0.05);
   EXPECT_LT(after, before / 10);
@@ -97,7 +97,7 @@ TEST(FitSurface, IgnoresClosestPointsFacingAway) {
   V *= 0.8;
   F.col(1).swap(F.col(2));  // inside out: every normal points inwards
   const Eigen::MatrixXd before = V;
-  const SurfaceFitResult result = FitSurface(target_V, target_F, F, {}, Eigen::MatrixXd(0, 3), SurfaceFitOptions{}, &V);
+  const SurfaceFitResult result = FitSurface(SurfaceClosestPoints(target_V, target_F), F, {}, Eigen::MatrixXd(0, 3), SurfaceFitOptions{}, &V);
   EXPECT_EQ(result.trusted_vertices, 0);
   EXPECT_LT((V - before).cwiseAbs().maxCoeff(), 1e-6);
 }
@@ -109,8 +109,8 @@ TEST(FitSurface, IsDeterministic) {
   Sphere(16, 32, &first, &F);
   first.col(2) *= 1.3;
   second = first;
-  FitSurface(target_V, target_F, F, {}, Eigen::MatrixXd(0, 3), SurfaceFitOptions{}, &first);
-  FitSurface(target_V, target_F, F, {}, Eigen::MatrixXd(0, 3), SurfaceFitOptions{}, &second);
+  FitSurface(SurfaceClosestPoints(target_V, target_F), F, {}, Eigen::MatrixXd(0, 3), SurfaceFitOptions{}, &first);
+  FitSurface(SurfaceClosestPoints(target_V, target_F), F, {}, Eigen::MatrixXd(0, 3), SurfaceFitOptions{}, &second);
   EXPECT_EQ(first, second);
 }
 

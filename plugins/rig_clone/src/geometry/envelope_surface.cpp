@@ -3,14 +3,15 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <numeric>
 #include <unordered_map>
 #include <vector>
 
 #include <Eigen/Geometry>
 #include <nanoflann.hpp>
 
+#include "geometry/mesh_connectivity.h"
 #include "geometry/surface_closest_points.h"
+#include "geometry/surface_topology.h"
 
 namespace rigcook::clone {
 namespace {
@@ -252,20 +253,40 @@ class Contour {
   std::unordered_map<uint64_t, int> vertex_of_edge_;
 };
 
-int CountComponents(int vertex_count, const std::vector<Eigen::Vector3i>& faces) {
-  std::vector<int> parent(static_cast<size_t>(vertex_count));
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int v) {
-    while (parent[static_cast<size_t>(v)] != v) v = parent[static_cast<size_t>(v)] = parent[static_cast<size_t>(parent[static_cast<size_t>(v)])];
-    return v;
-  };
-  for (const Eigen::Vector3i& f : faces) {
-    parent[static_cast<size_t>(find(f[1]))] = find(f[0]);
-    parent[static_cast<size_t>(find(f[2]))] = find(f[0]);
+// The contour's connected parts of at least min_fraction of its faces, as
+// one mesh with its vertices renumbered in order of first use; *components
+// gets how many were kept.
+void KeepLargeComponents(const std::vector<Eigen::Vector3d>& vertices, const std::vector<Eigen::Vector3i>& faces,
+                         double min_fraction, Eigen::MatrixXd* V, Eigen::MatrixXi* F, int* components) {
+  Eigen::MatrixXi all(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f) all.row(static_cast<Eigen::Index>(f)) = faces[f].transpose();
+  int count = 0;
+  const std::vector<int> component = FaceComponents(MeshConnectivity(static_cast<int>(vertices.size()), all), all, &count);
+  std::vector<int> size(static_cast<size_t>(count), 0);
+  for (int c : component) ++size[static_cast<size_t>(c)];
+  std::vector<char> kept(static_cast<size_t>(count), 0);
+  *components = 0;
+  for (int c = 0; c < count; ++c) {
+    kept[static_cast<size_t>(c)] = size[static_cast<size_t>(c)] >= min_fraction * static_cast<double>(faces.size());
+    *components += kept[static_cast<size_t>(c)];
   }
-  int components = 0;
-  for (int v = 0; v < vertex_count; ++v) components += find(v) == v;
-  return components;
+  std::vector<int> new_index(vertices.size(), -1);
+  std::vector<Eigen::Vector3d> kept_vertices;
+  std::vector<Eigen::Vector3i> kept_faces;
+  for (size_t f = 0; f < faces.size(); ++f) {
+    if (!kept[static_cast<size_t>(component[f])]) continue;
+    Eigen::Vector3i face = faces[f];
+    for (int k = 0; k < 3; ++k) {
+      int& index = new_index[static_cast<size_t>(face[k])];
+      if (index < 0) index = static_cast<int>(kept_vertices.size()), kept_vertices.push_back(vertices[static_cast<size_t>(face[k])]);
+      face[k] = index;
+    }
+    kept_faces.push_back(face);
+  }
+  V->resize(static_cast<Eigen::Index>(kept_vertices.size()), 3);
+  for (size_t v = 0; v < kept_vertices.size(); ++v) V->row(static_cast<Eigen::Index>(v)) = kept_vertices[v].transpose();
+  F->resize(static_cast<Eigen::Index>(kept_faces.size()), 3);
+  for (size_t f = 0; f < kept_faces.size(); ++f) F->row(static_cast<Eigen::Index>(f)) = kept_faces[f].transpose();
 }
 
 }  // namespace
@@ -302,13 +323,10 @@ std::optional<Envelope> EnvelopeOfPieces(const Eigen::MatrixXd& V, const Eigen::
   }
   Envelope envelope;
   envelope.cell_size = grid.cell;
-  envelope.components = CountComponents(static_cast<int>(contour.vertices.size()), contour.faces);
-  envelope.euler_characteristic =
-      static_cast<int>(contour.vertices.size()) - static_cast<int>(3 * contour.faces.size() / 2) + static_cast<int>(contour.faces.size());
-  envelope.V.resize(static_cast<Eigen::Index>(contour.vertices.size()), 3);
-  for (size_t v = 0; v < contour.vertices.size(); ++v) envelope.V.row(static_cast<Eigen::Index>(v)) = contour.vertices[v].transpose();
-  envelope.F.resize(static_cast<Eigen::Index>(contour.faces.size()), 3);
-  for (size_t f = 0; f < contour.faces.size(); ++f) envelope.F.row(static_cast<Eigen::Index>(f)) = contour.faces[f].transpose();
+  KeepLargeComponents(contour.vertices, contour.faces, options.min_component_fraction, &envelope.V, &envelope.F,
+                      &envelope.components);
+  // Closed: every edge in two faces.
+  envelope.euler_characteristic = static_cast<int>(envelope.V.rows() - envelope.F.rows() * 3 / 2 + envelope.F.rows());
   // Uniform Laplacian smoothing, then each vertex onto the pieces where they
   // lie within a cell (finer than a cell, such as between fingers, the
   // envelope keeps its own smooth shape).

@@ -31,14 +31,17 @@ struct EnvelopeOptions {
   double cell_size = 0.01;  // metres (the caller scales it to the character)
   int smoothing_rounds = 3;
   int closing_radius = 1;  // voxels: gaps up to about twice this between pieces are closed
+  // Connected parts with fewer faces than this fraction of the contour's (an
+  // eye in front of the face) are left out; 0 keeps every part.
+  double min_component_fraction = 0;
   int max_cells = 8'000'000;  // the grid's size limit; larger characters get larger cells
 };
 
 struct Envelope {
   Eigen::MatrixXd V;  // N by 3, on the pieces' outer surface
   Eigen::MatrixXi F;  // M by 3, counter-clockwise seen from outside
-  int components = 0;  // connected solids traced (1 for a character in touching pieces)
-  int euler_characteristic = 0;  // 2 per component without handles
+  int components = 0;  // connected parts kept (1 for a character in touching pieces)
+  int euler_characteristic = 0;  // of the parts kept: 2 per part without handles
   double cell_size = 0;  // as used, after the size limit
 };
 

@@ -4,31 +4,16 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Geometry>
 #include <Eigen/IterativeLinearSolvers>
 
 #include "parallel_for.h"
 #include "surface_closest_points.h"
+#include "vertex_normals.h"
 
 namespace rigcook::clone {
 namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
-
-// Area-weighted unit vertex normals (zero for a vertex in no face).
-Eigen::MatrixXd VertexNormals(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
-  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(V.rows(), 3);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    const Eigen::RowVector3d area_normal = (b - a).cross(c - a);
-    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += area_normal;
-  }
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
-    const double length = N.row(v).norm();
-    if (length > 0) N.row(v) /= length;
-  }
-  return N;
-}
 
 // The uniform graph Laplacian of F's edges (V by V), with every diagonal
 // entry stored (zero for an isolated vertex) so that weights can be added to it.
@@ -69,14 +54,13 @@ constexpr int kSolverIterations = 300;
 
 }  // namespace
 
-SurfaceFitResult FitSurface(const Eigen::MatrixXd& target_V, const Eigen::MatrixXi& target_F, const Eigen::MatrixXi& F,
-                            const std::vector<int>& pinned, const Eigen::MatrixXd& pinned_positions,
-                            const SurfaceFitOptions& options, Eigen::MatrixXd* V) {
+SurfaceFitResult FitSurface(const SurfaceClosestPoints& target, const Eigen::MatrixXi& F, const std::vector<int>& pinned,
+                            const Eigen::MatrixXd& pinned_positions, const SurfaceFitOptions& options,
+                            Eigen::MatrixXd* V) {
   SurfaceFitResult result;
   const Eigen::Index n = V->rows();
-  if (n == 0 || target_F.rows() == 0) return result;
-  const SurfaceClosestPoints query(target_V, target_F);
-  const Eigen::Vector3d low = target_V.colwise().minCoeff(), high = target_V.colwise().maxCoeff();
+  if (n == 0 || target.F().rows() == 0) return result;
+  const Eigen::Vector3d low = target.V().colwise().minCoeff(), high = target.V().colwise().maxCoeff();
   const double max_distance = options.max_distance * (high - low).norm();
 
   const SparseMatrix L = GraphLaplacian(n, F);
@@ -106,7 +90,7 @@ SurfaceFitResult FitSurface(const Eigen::MatrixXd& target_V, const Eigen::Matrix
     ParallelFor(n, kMinChunk, [&](int64_t begin, int64_t end) {
       for (Eigen::Index v = begin; v < end; ++v) {
         const Eigen::Vector3d p = V->row(v).transpose();
-        const SurfaceClosestPoint found = query.Find(p);
+        const SurfaceClosestPoint found = target.Find(p);
         closest.row(v) = found.point.transpose();
         distance[v] = (found.point - p).norm();
         const bool trust = distance[v] <= max_distance &&

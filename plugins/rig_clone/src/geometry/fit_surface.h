@@ -25,6 +25,8 @@
 
 #include <Eigen/Core>
 
+#include "surface_closest_points.h"
+
 namespace rigcook::clone {
 
 struct SurfaceFitOptions {
@@ -50,11 +52,10 @@ struct SurfaceFitResult {
 };
 
 // V: V by 3 vertices of the surface to move (faces F, F by 3, counter-
-// clockwise seen from outside), moved in place. target_V, target_F: the
-// surface to fit onto. pinned: vertices of V held at pinned_positions (P by 3),
-// the landmarks.
-SurfaceFitResult FitSurface(const Eigen::MatrixXd& target_V, const Eigen::MatrixXi& target_F, const Eigen::MatrixXi& F,
-                            const std::vector<int>& pinned, const Eigen::MatrixXd& pinned_positions,
-                            const SurfaceFitOptions& options, Eigen::MatrixXd* V);
+// clockwise seen from outside), moved in place. target: the surface to fit
+// onto. pinned: vertices of V held at pinned_positions (P by 3), the landmarks.
+SurfaceFitResult FitSurface(const SurfaceClosestPoints& target, const Eigen::MatrixXi& F, const std::vector<int>& pinned,
+                            const Eigen::MatrixXd& pinned_positions, const SurfaceFitOptions& options,
+                            Eigen::MatrixXd* V);
 
 }  // namespace rigcook::clone

@@ -14,11 +14,13 @@ namespace {
 
 // Faces remembered per query to skip repeats (beyond, repeats are measured again).
 constexpr int kMaxTested = 64;
+// Nearest vertices a query looks around at most.
+constexpr int kMaxNeighbours = 16;
 
 }  // namespace
 
 struct SurfaceClosestPoints::Impl {
-  static constexpr size_t kNeighbours = 4;
+  size_t neighbours = 4;
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
   Eigen::MatrixXd face_normals;  // F by 3
@@ -31,17 +33,21 @@ struct SurfaceClosestPoints::Impl {
   std::unique_ptr<nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>> tree;
 };
 
-SurfaceClosestPoints::SurfaceClosestPoints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) : impl_(new Impl) {
+SurfaceClosestPoints::SurfaceClosestPoints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, Eigen::Index face_count,
+                                           int neighbours)
+    : impl_(new Impl) {
   Impl& impl = *impl_;
+  impl.neighbours = static_cast<size_t>(std::clamp(neighbours, 1, kMaxNeighbours));
   impl.V = V;
-  impl.F = F;
-  impl.face_normals.resize(F.rows(), 3);
-  impl.face_centres.resize(F.rows(), 3);
-  impl.face_radii.resize(F.rows());
+  impl.F = face_count < 0 ? F : Eigen::MatrixXi(F.topRows(std::min(face_count, F.rows())));
+  const Eigen::MatrixXi& faces = impl.F;
+  impl.face_normals.resize(faces.rows(), 3);
+  impl.face_centres.resize(faces.rows(), 3);
+  impl.face_radii.resize(faces.rows());
   std::vector<int> count(static_cast<size_t>(V.rows()) + 1, 0);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) ++count[static_cast<size_t>(F(f, k)) + 1];
-    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) ++count[static_cast<size_t>(faces(f, k)) + 1];
+    const Eigen::Vector3d a = V.row(faces(f, 0)), b = V.row(faces(f, 1)), c = V.row(faces(f, 2));
     const Eigen::Vector3d n = (b - a).cross(c - a);
     impl.face_normals.row(f) = n.norm() > 0 ? Eigen::RowVector3d(n.normalized().transpose()) : Eigen::RowVector3d::Zero();
     const Eigen::Vector3d centre = (a + b + c) / 3;
@@ -51,8 +57,8 @@ SurfaceClosestPoints::SurfaceClosestPoints(const Eigen::MatrixXd& V, const Eigen
   for (size_t v = 1; v < count.size(); ++v) count[v] += count[v - 1];
   impl.face_start = count;
   impl.faces.resize(static_cast<size_t>(count.back()));
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) impl.faces[static_cast<size_t>(count[static_cast<size_t>(F(f, k))]++)] = static_cast<int>(f);
+  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) impl.faces[static_cast<size_t>(count[static_cast<size_t>(faces(f, k))]++)] = static_cast<int>(f);
   }
   if (V.rows() > 0) impl.tree = std::make_unique<nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>>(3, std::cref(impl.V), 16);
 }
@@ -63,9 +69,9 @@ SurfaceClosestPoint SurfaceClosestPoints::Find(const Eigen::Vector3d& p) const {
   const Impl& impl = *impl_;
   SurfaceClosestPoint result;
   if (!impl.tree) return result;
-  Eigen::Index nearest[Impl::kNeighbours];
-  double distances[Impl::kNeighbours];
-  const size_t found = impl.tree->index->knnSearch(p.data(), Impl::kNeighbours, nearest, distances);
+  Eigen::Index nearest[kMaxNeighbours];
+  double distances[kMaxNeighbours];
+  const size_t found = impl.tree->index->knnSearch(p.data(), impl.neighbours, nearest, distances);
   double best = std::numeric_limits<double>::infinity();
   // Faces shared by several of the nearest vertices are measured once.
   int tested[kMaxTested];
@@ -94,5 +100,16 @@ SurfaceClosestPoint SurfaceClosestPoints::Find(const Eigen::Vector3d& p) const {
   if (result.face < 0 && found > 0) result.point = impl.V.row(nearest[0]).transpose();  // vertices in no face
   return result;
 }
+
+double SurfaceClosestPoints::NearestVertexDistance(const Eigen::Vector3d& p) const {
+  if (!impl_->tree) return std::numeric_limits<double>::infinity();
+  Eigen::Index nearest = 0;
+  double distance_squared = 0;
+  impl_->tree->index->knnSearch(p.data(), 1, &nearest, &distance_squared);
+  return std::sqrt(distance_squared);
+}
+
+const Eigen::MatrixXd& SurfaceClosestPoints::V() const { return impl_->V; }
+const Eigen::MatrixXi& SurfaceClosestPoints::F() const { return impl_->F; }
 
 }  // namespace rigcook::clone

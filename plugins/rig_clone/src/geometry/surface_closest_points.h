@@ -3,7 +3,7 @@
 // exactly (closest_point.h). That finds the true closest face on meshes whose
 // triangles are not much larger than their neighbours, the case of every
 // character surface here; a query costs a k-d tree search and a few dozen
-// triangle tests.
+// triangle tests. The same tree answers nearest-vertex queries.
 #pragma once
 
 #include <memory>
@@ -22,13 +22,22 @@ struct SurfaceClosestPoint {
 
 class SurfaceClosestPoints {
  public:
-  // V: V by 3; F: F by 3, counter-clockwise seen from outside. Both are copied.
-  SurfaceClosestPoints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
+  // V: V by 3; F: F by 3, counter-clockwise seen from outside. Both are
+  // copied. Only the first face_count faces are searched (-1: all of them; a
+  // CharacterSurface's real faces come before its temporary fill), around
+  // the `neighbours` vertices nearest each query.
+  SurfaceClosestPoints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, Eigen::Index face_count = -1,
+                       int neighbours = 4);
   ~SurfaceClosestPoints();
   SurfaceClosestPoints(const SurfaceClosestPoints&) = delete;
   SurfaceClosestPoints& operator=(const SurfaceClosestPoints&) = delete;
 
   SurfaceClosestPoint Find(const Eigen::Vector3d& p) const;
+  // Distance from p to the nearest vertex (infinity for an empty surface).
+  double NearestVertexDistance(const Eigen::Vector3d& p) const;
+
+  const Eigen::MatrixXd& V() const;
+  const Eigen::MatrixXi& F() const;
 
  private:
   struct Impl;
