@@ -8,13 +8,14 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
-#include <nanoflann.hpp>
 
 #include "assemble_rigged_scene.h"
 #include "character_surface.h"
 #include "geometry/envelope_surface.h"
 #include "geometry/fit_surface.h"
 #include "geometry/landmark_warp.h"
+#include "geometry/parallel_for.h"
+#include "geometry/point_tree.h"
 #include "geometry/ray_caster.h"
 #include "geometry/surface_closest_points.h"
 #include "rig_math.h"
@@ -85,11 +86,10 @@ std::vector<int> LandmarksPerSeparatePart(const LandmarkSet& landmarks, const Ch
   std::vector<int> count(static_cast<size_t>(std::max(surface.part_count, 0)), 0);
   if (surface.part_count <= 1) return count;
   const Eigen::MatrixXd& V = surface.welded.V;
-  const nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd> tree(3, std::cref(V), 10);
+  const PointTree tree(V);
   for (const Landmark& landmark : landmarks.landmarks) {
-    Eigen::Index nearest = 0;
     double distance_squared = 0;
-    tree.query(landmark.position.data(), 1, &nearest, &distance_squared);
+    const Eigen::Index nearest = tree.Nearest(landmark.position.data(), &distance_squared);
     const int part = surface.part_of_vertex[static_cast<size_t>(nearest)];
     if (part < 0 || part == surface.main_part || std::sqrt(distance_squared) > max_distance) continue;
     ++count[static_cast<size_t>(part)];
@@ -254,9 +254,16 @@ constexpr Eigen::Index kDistanceSamples = 20000;
 
 double MeanDistanceToVertices(const SurfaceClosestPoints& surface, const Eigen::MatrixXd& points) {
   const Eigen::Index stride = std::max<Eigen::Index>(1, points.rows() / kDistanceSamples);
+  const Eigen::Index count = (points.rows() + stride - 1) / stride;
+  // Measured on all cores, summed in one order: the same mean on any machine.
+  std::vector<double> distances(static_cast<size_t>(count));
+  ParallelFor(count, 1024, [&](int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i) {
+      distances[static_cast<size_t>(i)] = surface.NearestVertexDistance(points.row(i * stride).transpose());
+    }
+  });
   double sum = 0;
-  Eigen::Index count = 0;
-  for (Eigen::Index i = 0; i < points.rows(); i += stride, ++count) sum += surface.NearestVertexDistance(points.row(i).transpose());
+  for (double d : distances) sum += d;
   return count > 0 ? sum / static_cast<double>(count) : 0.0;
 }
 

@@ -341,6 +341,13 @@ std::vector<std::vector<int>> PatchKeys(const TracedSurface& traced, const std::
   return keys;
 }
 
+// A patch's discrete conformal map with its boundary held at `boundary`.
+Status MapPatch(const Patch& patch, const Eigen::MatrixXd& boundary, const ConformalMapOptions& options,
+                Eigen::MatrixXd* uv) {
+  RIGCOOK_ASSIGN_OR_RETURN(auto solver, ConformalMapSolver::Create(patch.V, patch.F, patch.boundary, options));
+  return solver->Solve(boundary, uv);
+}
+
 // A closest point replaces the overlay's only where the surfaces face alike.
 constexpr double kRefineMinNormalCosine = 0.5;
 
@@ -568,13 +575,14 @@ StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
       ProjectBoundaryOntoTarget(pair.reference, reference_slots, pair.target, target_slots, target_boundary,
                                 &reference_boundary);
     }
-    RIGCOOK_ASSIGN_OR_RETURN(auto reference_solver,
-                             ConformalMapSolver::Create(pair.reference.V, pair.reference.F,
-                                                        pair.reference.boundary, options.conformal));
-    RIGCOOK_ASSIGN_OR_RETURN(auto target_solver, ConformalMapSolver::Create(pair.target.V, pair.target.F,
-                                                                            pair.target.boundary, options.conformal));
-    RIGCOOK_RETURN_IF_ERROR(reference_solver->Solve(reference_boundary, &pair.reference_uv));
-    RIGCOOK_RETURN_IF_ERROR(target_solver->Solve(target_boundary, &pair.target_uv));
+    // The two characters' maps (and below, their relaxations and locators)
+    // are independent: each runs on its own core.
+    Status reference_mapped, target_mapped;
+    ParallelInvoke(
+        [&] { reference_mapped = MapPatch(pair.reference, reference_boundary, options.conformal, &pair.reference_uv); },
+        [&] { target_mapped = MapPatch(pair.target, target_boundary, options.conformal, &pair.target_uv); });
+    RIGCOOK_RETURN_IF_ERROR(reference_mapped);
+    RIGCOOK_RETURN_IF_ERROR(target_mapped);
     map_seconds += Since(start);
 
     start = Clock::now();
@@ -582,10 +590,16 @@ StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
     report.target_foldovers = CountFoldovers(pair.target_uv, pair.target.F);
     const std::vector<bool> reference_fixed = BoundaryFlags(pair.reference);
     const std::vector<bool> target_fixed = BoundaryFlags(pair.target);
-    const RelaxationResult reference_relaxed =
-        RelaxFoldovers(pair.reference.V, pair.reference.F, reference_fixed, options.relaxation, &pair.reference_uv);
-    const RelaxationResult target_relaxed =
-        RelaxFoldovers(pair.target.V, pair.target.F, target_fixed, options.relaxation, &pair.target_uv);
+    RelaxationResult reference_relaxed, target_relaxed;
+    ParallelInvoke(
+        [&] {
+          reference_relaxed = RelaxFoldovers(pair.reference.V, pair.reference.F, reference_fixed, options.relaxation,
+                                             &pair.reference_uv);
+        },
+        [&] {
+          target_relaxed =
+              RelaxFoldovers(pair.target.V, pair.target.F, target_fixed, options.relaxation, &pair.target_uv);
+        });
     report.relaxed_vertices = reference_relaxed.relaxed_vertices + target_relaxed.relaxed_vertices;
     report.relaxation_fallback = reference_relaxed.used_fallback || target_relaxed.used_fallback;
     relax_seconds += Since(start);
@@ -642,8 +656,8 @@ StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
     align_seconds += Since(start);
 
     start = Clock::now();
-    pair.reference_locator = std::make_unique<PointLocator>(pair.reference_uv, pair.reference.F);
-    pair.target_locator = std::make_unique<PointLocator>(pair.target_uv, pair.target.F);
+    ParallelInvoke([&] { pair.reference_locator = std::make_unique<PointLocator>(pair.reference_uv, pair.reference.F); },
+                   [&] { pair.target_locator = std::make_unique<PointLocator>(pair.target_uv, pair.target.F); });
     const int pair_index = static_cast<int>(impl.pairs.size());
     for (size_t f = 0; f < pair.reference.mesh_face.size(); ++f) {
       impl.reference_face_home[pair.reference.mesh_face[f]] = {pair_index, static_cast<int>(f)};

@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <limits>
 
-#include <nanoflann.hpp>
-
+#include "geometry/point_tree.h"
 #include "geometry/surface_closest_points.h"
 #include "rigcook/mesh_repair.h"
 
@@ -116,15 +115,11 @@ std::vector<Influences> TransferWeights(const std::vector<Influences>& reference
   if (placed.empty()) return result;
   Eigen::MatrixXd points(static_cast<Eigen::Index>(placed.size()), 3);
   for (size_t i = 0; i < placed.size(); ++i) points.row(static_cast<Eigen::Index>(i)) = target.welded.V.row(placed[i]);
-  using Tree = nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>;
-  const Tree tree(3, std::cref(points), 10);
+  const PointTree tree(points);
   for (int v = 0; v < welded; ++v) {
     if (done[v]) continue;
     const Eigen::Vector3d query = target.welded.V.row(v).transpose();
-    Eigen::Index nearest = 0;
-    double distance_squared = 0;
-    tree.query(query.data(), 1, &nearest, &distance_squared);
-    result[v] = result[placed[static_cast<size_t>(nearest)]];
+    result[v] = result[placed[static_cast<size_t>(tree.Nearest(query.data()))]];
     ++report->nearest_vertices;
   }
   return result;

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include <Eigen/Geometry>
-#include <nanoflann.hpp>
 
 #include "geometry/mesh_connectivity.h"
+#include "geometry/point_tree.h"
 #include "geometry/surface_closest_points.h"
 #include "geometry/surface_topology.h"
 
@@ -362,14 +362,14 @@ std::optional<Envelope> EnvelopeOfPieces(const Eigen::MatrixXd& V, const Eigen::
     if ((b - a).cross(c - a).norm() / 2 >= min_area) continue;
     for (int k = 0; k < 3; ++k) envelope.V.row(envelope.F(f, k)) = smoothed.row(envelope.F(f, k));
   }
-  const nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd> tree(3, std::cref(envelope.V), 10);
+  const PointTree tree(envelope.V);
   const double min_gap_squared = std::pow(kMinVertexGap * grid.cell, 2);
   std::vector<char> crowded(static_cast<size_t>(envelope.V.rows()), 0);
   for (Eigen::Index v = 0; v < envelope.V.rows(); ++v) {
     Eigen::Index nearest[2];
     double distances[2];
     const Eigen::Vector3d p = envelope.V.row(v).transpose();
-    if (tree.index->knnSearch(p.data(), 2, nearest, distances) == 2 && distances[1] < min_gap_squared) crowded[static_cast<size_t>(v)] = 1;
+    if (tree.Nearest(p.data(), 2, nearest, distances) == 2 && distances[1] < min_gap_squared) crowded[static_cast<size_t>(v)] = 1;
   }
   for (Eigen::Index v = 0; v < envelope.V.rows(); ++v) {
     if (crowded[static_cast<size_t>(v)]) envelope.V.row(v) = smoothed.row(v);

@@ -3,7 +3,8 @@
 // the bodies write disjoint outputs, so results do not depend on the split:
 // the same inputs give the same bytes on any machine. Threads are started per
 // call, so it pays only for loops of a few milliseconds and more (min_chunk
-// indices a thread at least).
+// indices a thread at least). ParallelInvoke runs two independent tasks side
+// by side the same way.
 #pragma once
 
 #include <algorithm>
@@ -28,6 +29,20 @@ void ParallelFor(int64_t count, int64_t min_chunk, const Body& body) {
   }
   body(0, count / threads);
   for (std::thread& worker : workers) worker.join();
+}
+
+// Runs first on the calling thread and second on another (one after the
+// other on a single core). The two must not write the same data.
+template <typename First, typename Second>
+void ParallelInvoke(const First& first, const Second& second) {
+  if (std::thread::hardware_concurrency() <= 1) {
+    first();
+    second();
+    return;
+  }
+  std::thread worker([&second] { second(); });
+  first();
+  worker.join();
 }
 
 }  // namespace rigcook::clone

@@ -8,9 +8,9 @@
 #include <queue>
 
 #include <Eigen/Geometry>
-#include <nanoflann.hpp>
 
 #include "closest_point.h"
+#include "geometry/point_tree.h"
 
 namespace rigcook::clone {
 
@@ -123,9 +123,7 @@ std::vector<double> GuidedEdgeCosts(const MeshConnectivity& connectivity, const 
   // few midpoints' segments are measured exactly.
   Eigen::MatrixXd middles(static_cast<Eigen::Index>(guide.size()), 3);
   for (size_t i = 0; i < guide.size(); ++i) middles.row(static_cast<Eigen::Index>(i)) = 0.5 * (guide[i].first + guide[i].second).transpose();
-  using Tree = nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>;
-  std::unique_ptr<Tree> tree;
-  if (!guide.empty()) tree = std::make_unique<Tree>(3, std::cref(middles), 10);
+  const PointTree tree(middles);
   constexpr size_t kCandidates = 8;
   constexpr double kFarSegments = 4;
   Eigen::Index found[kCandidates];
@@ -135,10 +133,10 @@ std::vector<double> GuidedEdgeCosts(const MeshConnectivity& connectivity, const 
     const Eigen::Vector3d a = V.row(ends[0]).transpose(), b = V.row(ends[1]).transpose();
     const Eigen::Vector3d middle = 0.5 * (a + b);
     double nearest = 0;
-    if (tree) {
+    if (!tree.empty()) {
       // Far from the guide the nearest midpoint's distance is close enough
       // (within half a segment): such edges are never on the path.
-      tree->query(middle.data(), 1, found, found_distances);
+      tree.Nearest(middle.data(), 1, found, found_distances);
       nearest = std::sqrt(found_distances[0]);
       if (nearest > kFarSegments * scale) {
         const double d = nearest / scale;
@@ -146,7 +144,7 @@ std::vector<double> GuidedEdgeCosts(const MeshConnectivity& connectivity, const 
         continue;
       }
       const size_t count = std::min(kCandidates, guide.size());
-      tree->query(middle.data(), count, found, found_distances);
+      tree.Nearest(middle.data(), count, found, found_distances);
       nearest = std::numeric_limits<double>::max();
       for (size_t k = 0; k < count; ++k) {
         const auto& [p, q] = guide[static_cast<size_t>(found[k])];

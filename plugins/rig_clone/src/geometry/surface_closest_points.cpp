@@ -5,9 +5,9 @@
 #include <limits>
 
 #include <Eigen/Geometry>
-#include <nanoflann.hpp>
 
 #include "geometry/closest_point.h"
+#include "geometry/point_tree.h"
 
 namespace rigcook::clone {
 namespace {
@@ -30,7 +30,7 @@ struct SurfaceClosestPoints::Impl {
   Eigen::VectorXd face_radii;    // F
   std::vector<int> face_start;   // V + 1: faces of vertex v are faces[face_start[v] .. face_start[v + 1])
   std::vector<int> faces;
-  std::unique_ptr<nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>> tree;
+  std::unique_ptr<PointTree> tree;
 };
 
 SurfaceClosestPoints::SurfaceClosestPoints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, Eigen::Index face_count,
@@ -60,7 +60,7 @@ SurfaceClosestPoints::SurfaceClosestPoints(const Eigen::MatrixXd& V, const Eigen
   for (Eigen::Index f = 0; f < faces.rows(); ++f) {
     for (int k = 0; k < 3; ++k) impl.faces[static_cast<size_t>(count[static_cast<size_t>(faces(f, k))]++)] = static_cast<int>(f);
   }
-  if (V.rows() > 0) impl.tree = std::make_unique<nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd>>(3, std::cref(impl.V), 16);
+  if (V.rows() > 0) impl.tree = std::make_unique<PointTree>(V, 16);
 }
 
 SurfaceClosestPoints::~SurfaceClosestPoints() = default;
@@ -71,7 +71,7 @@ SurfaceClosestPoint SurfaceClosestPoints::Find(const Eigen::Vector3d& p) const {
   if (!impl.tree) return result;
   Eigen::Index nearest[kMaxNeighbours];
   double distances[kMaxNeighbours];
-  const size_t found = impl.tree->index->knnSearch(p.data(), impl.neighbours, nearest, distances);
+  const size_t found = impl.tree->Nearest(p.data(), impl.neighbours, nearest, distances);
   double best = std::numeric_limits<double>::infinity();
   // Faces shared by several of the nearest vertices are measured once.
   int tested[kMaxTested];
@@ -103,9 +103,8 @@ SurfaceClosestPoint SurfaceClosestPoints::Find(const Eigen::Vector3d& p) const {
 
 double SurfaceClosestPoints::NearestVertexDistance(const Eigen::Vector3d& p) const {
   if (!impl_->tree) return std::numeric_limits<double>::infinity();
-  Eigen::Index nearest = 0;
   double distance_squared = 0;
-  impl_->tree->index->knnSearch(p.data(), 1, &nearest, &distance_squared);
+  impl_->tree->Nearest(p.data(), &distance_squared);
   return std::sqrt(distance_squared);
 }
 
