@@ -500,6 +500,7 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
     std::fprintf(stderr, "debug %s reference_warp %s fit %s\n", name.c_str(), report.value("reference_warp", Json()).dump().c_str(),
                  report.value("reference_fit", Json()).dump().c_str());
     std::fprintf(stderr, "debug %s cut_loops %s\n", name.c_str(), report.value("cut_loops", Json()).dump().c_str());
+    std::fprintf(stderr, "debug %s reference_pose %s\n", name.c_str(), report.value("reference_pose", Json()).dump().c_str());
     std::fprintf(stderr, "debug %s seconds %s refinements %s\n", name.c_str(), report.value("seconds", Json()).dump().c_str(),
                  report.value("refinements", Json()).dump().c_str());
   }

@@ -132,7 +132,7 @@ int RunPlugins(const GlobalOptions& global) {
 }
 
 struct CloneOptions {
-  std::string reference, target, reference_landmarks, target_landmarks, out, report;
+  std::string reference, target, reference_landmarks, target_landmarks, out, report, reference_pose;
   QuantizationOptions quantization;
 };
 
@@ -146,6 +146,7 @@ int RunClone(const GlobalOptions& global, const CloneOptions& options) {
   request.target_landmarks = options.target_landmarks;
   request.output = options.out;
   request.report = options.report;
+  request.reference_pose = options.reference_pose;
   request.writer_options = options.quantization.WriterOptions();
   request.reader_options = global.ReaderOptions();
   const rigcook::Status status = rigcook::Clone(registry, request, reporter);
@@ -309,6 +310,8 @@ int main(int argc, char** argv) {
   clone_command->add_option("--target-landmarks", clone.target_landmarks, "Target landmarks JSON");
   clone_command->add_option("--out", clone.out, "Output .glb")->required();
   clone_command->add_option("--report", clone.report, "Write a JSON report here");
+  clone_command->add_option("--reference-pose", clone.reference_pose,
+                            "Clone from the reference posed at this time of this clip (CLIP:SECONDS; CLIP a name or index)");
   clone.quantization.AddTo(clone_command);
 
   CookCommandOptions cook;

@@ -113,6 +113,7 @@ Status CloneWithReference(PluginRegistry& registry, const Scene& reference, cons
                      {"target_landmarks", resolved.target_landmarks}};
   const std::string report_draft = resolved.report.empty() ? std::string() : TemporaryPathBeside(resolved.report);
   if (!report_draft.empty()) options["report"] = report_draft;
+  if (!resolved.reference_pose.empty()) options["reference_pose"] = resolved.reference_pose;
   StatusOr<Scene> cloned = CallProcess(*processor, {&reference, &target}, options, reporter);
   Status status = cloned.status();
   if (status.ok()) status = cloned->Validate();

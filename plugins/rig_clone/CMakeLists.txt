@@ -5,6 +5,7 @@ add_library(rigcook_rig_clone_core STATIC
   src/clone_rig.cpp
   src/correspondence.cpp
   src/landmarks.cpp
+  src/pose_reference.cpp
   src/retarget_animation.cpp
   src/transfer_joints.cpp
   src/transfer_weights.cpp

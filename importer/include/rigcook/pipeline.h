@@ -36,6 +36,9 @@ struct CloneRequest {
   std::string reference_landmarks, target_landmarks;
   std::string output;
   std::string report;  // optional JSON report
+  // Optional CLIP:SECONDS: clone from the reference posed at that time of
+  // that clip (a clip name or index) instead of its bind pose.
+  std::string reference_pose;
   Options writer_options;
   Options reader_options;  // e.g. max_input_bytes, for both inputs
 };

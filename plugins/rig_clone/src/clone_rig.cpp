@@ -349,14 +349,112 @@ Scene EnvelopeScene(const Envelope& envelope) {
 
 }  // namespace
 
-StatusOr<Scene> CloneRig(const Scene& reference, const Scene& target,
-                         const LandmarkSet& reference_landmarks, const LandmarkSet& target_landmarks,
+// The reference in the target's pose, and its landmarks carried along.
+struct PosedReference {
+  Scene scene;
+  LandmarkSet landmarks;
+};
+
+// The pose to clone from: the user's (a clip at a time), or the one fitted to
+// the landmarks when it matters (CloneOptions::estimate_pose); nullopt keeps
+// the reference as it is. The report gets what was fitted and chosen.
+StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int skin,
+                                                   const CharacterSurface& reference_surface,
+                                                   const LandmarkSet& reference_landmarks,
+                                                   const LandmarkSet& target_landmarks, const CloneOptions& options,
+                                                   plugin::Host& host, Json* report) {
+  const SkeletonBind skeleton = SkeletonBind::Of(reference, skin);
+  std::vector<int> shared;  // reference landmarks the target has too
+  for (size_t i = 0; i < reference_landmarks.landmarks.size(); ++i) {
+    if (target_landmarks.IndexOf(reference_landmarks.landmarks[i].name) >= 0) shared.push_back(static_cast<int>(i));
+  }
+  Eigen::MatrixXd reference_points(static_cast<Eigen::Index>(reference_landmarks.landmarks.size()), 3);
+  for (size_t i = 0; i < reference_landmarks.landmarks.size(); ++i) {
+    reference_points.row(static_cast<Eigen::Index>(i)) = reference_landmarks.landmarks[i].position.transpose();
+  }
+  std::vector<int> nearest_vertex;
+  const std::vector<Influences> influences =
+      InfluencesAtClosestPoints(reference_points, reference_surface.V, reference_surface.F,
+                                ReferenceInfluences(reference, reference_surface), &nearest_vertex);
+  JointRotations pose;
+  std::string source;
+  Json fitted = Json::object();
+  if (options.reference_pose_clip >= 0) {
+    if (options.reference_pose_clip >= static_cast<int>(reference.animations.size())) {
+      return InvalidInput(reference.source.path, "animations",
+                          "no clip " + std::to_string(options.reference_pose_clip) + " to take the reference pose from");
+    }
+    const Animation& clip = reference.animations[static_cast<size_t>(options.reference_pose_clip)];
+    pose = PoseOfClip(reference, skin, skeleton, clip, options.reference_pose_seconds);
+    source = "clip '" + clip.name + "' at " + std::to_string(options.reference_pose_seconds) + " s";
+  } else if (options.estimate_pose && shared.size() >= 4) {
+    Eigen::MatrixXd from(static_cast<Eigen::Index>(shared.size()), 3), to(from.rows(), 3);
+    std::vector<Influences> carried;
+    for (size_t k = 0; k < shared.size(); ++k) {
+      const size_t i = static_cast<size_t>(shared[k]);
+      from.row(static_cast<Eigen::Index>(k)) = reference_points.row(static_cast<Eigen::Index>(i));
+      to.row(static_cast<Eigen::Index>(k)) =
+          target_landmarks.landmarks[static_cast<size_t>(target_landmarks.IndexOf(reference_landmarks.landmarks[i].name))]
+              .position.transpose();
+      carried.push_back(influences[i]);
+    }
+    const PoseFit fit = FitPoseToLandmarks(skeleton, from, carried, to, options.pose_fit);
+    const std::vector<double> degrees = PoseDegrees(fit.pose);
+    const double largest = degrees.empty() ? 0.0 : *std::max_element(degrees.begin(), degrees.end());
+    const bool used = largest >= options.min_pose_degrees &&
+                      fit.posed_residual * options.min_pose_gain <= fit.rest_residual;
+    fitted = {{"largest_turn_degrees", largest},
+              {"landmark_misfit_at_rest", fit.rest_residual},
+              {"landmark_misfit_posed", fit.posed_residual},
+              {"sweeps", fit.sweeps},
+              {"used", used}};
+    if (used) {
+      pose = fit.pose;
+      source = "fitted to the landmarks";
+    }
+  }
+  if (pose.empty()) {
+    if (report != nullptr) (*report)["reference_pose"] = {{"source", "rest"}, {"fit", fitted}};
+    return std::optional<PosedReference>();
+  }
+  PosedReference posed;
+  posed.scene = PoseScene(reference, skin, skeleton, pose);
+  posed.landmarks = reference_landmarks;
+  const std::vector<Eigen::Matrix4d> skinning = SkinningMatrices(skeleton, pose);
+  for (size_t i = 0; i < posed.landmarks.landmarks.size(); ++i) {
+    posed.landmarks.landmarks[i].position = SkinPoint(skinning, influences[i], reference_points.row(static_cast<Eigen::Index>(i)).transpose());
+  }
+  const std::vector<double> degrees = PoseDegrees(pose);
+  Json joints = Json::array();
+  const Skin& reference_skin = reference.skins[static_cast<size_t>(skin)];
+  for (size_t j = 0; j < degrees.size(); ++j) {
+    joints.push_back({{"name", reference.nodes[static_cast<size_t>(reference_skin.joints[j])].name}, {"degrees", degrees[j]}});
+  }
+  if (report != nullptr) (*report)["reference_pose"] = {{"source", source}, {"fit", fitted}, {"joints", joints}};
+  host.Info(reference.source.path, "pose", "cloned from the reference posed like the target (" + source + ")");
+  return std::optional<PosedReference>(std::move(posed));
+}
+
+StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
+                         const LandmarkSet& given_reference_landmarks, const LandmarkSet& target_landmarks,
                          const CloneOptions& options, plugin::Host& host, Json* report,
                          CloneDiagnostics* diagnostics) {
   Json timings = Json::object();
   auto start = Clock::now();
-  RIGCOOK_ASSIGN_OR_RETURN(const int skin, ChooseSkin(reference));
-  RIGCOOK_ASSIGN_OR_RETURN(CharacterSurface reference_surface, ReferenceSurface(reference, skin, host));
+  RIGCOOK_ASSIGN_OR_RETURN(const int skin, ChooseSkin(given_reference));
+  RIGCOOK_ASSIGN_OR_RETURN(CharacterSurface reference_surface, ReferenceSurface(given_reference, skin, host));
+  // The reference posed like the target, when it is not already: the rest of
+  // the clone runs on it (and its landmarks, skinned along).
+  RIGCOOK_ASSIGN_OR_RETURN(std::optional<PosedReference> posed,
+                           ChoosePose(given_reference, skin, reference_surface, given_reference_landmarks,
+                                      target_landmarks, options, host, report));
+  if (posed) {
+    RIGCOOK_ASSIGN_OR_RETURN(reference_surface, ReferenceSurface(posed->scene, skin, host));
+  }
+  timings["pose"] = Since(start);
+  start = Clock::now();
+  const Scene& reference = posed ? posed->scene : given_reference;
+  const LandmarkSet& reference_landmarks = posed ? posed->landmarks : given_reference_landmarks;
   RIGCOOK_ASSIGN_OR_RETURN(CharacterSurface input_surface, TargetSurface(target, host));
   // A target built of large pieces is cloned on one closed envelope around
   // them; its own vertices take their weights from it afterwards.

@@ -17,6 +17,7 @@
 #include "correspondence.h"
 #include "geometry/fit_surface.h"
 #include "landmarks.h"
+#include "pose_reference.h"
 #include "rigcook/plugin_sdk.h"
 #include "rigcook/scene.h"
 
@@ -65,6 +66,20 @@ struct CloneOptions {
   // the affine estimate (TransferJoints). 0 keeps the chords alone.
   double landmark_fit_sigma = 0.0005;
   int landmark_fit_count = 8;
+  // Clone from the reference posed like the target (pose_reference.h): its
+  // joint rotations fitted to the landmarks, used when some joint turns by at
+  // least min_pose_degrees and the fit cuts the landmarks' misfit by
+  // min_pose_gain at least. Off by default: from landmarks alone a limb's bend
+  // is shared among the joints beyond its last landmark, and noisy landmarks
+  // on a body in the reference's own pose turn joints that should stay.
+  bool estimate_pose = false;
+  double min_pose_degrees = 5;
+  double min_pose_gain = 2;
+  PoseFitOptions pose_fit;
+  // A pose chosen by the user instead (SPEC.md's --reference-pose CLIP:SECONDS):
+  // the reference at that time of that clip (an index into its animations).
+  int reference_pose_clip = -1;
+  float reference_pose_seconds = 0;
 };
 
 // What a quality measurement needs beyond the report: where each target input

@@ -171,6 +171,44 @@ TEST(CloneCli, WritesAValidCookedFileAndAReport) {
   EXPECT_LT(report["max_landmark_residual"].get<double>(), 1e-6);
 }
 
+// --reference-pose: cloned from the reference posed at a time of its clip, the
+// output is bound in that pose (a valid, playing file) and the report says so;
+// a clip or time that does not exist is refused with nothing written.
+TEST(CloneCli, ReferencePoseClonesFromTheClipsPose) {
+  RIGCOOK_REQUIRE_SHARED_ASSET(path, "khronos/cesium_man.gltf");
+  Loaded loaded;
+  const Scene reference = loaded.Read(path);
+  const LandmarkSet landmarks = CesiumLandmarks(reference.meshes[0].primitives[0]);
+  const std::string reference_landmarks = WriteLandmarks(landmarks, testing::ScratchPath("ref.landmarks.json"));
+  const std::string target_landmarks =
+      WriteLandmarks(Transformed(landmarks, ComputeWorldMatrices(reference)[1]), testing::ScratchPath("target.landmarks.json"));
+  auto clone = [&](const std::string& pose, const std::string& output, const std::string& report) {
+    return testing::RunCli("-q clone --reference " + testing::ShellQuote(path) + " --target " + testing::ShellQuote(path) +
+                           " --reference-landmarks " + testing::ShellQuote(reference_landmarks) + " --target-landmarks " +
+                           testing::ShellQuote(target_landmarks) + " --reference-pose " + testing::ShellQuote(pose) +
+                           " --out " + testing::ShellQuote(output) + " --report " + testing::ShellQuote(report));
+  };
+  const std::string output = testing::OutputPath("cesium_from_walk_pose.glb");
+  const std::string report_path = testing::ScratchPath("pose.report.json");
+  const testing::CommandResult result = clone("0:0.5", output, report_path);
+  ASSERT_EQ(result.exit_code, 0) << result.standard_error;
+  const nlohmann::json report = nlohmann::json::parse(testing::ReadFileBytes(report_path));
+  EXPECT_NE(report["reference_pose"]["source"].get<std::string>().find("at 0.5"), std::string::npos) << report["reference_pose"].dump();
+  double largest = 0;
+  for (const auto& joint : report["reference_pose"]["joints"]) largest = std::max(largest, joint["degrees"].get<double>());
+  EXPECT_GT(largest, 5.0);  // the walk at 0.5 s is not the bind pose
+  const Scene cooked = loaded.Read(output);
+  EXPECT_TRUE(cooked.Validate().ok());
+  EXPECT_EQ(cooked.animations.size(), reference.animations.size());
+  for (const std::string bad : {"nope:1", "0:abc", "0:-1", "7:0.5", "0.5"}) {
+    const std::string never = testing::ScratchPath("never_posed.glb");
+    const testing::CommandResult refused = clone(bad, never, testing::ScratchPath("never.report.json"));
+    EXPECT_EQ(refused.exit_code, 1) << bad;
+    EXPECT_FALSE(testing::FileExists(never)) << bad;
+    EXPECT_NE(refused.standard_error.find("--reference-pose"), std::string::npos) << refused.standard_error;
+  }
+}
+
 TEST(CloneCli, BadLandmarksLeaveNoOutput) {
   RIGCOOK_REQUIRE_SHARED_ASSET(path, "khronos/cesium_man.gltf");
   const std::string landmarks = testing::ScratchPath("bad.landmarks.json");

@@ -1,0 +1,240 @@
+// The reference posed like the target: a pose fitted to landmarks comes back
+// as it was made, the posed scene is a consistent rig bound in that pose, and
+// a target in another pose clones with its arms and legs where they are.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "character_surface.h"
+#include "clone_rig.h"
+#include "pose_reference.h"
+#include "rig_math.h"
+#include "rigcook/pipeline.h"
+#include "rigcook/procedural/humanoid.h"
+#include "rigcook/scene_evaluation.h"
+#include "support/test_support.h"
+#include "transfer_weights.h"
+
+namespace rigcook::clone {
+namespace {
+
+using nlohmann::json;
+
+// The procedural reference (Y up, facing +Z, its left on +X) and its landmarks.
+struct Humanoid {
+  Scene scene;
+  LandmarkSet landmarks;
+
+  bool Read() {
+    static const std::string folder = [] {
+      procedural::HumanoidFilesOptions files;
+      files.reference_meshing.cell_size_m = 0.025;
+      files.variants = {};
+      const std::string out = testing::ScratchPath("posed_humanoid");
+      std::string error;
+      if (!procedural::WriteHumanoidFiles(files, out, &error)) {
+        ADD_FAILURE() << error;
+        return std::string();
+      }
+      return out;
+    }();
+    if (folder.empty()) return false;
+    PluginRegistry registry = PluginRegistry::Discover({testing::PluginDirectory()});
+    Reporter reporter;
+    StatusOr<Scene> read = ReadScene(registry, folder + "/reference.gltf", {}, reporter);
+    StatusOr<LandmarkSet> marks = ReadLandmarks(folder + "/reference.landmarks.json");
+    EXPECT_TRUE(read.ok() && marks.ok());
+    if (!read.ok() || !marks.ok()) return false;
+    scene = std::move(read).value();
+    landmarks = std::move(marks).value();
+    return true;
+  }
+
+  int Joint(const std::string& name) const {
+    const Skin& skin = scene.skins[0];
+    for (size_t j = 0; j < skin.joints.size(); ++j) {
+      if (scene.nodes[skin.joints[j]].name == name) return static_cast<int>(j);
+    }
+    ADD_FAILURE() << "no joint " << name;
+    return 0;
+  }
+};
+
+// A pose given as world-space turns (axis, degrees) of named joints, applied
+// parents first, as a person would pose a character in a DCC tool.
+JointRotations PoseOf(const SkeletonBind& skeleton, const Humanoid& humanoid,
+                      const std::map<std::string, std::pair<Eigen::Vector3d, double>>& turns) {
+  JointRotations pose(skeleton.bind.size(), Eigen::Matrix3d::Identity());
+  for (int j : skeleton.order) {
+    const std::string& name = humanoid.scene.nodes[humanoid.scene.skins[0].joints[j]].name;
+    const auto found = turns.find(name);
+    if (found == turns.end()) continue;
+    const Eigen::Matrix3d frame = Orthonormalize(PosedBind(skeleton, pose)[j].topLeftCorner<3, 3>());
+    const Eigen::Matrix3d world_turn(Eigen::AngleAxisd(found->second.second * M_PI / 180, found->second.first.normalized()));
+    pose[j] = frame.transpose() * world_turn * frame;
+  }
+  return pose;
+}
+
+double AngleBetween(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return std::acos(std::clamp(((a.transpose() * b).trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+}
+
+// Each landmark's influences, as ChoosePose finds them.
+std::vector<Influences> LandmarkInfluences(const Humanoid& humanoid, Eigen::MatrixXd* points) {
+  plugin::Host host(nullptr);
+  const CharacterSurface surface = *ReferenceSurface(humanoid.scene, 0, host);
+  points->resize(static_cast<Eigen::Index>(humanoid.landmarks.landmarks.size()), 3);
+  for (size_t i = 0; i < humanoid.landmarks.landmarks.size(); ++i) {
+    points->row(static_cast<Eigen::Index>(i)) = humanoid.landmarks.landmarks[i].position.transpose();
+  }
+  std::vector<int> nearest;
+  return InfluencesAtClosestPoints(*points, surface.V, surface.F, ReferenceInfluences(humanoid.scene, surface), &nearest);
+}
+
+// Arms lowered, a leg lifted and its knee bent: joints the benchmark layout's
+// landmarks fix (an elbow landmark on each upper arm, knee, ankle, heel and toe
+// landmarks on each leg). A forearm has one landmark beyond the elbow, the
+// wrist and the hand: its bend is shared among the three by the prior.
+const std::map<std::string, std::pair<Eigen::Vector3d, double>>& ArmsDownBentKnee() {
+  static const std::map<std::string, std::pair<Eigen::Vector3d, double>> turns = {
+      {"l_shoulder", {Eigen::Vector3d::UnitZ(), -50}},  // the left arm (along +X) lowered
+      {"r_shoulder", {Eigen::Vector3d::UnitZ(), 40}},
+      {"l_hip", {Eigen::Vector3d::UnitX(), -20}},       // the thigh forward
+      {"l_knee", {Eigen::Vector3d::UnitX(), 35}},       // the shin back
+  };
+  return turns;
+}
+
+TEST(PoseReference, FitsAKnownPoseFromLandmarksWhateverTheTargetsPlaceAndScale) {
+  Humanoid humanoid;
+  ASSERT_TRUE(humanoid.Read());
+  const SkeletonBind skeleton = SkeletonBind::Of(humanoid.scene, 0);
+  Eigen::MatrixXd points;
+  const std::vector<Influences> influences = LandmarkInfluences(humanoid, &points);
+  const JointRotations truth = PoseOf(skeleton, humanoid, ArmsDownBentKnee());
+  const std::vector<Eigen::Matrix4d> skinning = SkinningMatrices(skeleton, truth);
+  // The posed landmarks in another frame: turned, scaled, moved.
+  const Eigen::Matrix3d turn(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, 1, 0.1).normalized()));
+  Eigen::MatrixXd target(points.rows(), 3);
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const Eigen::Vector3d posed = SkinPoint(skinning, influences[static_cast<size_t>(i)], points.row(i).transpose());
+    target.row(i) = (1.7 * turn * posed + Eigen::Vector3d(3, -1, 2)).transpose();
+  }
+  const PoseFit fit = FitPoseToLandmarks(skeleton, points, influences, target);
+  EXPECT_LT(fit.posed_residual, 0.1 * fit.rest_residual);
+  // Each posed bone (joint to child joint) points where the truth's does; and
+  // the whole turn of each joint, twist included, for the record.
+  const std::vector<Eigen::Matrix4d> fitted_bind = PosedBind(skeleton, fit.pose), true_bind = PosedBind(skeleton, truth);
+  double worst = 0, worst_turn = 0;
+  std::string worst_name;
+  for (size_t k = 0; k < skeleton.bind.size(); ++k) {
+    const int j = skeleton.parent[k];
+    if (j < 0) continue;
+    const Eigen::Vector3d fitted = fitted_bind[k].block<3, 1>(0, 3) - fitted_bind[j].block<3, 1>(0, 3);
+    const Eigen::Vector3d expected = true_bind[k].block<3, 1>(0, 3) - true_bind[j].block<3, 1>(0, 3);
+    if (expected.norm() < 1e-6) continue;
+    const double error = std::acos(std::clamp(fitted.normalized().dot(expected.normalized()), -1.0, 1.0)) * 180 / M_PI;
+    const std::string name = humanoid.scene.nodes[humanoid.scene.skins[0].joints[j]].name;
+    if (error > worst) worst = error, worst_name = name;
+  }
+  for (const auto& [name, turn_of_joint] : ArmsDownBentKnee()) {
+    worst_turn = std::max(worst_turn, AngleBetween(fit.pose[humanoid.Joint(name)], truth[humanoid.Joint(name)]));
+  }
+  EXPECT_LT(worst, 3.0) << worst_name;
+  std::printf("pose fit: worst bone %.2f deg off (%s), worst whole turn %.2f deg off, misfit %.2g -> %.2g, %d sweeps\n",
+              worst, worst_name.c_str(), worst_turn, fit.rest_residual, fit.posed_residual, fit.sweeps);
+}
+
+TEST(PoseReference, TheRestPoseFitsAsRest) {
+  Humanoid humanoid;
+  ASSERT_TRUE(humanoid.Read());
+  const SkeletonBind skeleton = SkeletonBind::Of(humanoid.scene, 0);
+  Eigen::MatrixXd points;
+  const std::vector<Influences> influences = LandmarkInfluences(humanoid, &points);
+  const PoseFit fit = FitPoseToLandmarks(skeleton, points, influences, 0.5 * points);
+  for (double degrees : PoseDegrees(fit.pose)) EXPECT_LT(degrees, 0.1);
+}
+
+TEST(PoseReference, ThePosedSceneIsARigBoundInThePose) {
+  Humanoid humanoid;
+  ASSERT_TRUE(humanoid.Read());
+  const SkeletonBind skeleton = SkeletonBind::Of(humanoid.scene, 0);
+  const JointRotations pose = PoseOf(skeleton, humanoid, ArmsDownBentKnee());
+  const Scene posed = PoseScene(humanoid.scene, 0, skeleton, pose);
+  ASSERT_TRUE(posed.Validate().ok());
+  // At rest the posed scene's skin is the identity on its (posed) mesh...
+  int mesh_node = -1;
+  for (size_t n = 0; n < posed.nodes.size(); ++n) {
+    if (posed.nodes[n].skin == 0) mesh_node = static_cast<int>(n);
+  }
+  ASSERT_GE(mesh_node, 0);
+  const std::vector<Float3> at_rest = SkinPositions(posed, mesh_node, 0, ComputeWorldMatrices(posed));
+  const std::vector<Float3> original_at_rest = SkinPositions(humanoid.scene, mesh_node, 0, ComputeWorldMatrices(humanoid.scene));
+  const std::vector<Float3> original_posed = [&] {
+    // ...and equals the original skinned into the pose by its node rotations.
+    Scene turned = humanoid.scene;
+    for (size_t j = 0; j < turned.skins[0].joints.size(); ++j) turned.nodes[turned.skins[0].joints[j]].rotation = posed.nodes[posed.skins[0].joints[j]].rotation;
+    return SkinPositions(turned, mesh_node, 0, ComputeWorldMatrices(turned));
+  }();
+  double worst = 0, moved = 0;
+  for (size_t v = 0; v < at_rest.size(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      worst = std::max(worst, std::fabs(double(at_rest[v][k]) - original_posed[v][k]));
+      moved = std::max(moved, std::fabs(double(at_rest[v][k]) - original_at_rest[v][k]));
+    }
+  }
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_GT(moved, 0.1);  // the arm did move
+  // Clips are kept: the posed rig plays them as the original does.
+  ASSERT_FALSE(humanoid.scene.animations.empty());
+  const Animation& clip = humanoid.scene.animations[0];
+  const std::vector<Float3> original_playing = SkinPositions(humanoid.scene, mesh_node, 0, PoseWorldMatrices(humanoid.scene, &clip, 0.4f));
+  const std::vector<Float3> posed_playing = SkinPositions(posed, mesh_node, 0, PoseWorldMatrices(posed, &posed.animations[0], 0.4f));
+  // Exactly so where one joint carries a vertex; where several blend, posing
+  // by linear blend skinning and binding there is not undone by playing (the
+  // blend of the blends), the same as for any rig bound in that pose.
+  const Primitive& body = humanoid.scene.meshes[humanoid.scene.nodes[mesh_node].mesh].primitives[0];
+  double playing = 0;
+  int rigid = 0;
+  for (size_t v = 0; v < posed_playing.size(); ++v) {
+    if (*std::max_element(body.weights[v].begin(), body.weights[v].end()) < 0.999f) continue;
+    ++rigid;
+    for (int k = 0; k < 3; ++k) playing = std::max(playing, std::fabs(double(posed_playing[v][k]) - original_playing[v][k]));
+  }
+  EXPECT_GT(rigid, 100);
+  EXPECT_LT(playing, 1e-4);
+}
+
+TEST(PoseReference, AClipsPoseIsRecovered) {
+  Humanoid humanoid;
+  ASSERT_TRUE(humanoid.Read());
+  const SkeletonBind skeleton = SkeletonBind::Of(humanoid.scene, 0);
+  ASSERT_FALSE(humanoid.scene.animations.empty());
+  const JointRotations pose = PoseOfClip(humanoid.scene, 0, skeleton, humanoid.scene.animations[0], 0.3f);
+  // Posed by it, the bind skeleton's joints sit where the clip puts them
+  // relative to the root.
+  const std::vector<Eigen::Matrix4d> bind = PosedBind(skeleton, pose);
+  const std::vector<Matrix4> world = PoseWorldMatrices(humanoid.scene, &humanoid.scene.animations[0], 0.3f);
+  const Skin& skin = humanoid.scene.skins[0];
+  const int root = skeleton.order[0];
+  const Eigen::Matrix4d bind_to_world = ToEigen(ComputeWorldMatrices(humanoid.scene)[skin.joints[root]]) * ToEigen(skin.inverse_bind_matrices[root]);
+  const Eigen::Matrix3d root_turn = Orthonormalize((bind_to_world.inverse() * ToEigen(world[skin.joints[root]])).topLeftCorner<3, 3>()) *
+                                    Orthonormalize(bind[root].topLeftCorner<3, 3>()).transpose();
+  double worst = 0;
+  for (size_t j = 0; j < skin.joints.size(); ++j) {
+    const Eigen::Vector3d in_clip = (bind_to_world.inverse() * ToEigen(world[skin.joints[j]])).block<3, 1>(0, 3) -
+                                    (bind_to_world.inverse() * ToEigen(world[skin.joints[root]])).block<3, 1>(0, 3);
+    const Eigen::Vector3d posed = root_turn * (bind[j].block<3, 1>(0, 3) - bind[root].block<3, 1>(0, 3));
+    worst = std::max(worst, (in_clip - posed).norm());
+  }
+  EXPECT_LT(worst, 1e-3);
+}
+
+}  // namespace
+}  // namespace rigcook::clone
