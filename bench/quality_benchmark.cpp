@@ -9,6 +9,7 @@
 //                                   [--warp-reference 0|1] [--warp-stiffness S] [--guide-cut 0|1] [--project-boundary 0|1]
 //                                   [--layouts given,sparse,nocuts] [--cesium-cases remesh,tall_thin,...]
 //                                   [--resolve-loops 0|1] [--refine-closest 0|1] [--refine-radius R] [--fit-reference 0|1] [--base-fit-max-edge F] [--fit-follow 0|1] [--fit-rounds N] [--fit-initial-stiffness S] [--fit-final-stiffness S]
+//                                   [--posed-cases tpose,apose,...|all] [--estimate-pose 0|1] [--pose-surface-weight W] [--pose-prior P]
 //
 // The flags after --out set CloneOptions for trying settings; with the
 // environment variable RIGCOOK_QUALITY_DEBUG set, per-joint offsets and the
@@ -31,6 +32,7 @@
 #include <cctype>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <fstream>
 #include <functional>
 #include <optional>
@@ -52,6 +54,7 @@
 
 #include "assemble_rigged_scene.h"
 #include "clone_rig.h"
+#include "pose_reference.h"
 #include "rig_math.h"
 #include "rigcook/file_io.h"
 #include "rigcook/mesh_repair.h"
@@ -89,6 +92,12 @@ struct CaseTruth {
   std::vector<Eigen::Vector3d> joints;                     // target space, the reference's skin order
   std::vector<rigcook::clone::Influences> influences;      // per target vertex
   Eigen::MatrixXd pre_images;                              // target vertices by 3, reference bind space; NaN when unknown
+  // A posed target's: each joint's world rotation at bind (target space) and
+  // the reference posed so (whose clips the true rig plays). Empty for the
+  // unposed cases, whose true rig takes the clone's rotations.
+  std::vector<Eigen::Matrix3d> joint_rotations;
+  std::shared_ptr<const Scene> posed_reference;
+  rigcook::clone::JointRotations pose;  // the true pose, per skin joint (local turns from the reference's bind)
 };
 
 // A reference character with what every case needs from it.
@@ -114,6 +123,15 @@ struct CaseInput {
   rigcook::clone::LandmarkSet landmarks;  // the benchmark's own layout: exact images under the map
   PointMap map;                           // reference bind space -> target
   std::optional<rigcook::bench::AnatomicalFrame> frame;  // the body's axes in the target, when not the reference's
+  // A posed target's body before posing, where a person's landmarks are
+  // placed by the anatomical rules (then posed with the body).
+  struct Unposed {
+    Eigen::MatrixXd V;
+    Eigen::MatrixXi F;
+    std::vector<Eigen::Vector3d> joints;
+    std::function<Eigen::Vector3d(const Eigen::Vector3d&)> pose_point;  // a point of V's surface, posed
+  };
+  std::shared_ptr<const Unposed> unposed;
 };
 
 // How the landmarks of a case are laid out: "given", the benchmark's own
@@ -135,6 +153,8 @@ struct Scores {
 struct CaseResult {
   std::string name;
   std::string layout;
+  // Posed cases: the fitted pose against the true one, degrees per joint (-1: not posed).
+  double pose_error_mean = -1, pose_error_max = -1;
   double correspondence_mean = 0, correspondence_p95 = 0, correspondence_max = 0;  // % of height
   double closest_mean = 0, closest_p95 = 0;  // the closest point on the shaped reference instead, % of height
   int vertices = 0;
@@ -505,6 +525,26 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
                  report.value("refinements", Json()).dump().c_str());
   }
   result.residual = report["max_landmark_residual"].get<double>();
+  if (!truth.pose.empty()) {
+    // Each joint's fitted turn against the truth's (rest when nothing was fitted).
+    std::vector<Eigen::Matrix3d> fitted(truth.pose.size(), Eigen::Matrix3d::Identity());
+    const Json& joints = report["reference_pose"].value("joints", Json::array());
+    for (size_t j = 0; j < joints.size() && j < fitted.size(); ++j) {
+      const Json& q = joints[j]["rotation"];
+      fitted[j] = Eigen::Quaterniond(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(), q[2].get<double>()).toRotationMatrix();
+    }
+    result.pose_error_mean = result.pose_error_max = 0;
+    for (size_t j = 0; j < fitted.size(); ++j) {
+      const double e = std::acos(std::clamp(((fitted[j].transpose() * truth.pose[j]).trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+      result.pose_error_mean += e / static_cast<double>(fitted.size());
+      if (std::getenv("RIGCOOK_QUALITY_DEBUG")) {
+        std::fprintf(stderr, "debug %s pose joint %zu fitted %.1f true %.1f error %.1f\n", name.c_str(), j,
+                     std::acos(std::clamp((fitted[j].trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI,
+                     std::acos(std::clamp((truth.pose[j].trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI, e);
+      }
+      result.pose_error_max = std::max(result.pose_error_max, e);
+    }
+  }
   // The correspondence alone, against the known pre-images.
   std::vector<double> errors;
   for (Eigen::Index v = 0; v < truth.pre_images.rows(); ++v) {
@@ -532,9 +572,11 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
   const rigcook::clone::RigPlacement placement = PlacementOf(*cloned, reference.scene);
   rigcook::clone::RigPlacement true_placement = placement;
   true_placement.joint_positions = truth.joints;
+  if (!truth.joint_rotations.empty()) true_placement.joint_rotations = truth.joint_rotations;
   const double true_scale =
       HipHeight(true_placement.joint_positions[0], PositionsOf(shape), reference.up_axis) / reference.hip_height;
-  const Scene truth_scene = Rerig(reference.scene, target, true_placement, truth.influences, true_scale);
+  const Scene truth_scene = Rerig(truth.posed_reference ? *truth.posed_reference : reference.scene, target, true_placement,
+                                  truth.influences, true_scale);
   result.clone = Score(*cloned, truth_scene, truth);
   const Scene baseline = Baseline(reference.scene, target, reference_landmarks, target_landmarks, placement);
   result.baseline = Score(baseline, truth_scene, truth);
@@ -551,9 +593,16 @@ std::optional<std::pair<rigcook::clone::LandmarkSet, rigcook::clone::LandmarkSet
   if (layout == "given") return std::make_pair(reference.landmarks, input.landmarks);
   const rigcook::Primitive& shape = input.target.meshes[0].primitives[0];
   std::string error;
-  std::optional<rigcook::clone::LandmarkSet> target = rigcook::bench::PlaceAnatomicalLandmarks(
-      PositionsOf(shape), FacesOf(shape), rigcook::bench::JointsByRole(reference.roles, input.truth.joints), input.frame.value_or(reference.frame),
-      layout == "sparse", input.name + ".landmarks.json", &error);
+  std::optional<rigcook::clone::LandmarkSet> target =
+      input.unposed ? rigcook::bench::PlaceAnatomicalLandmarks(
+                          input.unposed->V, input.unposed->F, rigcook::bench::JointsByRole(reference.roles, input.unposed->joints),
+                          input.frame.value_or(reference.frame), layout == "sparse", input.name + ".landmarks.json", &error)
+                    : rigcook::bench::PlaceAnatomicalLandmarks(
+                          PositionsOf(shape), FacesOf(shape), rigcook::bench::JointsByRole(reference.roles, input.truth.joints),
+                          input.frame.value_or(reference.frame), layout == "sparse", input.name + ".landmarks.json", &error);
+  if (target && input.unposed) {
+    for (rigcook::clone::Landmark& landmark : target->landmarks) landmark.position = input.unposed->pose_point(landmark.position);
+  }
   if (!target) {
     std::fprintf(stderr, "quality: %s: the %s layout cannot be placed: %s\n", input.name.c_str(), layout.c_str(), error.c_str());
     return std::nullopt;
@@ -818,7 +867,167 @@ std::optional<CaseInput> CesiumCase(const std::string& name, const ReferenceChar
   rigcook::clone::LandmarkSet target_landmarks = cesium.landmarks;
   target_landmarks.file = "cesium_" + name + ".landmarks.json";
   for (rigcook::clone::Landmark& landmark : target_landmarks.landmarks) landmark.position = map(landmark.position);
-  return CaseInput{"cesium_" + name, &cesium, target, std::move(truth), std::move(target_landmarks), map, std::nullopt};
+  return CaseInput{"cesium_" + name, &cesium, target, std::move(truth), std::move(target_landmarks), map, std::nullopt, nullptr};
+}
+
+// A pose as a person would set it in a DCC tool: world-space turns of joints
+// (skin indices), applied parents first. A zero axis bends the bone forward
+// (about its direction crossed with the body's front), a negative angle back.
+struct PoseTurn {
+  int joint = -1;
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+  double degrees = 0;
+};
+
+struct PosedCaseSpec {
+  std::string name;   // e.g. "tpose", "armsdown_heavy"
+  std::string warp;   // a body warp preset, or "" for none
+  std::vector<PoseTurn> turns;
+};
+
+rigcook::clone::JointRotations PoseFromTurns(const rigcook::clone::SkeletonBind& skeleton, const std::vector<PoseTurn>& turns,
+                                             const Eigen::Vector3d& forward) {
+  using rigcook::clone::Orthonormalize;
+  rigcook::clone::JointRotations pose(skeleton.bind.size(), Eigen::Matrix3d::Identity());
+  for (int j : skeleton.order) {
+    for (const PoseTurn& turn : turns) {
+      if (turn.joint != j) continue;
+      const std::vector<Eigen::Matrix4d> bind = rigcook::clone::PosedBind(skeleton, pose);
+      Eigen::Vector3d axis = turn.axis;
+      if (axis.norm() == 0) {
+        // Forward bend: the bone runs to the joint's (first) child.
+        Eigen::Vector3d bone = Eigen::Vector3d::Zero();
+        for (size_t k = 0; k < skeleton.parent.size(); ++k) {
+          if (skeleton.parent[k] == j) {
+            bone = bind[k].block<3, 1>(0, 3) - bind[static_cast<size_t>(j)].block<3, 1>(0, 3);
+            break;
+          }
+        }
+        axis = bone.cross(forward);
+      }
+      if (axis.norm() < 1e-12) continue;
+      const Eigen::Matrix3d frame = Orthonormalize(bind[static_cast<size_t>(j)].topLeftCorner<3, 3>()) * pose[static_cast<size_t>(j)].transpose();
+      const Eigen::Matrix3d world_turn(Eigen::AngleAxisd(turn.degrees * M_PI / 180, axis.normalized()));
+      pose[static_cast<size_t>(j)] = Orthonormalize(frame.transpose() * world_turn * frame * pose[static_cast<size_t>(j)]);
+    }
+  }
+  return pose;
+}
+
+// The poses of the posed cases on CesiumMan (Z up, facing +X, its left on +Y;
+// its arms hang about 27 degrees below horizontal).
+std::vector<PosedCaseSpec> CesiumPosedCases(const rigcook::bench::JointRoles& roles) {
+  const Eigen::Vector3d front = Eigen::Vector3d::UnitX();
+  auto arms = [&](double raise) {  // both arms raised (negative: lowered), about the front axis
+    return std::vector<PoseTurn>{{roles.shoulder[0], front, raise}, {roles.shoulder[1], front, -raise}};
+  };
+  auto legs_apart = [&](double each) {
+    return std::vector<PoseTurn>{{roles.upper_leg[0], front, each}, {roles.upper_leg[1], front, -each}};
+  };
+  auto joined = [](std::vector<PoseTurn> a, const std::vector<PoseTurn>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  const std::vector<PoseTurn> tpose = joined(arms(27), legs_apart(4));
+  const std::vector<PoseTurn> apose = arms(-15);
+  const std::vector<PoseTurn> arms_down_bent =
+      joined(arms(-40), {{roles.elbow[0], Eigen::Vector3d::Zero(), 20}, {roles.elbow[1], Eigen::Vector3d::Zero(), 20}});
+  const std::vector<PoseTurn> bent_knee = {{roles.upper_leg[0], Eigen::Vector3d::Zero(), 20},
+                                           {roles.knee[0], Eigen::Vector3d::Zero(), -35}};
+  return {{"tpose", "", tpose},
+          {"apose", "", apose},
+          {"armsdown_bent", "", arms_down_bent},
+          {"bentknee", "", bent_knee},
+          {"legsapart", "", legs_apart(12)},
+          {"tpose_heavier", "heavier", tpose},
+          {"armsdown_bent_heavy", "heavy", arms_down_bent},
+          {"bentknee_child", "child", bent_knee}};
+}
+
+// CesiumMan moved by a smooth map (a body warp, or none), then posed by its
+// own skin about the mapped joints, and remeshed. Truth: the pre-images and
+// weights as for CesiumCase, the posed joints and their rotations as the
+// bind, and the reference posed so for the clips.
+std::optional<CaseInput> PosedCesiumCase(const PosedCaseSpec& spec, const ReferenceCharacter& cesium, const PointMap& map,
+                                         double cell_size_m) {
+  const rigcook::Primitive& body = cesium.scene.meshes[0].primitives[0];
+  const Eigen::MatrixXd original = PositionsOf(body);
+  const Eigen::MatrixXi F = FacesOf(body);
+  Eigen::MatrixXd warped(original.rows(), 3);
+  for (Eigen::Index v = 0; v < warped.rows(); ++v) warped.row(v) = map(original.row(v).transpose()).transpose();
+  // The warped skeleton: the bind rotations at the mapped joints.
+  rigcook::clone::SkeletonBind skeleton = rigcook::clone::SkeletonBind::Of(cesium.scene, 0);
+  const rigcook::clone::SkeletonBind reference_skeleton = skeleton;
+  std::vector<Eigen::Vector3d> warped_joints;
+  for (size_t j = 0; j < skeleton.bind.size(); ++j) {
+    warped_joints.push_back(map(skeleton.bind[j].block<3, 1>(0, 3)));
+    skeleton.bind[j].block<3, 1>(0, 3) = warped_joints.back();
+  }
+  const rigcook::clone::JointRotations pose = PoseFromTurns(skeleton, spec.turns, cesium.frame.forward);
+  const std::vector<Eigen::Matrix4d> skinning = rigcook::clone::SkinningMatrices(skeleton, pose);
+  const std::vector<Eigen::Matrix4d> posed_bind = rigcook::clone::PosedBind(skeleton, pose);
+  std::vector<rigcook::clone::Influences> vertex_influences(body.vertex_count());
+  for (size_t v = 0; v < body.vertex_count(); ++v) vertex_influences[v] = {body.joints[v], body.weights[v]};
+  Eigen::MatrixXd posed(original.rows(), 3);
+  for (Eigen::Index v = 0; v < posed.rows(); ++v) {
+    posed.row(v) = rigcook::clone::SkinPoint(skinning, vertex_influences[static_cast<size_t>(v)], warped.row(v).transpose()).transpose();
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const rigcook::bench::RemeshedSurface remeshed = rigcook::bench::RemeshSurface(posed, F, cell_size_m);
+  std::fprintf(stderr, "quality: %s: %d vertices, %d triangles at %.1f cm cells (%.0f ms)\n", spec.name.c_str(),
+               static_cast<int>(remeshed.vertices.rows()), static_cast<int>(remeshed.triangles.rows()), 100 * cell_size_m,
+               1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  std::vector<uint32_t> indices;
+  for (Eigen::Index t = 0; t < remeshed.triangles.rows(); ++t) {
+    for (int k = 0; k < 3; ++k) indices.push_back(static_cast<uint32_t>(remeshed.triangles(t, k)));
+  }
+  CaseInput input;
+  input.name = "cesium_" + spec.name;
+  input.reference = &cesium;
+  input.target = StaticScene("cesium_man_" + spec.name, remeshed.vertices, indices);
+  CaseTruth& truth = input.truth;
+  truth.height = BoxHeight(remeshed.vertices, cesium.up_axis);
+  for (size_t j = 0; j < posed_bind.size(); ++j) {
+    truth.joints.push_back(posed_bind[j].block<3, 1>(0, 3));
+    truth.joint_rotations.push_back(rigcook::clone::Orthonormalize(posed_bind[j].topLeftCorner<3, 3>()));
+  }
+  truth.posed_reference = std::make_shared<const Scene>(rigcook::clone::PoseScene(cesium.scene, 0, reference_skeleton, pose));
+  truth.pose = pose;
+  truth.pre_images.resize(remeshed.vertices.rows(), 3);
+  for (Eigen::Index v = 0; v < remeshed.vertices.rows(); ++v) {
+    const int t = remeshed.source_triangle[static_cast<size_t>(v)];
+    truth.pre_images.row(v).setZero();
+    std::map<uint32_t, float> blend;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t corner = body.indices[3 * static_cast<size_t>(t) + k];
+      truth.pre_images.row(v) += remeshed.barycentric(v, k) * original.row(corner);
+      for (int i = 0; i < 4; ++i) blend[body.joints[corner][i]] += static_cast<float>(remeshed.barycentric(v, k) * body.weights[corner][i]);
+    }
+    std::vector<uint32_t> joints;
+    std::vector<float> weights;
+    for (const auto& [joint, weight] : blend) joints.push_back(joint), weights.push_back(weight);
+    rigcook::clone::Influences influences;
+    rigcook::ReduceInfluences(joints.data(), weights.data(), joints.size(), 0, &influences.joints, &influences.weights);
+    truth.influences.push_back(influences);
+  }
+  // A point of the warped body, posed with the body (the weights at its closest point).
+  auto unposed = std::make_shared<CaseInput::Unposed>();
+  unposed->V = warped;
+  unposed->F = F;
+  unposed->joints = warped_joints;
+  unposed->pose_point = [warped, F, vertex_influences, skinning](const Eigen::Vector3d& p) {
+    std::vector<int> nearest;
+    const std::vector<rigcook::clone::Influences> at = rigcook::clone::InfluencesAtClosestPoints(
+        Eigen::MatrixXd(p.transpose()), warped, F, vertex_influences, &nearest);
+    return rigcook::clone::SkinPoint(skinning, at[0], p);
+  };
+  input.unposed = unposed;
+  // The landmarks where the map and the pose put them.
+  input.map = [map, unposed](const Eigen::Vector3d& p) { return unposed->pose_point(map(p)); };
+  input.landmarks = cesium.landmarks;
+  input.landmarks.file = input.name + ".landmarks.json";
+  for (rigcook::clone::Landmark& landmark : input.landmarks.landmarks) landmark.position = input.map(landmark.position);
+  return input;
 }
 
 struct LimbJointError {
@@ -961,6 +1170,7 @@ std::string MissedTargets(const CaseResult& r) {
     check(r.baseline.animated_mean >= 2 * r.clone.animated_mean, "2x anim mean");
     check(r.baseline.animated_p95 >= 2 * r.clone.animated_p95, "2x anim p95");
   }
+  if (r.pose_error_max >= 0) check(r.pose_error_max <= 3.0, "pose");
   return missed.empty() ? "ok" : missed;
 }
 
@@ -994,6 +1204,12 @@ void PrintTables(const std::vector<CaseResult>& results, int reference_vertices)
                   r.baseline.animated_mean / std::max(1e-12, r.clone.animated_mean),
                   r.baseline.animated_p95 / std::max(1e-12, r.clone.animated_p95), r.foldovers, r.correspondence_mean,
                   r.correspondence_p95, r.correspondence_max, 1e3 * r.clone_seconds, missed.c_str());
+    }
+  }
+  std::printf("\nposed targets: the fitted pose against the true one (degrees per joint, mean / max)\n");
+  for (const CaseResult& r : results) {
+    if (!r.failed && r.pose_error_max >= 0) {
+      std::printf("%-27s %-7s | pose %5.2f %6.2f\n", r.name.c_str(), r.layout.c_str(), r.pose_error_mean, r.pose_error_max);
     }
   }
   std::printf("\ncorrespondence against the closest point on the reference as fitted (%% of height, mean / p95)\n");
@@ -1187,6 +1403,9 @@ int main(int argc, char** argv) {
       std::stod(Argument(argc, argv, "--silhouette-floor", std::to_string(clone_options.correspondence.silhouette_floor)));
   clone_options.warp_reference_metric = Argument(argc, argv, "--warp-reference", "1") == "1";
   clone_options.fit_reference_surface = Argument(argc, argv, "--fit-reference", "1") == "1";
+  clone_options.estimate_pose = Argument(argc, argv, "--estimate-pose", clone_options.estimate_pose ? "1" : "0") == "1";
+  clone_options.pose_fit.surface_weight = std::stod(Argument(argc, argv, "--pose-surface-weight", std::to_string(clone_options.pose_fit.surface_weight)));
+  clone_options.pose_fit.rest_prior = std::stod(Argument(argc, argv, "--pose-prior", std::to_string(clone_options.pose_fit.rest_prior)));
   clone_options.correspondence.resolve_loop_landmarks = Argument(argc, argv, "--resolve-loops", "1") == "1";
   clone_options.correspondence.refine_by_closest_point = Argument(argc, argv, "--refine-closest", "1") == "1";
   clone_options.correspondence.refine_radius =
@@ -1319,6 +1538,25 @@ int main(int argc, char** argv) {
       if (warp.stages.size() == 2) warp.stages.erase(warp.stages.begin());  // arm stage, then trunk stage
       const PointMap map = [warp, to_humanoid, from_humanoid](const Eigen::Vector3d& p) { return from_humanoid(warp.Apply(to_humanoid(p))); };
       if (std::optional<CaseInput> input = CesiumCase(warp_name, marked, map, cesium_cell_size_m)) inputs.push_back(std::move(*input));
+    }
+    // Targets in other rest poses, alone and with the reshapes.
+    std::vector<std::string> posed_names;
+    {
+      std::stringstream list(Argument(argc, argv, "--posed-cases", "all"));
+      for (std::string name; std::getline(list, name, ',');) posed_names.push_back(name);
+    }
+    for (const PosedCaseSpec& spec : CesiumPosedCases(cesium.roles)) {
+      if (posed_names != std::vector<std::string>{"all"} &&
+          std::find(posed_names.begin(), posed_names.end(), spec.name) == posed_names.end()) {
+        continue;
+      }
+      PointMap map = [](const Eigen::Vector3d& p) { return p; };
+      if (!spec.warp.empty()) {
+        procedural::BodyWarp warp = *procedural::MakeBodyWarp(spec.warp);
+        if (warp.stages.size() == 2) warp.stages.erase(warp.stages.begin());
+        map = [warp, to_humanoid, from_humanoid](const Eigen::Vector3d& p) { return from_humanoid(warp.Apply(to_humanoid(p))); };
+      }
+      if (std::optional<CaseInput> input = PosedCesiumCase(spec, marked, map, cesium_cell_size_m)) inputs.push_back(std::move(*input));
     }
     inputs.push_back(SelfCase("cesium_self", marked));
     if (!std::filesystem::exists(arnaud_path)) {

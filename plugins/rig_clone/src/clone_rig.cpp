@@ -353,7 +353,55 @@ Scene EnvelopeScene(const Envelope& envelope) {
 struct PosedReference {
   Scene scene;
   LandmarkSet landmarks;
+  SkeletonBind skeleton;  // the reference's, unposed
+  JointRotations pose;
+  bool fitted = false;    // found by the landmark fit (not given by the user)
 };
+
+// The pose turned, joint by joint from the root, so that each posed bone (to
+// its children) points as the cloned skeleton's does: the joints found inside
+// the target by the correspondence, which a reshaped body (a thicker trunk, a
+// shorter leg) does not mislead as it misleads the landmark fit. cloned:
+// J by 3, target space.
+JointRotations PoseAlongClonedBones(const SkeletonBind& skeleton, JointRotations pose, const Eigen::MatrixXd& cloned) {
+  const size_t joints = skeleton.bind.size();
+  // Posed reference joints -> target: the best similarity of all joints.
+  Eigen::MatrixXd posed_joints(static_cast<Eigen::Index>(joints), 3);
+  const std::vector<Eigen::Matrix4d> start = PosedBind(skeleton, pose);
+  for (size_t j = 0; j < joints; ++j) posed_joints.row(static_cast<Eigen::Index>(j)) = start[j].block<3, 1>(0, 3).transpose();
+  const Eigen::Matrix3d to_reference = Orthonormalize(BestSimilarity(posed_joints, cloned).topLeftCorner<3, 3>()).transpose();
+  std::vector<std::vector<int>> children(joints);
+  for (size_t j = 0; j < joints; ++j) {
+    if (skeleton.parent[j] >= 0) children[static_cast<size_t>(skeleton.parent[j])].push_back(static_cast<int>(j));
+  }
+  for (int j : skeleton.order) {
+    const size_t joint = static_cast<size_t>(j);
+    if (skeleton.parent[joint] < 0 || children[joint].empty()) continue;
+    const std::vector<Eigen::Matrix4d> bind = PosedBind(skeleton, pose);
+    // Child offsets: posed now (a) and as cloned (b), in the reference's frame.
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d single_a = Eigen::Vector3d::Zero(), single_b = Eigen::Vector3d::Zero();
+    for (int child : children[joint]) {
+      const Eigen::Vector3d a = bind[static_cast<size_t>(child)].block<3, 1>(0, 3) - bind[joint].block<3, 1>(0, 3);
+      const Eigen::Vector3d b = to_reference * (cloned.row(child) - cloned.row(j)).transpose();
+      if (a.norm() < 1e-9 || b.norm() < 1e-9) continue;
+      H += a.norm() * b.normalized() * a.normalized().transpose();
+      single_a = a, single_b = b;
+    }
+    Eigen::Matrix3d turn = Eigen::Matrix3d::Identity();
+    if (children[joint].size() == 1) {
+      if (single_a.norm() > 0) turn = Eigen::Quaterniond::FromTwoVectors(single_a, single_b).toRotationMatrix();
+    } else {
+      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+      if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1;
+      turn = svd.matrixU() * d * svd.matrixV().transpose();
+    }
+    const Eigen::Matrix3d frame = Orthonormalize(bind[joint].topLeftCorner<3, 3>()) * pose[joint].transpose();
+    pose[joint] = Orthonormalize(frame.transpose() * turn * frame * pose[joint]);
+  }
+  return pose;
+}
 
 // The pose to clone from: the user's (a clip at a time), or the one fitted to
 // the landmarks when it matters (CloneOptions::estimate_pose); nullopt keeps
@@ -361,7 +409,8 @@ struct PosedReference {
 StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int skin,
                                                    const CharacterSurface& reference_surface,
                                                    const LandmarkSet& reference_landmarks,
-                                                   const LandmarkSet& target_landmarks, const CloneOptions& options,
+                                                   const LandmarkSet& target_landmarks,
+                                                   const CharacterSurface& target_surface, const CloneOptions& options,
                                                    plugin::Host& host, Json* report) {
   const SkeletonBind skeleton = SkeletonBind::Of(reference, skin);
   std::vector<int> shared;  // reference landmarks the target has too
@@ -379,7 +428,11 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
   JointRotations pose;
   std::string source;
   Json fitted = Json::object();
-  if (options.reference_pose_clip >= 0) {
+  bool fitted_pose = false;
+  if (!options.fixed_pose.empty()) {
+    pose = options.fixed_pose;
+    source = "fitted to the landmarks, then along the cloned bones";
+  } else if (options.reference_pose_clip >= 0) {
     if (options.reference_pose_clip >= static_cast<int>(reference.animations.size())) {
       return InvalidInput(reference.source.path, "animations",
                           "no clip " + std::to_string(options.reference_pose_clip) + " to take the reference pose from");
@@ -398,7 +451,14 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
               .position.transpose();
       carried.push_back(influences[i]);
     }
-    const PoseFit fit = FitPoseToLandmarks(skeleton, from, carried, to, options.pose_fit);
+    // The surface term: each reference segment's own vertices against the target's surface.
+    const std::vector<Influences> vertex_influences = ReferenceInfluences(reference, reference_surface);
+    const SurfaceClosestPoints target_closest(target_surface.V, target_surface.F, target_surface.fill_face_begin);
+    PoseSurfaces surfaces;
+    surfaces.reference_V = &reference_surface.V;
+    surfaces.reference_influences = &vertex_influences;
+    surfaces.target = &target_closest;
+    const PoseFit fit = FitPoseToLandmarks(skeleton, from, carried, to, options.pose_fit, &surfaces);
     const std::vector<double> degrees = PoseDegrees(fit.pose);
     const double largest = degrees.empty() ? 0.0 : *std::max_element(degrees.begin(), degrees.end());
     const bool used = largest >= options.min_pose_degrees &&
@@ -411,6 +471,7 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
     if (used) {
       pose = fit.pose;
       source = "fitted to the landmarks";
+      fitted_pose = true;
     }
   }
   if (pose.empty()) {
@@ -420,6 +481,9 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
   PosedReference posed;
   posed.scene = PoseScene(reference, skin, skeleton, pose);
   posed.landmarks = reference_landmarks;
+  posed.skeleton = skeleton;
+  posed.pose = pose;
+  posed.fitted = fitted_pose;
   const std::vector<Eigen::Matrix4d> skinning = SkinningMatrices(skeleton, pose);
   for (size_t i = 0; i < posed.landmarks.landmarks.size(); ++i) {
     posed.landmarks.landmarks[i].position = SkinPoint(skinning, influences[i], reference_points.row(static_cast<Eigen::Index>(i)).transpose());
@@ -428,7 +492,10 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
   Json joints = Json::array();
   const Skin& reference_skin = reference.skins[static_cast<size_t>(skin)];
   for (size_t j = 0; j < degrees.size(); ++j) {
-    joints.push_back({{"name", reference.nodes[static_cast<size_t>(reference_skin.joints[j])].name}, {"degrees", degrees[j]}});
+    const Eigen::Quaterniond q(pose[j]);
+    joints.push_back({{"name", reference.nodes[static_cast<size_t>(reference_skin.joints[j])].name},
+                      {"degrees", degrees[j]},
+                      {"rotation", {q.x(), q.y(), q.z(), q.w()}}});
   }
   if (report != nullptr) (*report)["reference_pose"] = {{"source", source}, {"fit", fitted}, {"joints", joints}};
   host.Info(reference.source.path, "pose", "cloned from the reference posed like the target (" + source + ")");
@@ -443,18 +510,6 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
   auto start = Clock::now();
   RIGCOOK_ASSIGN_OR_RETURN(const int skin, ChooseSkin(given_reference));
   RIGCOOK_ASSIGN_OR_RETURN(CharacterSurface reference_surface, ReferenceSurface(given_reference, skin, host));
-  // The reference posed like the target, when it is not already: the rest of
-  // the clone runs on it (and its landmarks, skinned along).
-  RIGCOOK_ASSIGN_OR_RETURN(std::optional<PosedReference> posed,
-                           ChoosePose(given_reference, skin, reference_surface, given_reference_landmarks,
-                                      target_landmarks, options, host, report));
-  if (posed) {
-    RIGCOOK_ASSIGN_OR_RETURN(reference_surface, ReferenceSurface(posed->scene, skin, host));
-  }
-  timings["pose"] = Since(start);
-  start = Clock::now();
-  const Scene& reference = posed ? posed->scene : given_reference;
-  const LandmarkSet& reference_landmarks = posed ? posed->landmarks : given_reference_landmarks;
   RIGCOOK_ASSIGN_OR_RETURN(CharacterSurface input_surface, TargetSurface(target, host));
   // A target built of large pieces is cloned on one closed envelope around
   // them; its own vertices take their weights from it afterwards.
@@ -469,6 +524,18 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
   } else {
     target_surface = input_surface;
   }
+  // The reference posed like the target, when it is not already: the rest of
+  // the clone runs on it (and its landmarks, skinned along).
+  RIGCOOK_ASSIGN_OR_RETURN(std::optional<PosedReference> posed,
+                           ChoosePose(given_reference, skin, reference_surface, given_reference_landmarks,
+                                      target_landmarks, target_surface, options, host, report));
+  if (posed) {
+    RIGCOOK_ASSIGN_OR_RETURN(reference_surface, ReferenceSurface(posed->scene, skin, host));
+  }
+  timings["pose"] = Since(start);
+  start = Clock::now();
+  const Scene& reference = posed ? posed->scene : given_reference;
+  const LandmarkSet& reference_landmarks = posed ? posed->landmarks : given_reference_landmarks;
   // The coarser character refined until it is about as fine as the other
   // (only that one, so the two cannot leapfrog), so that both discrete
   // conformal maps resolve the surface alike.
@@ -627,6 +694,22 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
   const std::vector<TransferredJoint> joints = TransferJoints(
       records, *correspondence, target_surface, target_caster, options.landmark_fit_sigma > 0 ? &landmark_fit : nullptr);
   const Eigen::Matrix3d frame_rotation = Orthonormalize(similarity.topLeftCorner<3, 3>());
+  if (posed && posed->fitted && options.refine_pose_by_joints) {
+    // The fitted pose, straightened along the bones the clone found; cloned
+    // again from it when that turns some joint by more than a degree.
+    Eigen::MatrixXd cloned(static_cast<Eigen::Index>(joints.size()), 3);
+    for (size_t j = 0; j < joints.size(); ++j) cloned.row(static_cast<Eigen::Index>(j)) = joints[j].position.transpose();
+    const JointRotations refined = PoseAlongClonedBones(posed->skeleton, posed->pose, cloned);
+    double change = 0;
+    for (size_t j = 0; j < refined.size(); ++j) {
+      change = std::max(change, PoseDegrees({Eigen::Matrix3d(refined[j].transpose() * posed->pose[j])})[0]);
+    }
+    if (change > 1.0) {
+      CloneOptions again = options;
+      again.fixed_pose = refined;
+      return CloneRig(given_reference, target, given_reference_landmarks, target_landmarks, again, host, report, diagnostics);
+    }
+  }
   timings["transfer_joints"] = Since(start);
 
   start = Clock::now();
@@ -708,13 +791,35 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
   timings["retarget_and_assemble"] = Since(start);
 
   if (diagnostics != nullptr) {
+    // Points of the reference surface in the reference's own bind space: a
+    // posed reference's are taken back out of the pose (the inverse of their
+    // blended skinning matrix).
+    std::vector<Influences> surface_influences;
+    std::vector<Eigen::Matrix4d> pose_skinning;
+    if (posed) {
+      surface_influences = ReferenceInfluences(reference, reference_surface);
+      pose_skinning = SkinningMatrices(posed->skeleton, posed->pose);
+    }
+    auto in_bind_space = [&](const SurfacePoint& point) {
+      const Eigen::Vector3d p = PositionOf(reference_surface, point);
+      if (!posed) return p;
+      Eigen::Matrix4d blend = Eigen::Matrix4d::Zero();
+      for (int c = 0; c < 3; ++c) {
+        const Influences& influence = surface_influences[static_cast<size_t>(reference_surface.F(point.face, c))];
+        for (int k = 0; k < 4; ++k) {
+          const size_t joint = influence.joints[static_cast<size_t>(k)];
+          if (joint < pose_skinning.size()) blend += point.barycentric[c] * influence.weights[static_cast<size_t>(k)] * pose_skinning[joint];
+        }
+      }
+      return Eigen::Vector3d((blend.inverse() * p.homogeneous()).head<3>());
+    };
     const Eigen::Index count = input_surface.input_V.rows();
     diagnostics->target_vertex_on_reference.setConstant(count, 3, std::numeric_limits<double>::quiet_NaN());
     for (Eigen::Index v = 0; v < count; ++v) {
       const int welded = input_surface.welded.welded_of_input[v];
       const SurfacePoint& point = correspondence->TargetVertexOnReference(
           envelope ? envelope_vertex_of_input[static_cast<size_t>(welded)] : welded);
-      if (point.face >= 0) diagnostics->target_vertex_on_reference.row(v) = PositionOf(reference_surface, point).transpose();
+      if (point.face >= 0) diagnostics->target_vertex_on_reference.row(v) = in_bind_space(point).transpose();
     }
     // The closest point of the reference as fitted onto the target, for comparison.
     const SurfaceClosestPoints on_shaped(shaped_reference.V, shaped_reference.F);
@@ -723,7 +828,7 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
       const SurfaceClosestPoint found = on_shaped.Find(input_surface.input_V.row(v).transpose());
       if (found.face >= 0) {
         diagnostics->target_vertex_closest_on_shaped_reference.row(v) =
-            PositionOf(reference_surface, SurfacePoint{found.face, found.barycentric}).transpose();
+            in_bind_space(SurfacePoint{found.face, found.barycentric}).transpose();
       }
     }
   }

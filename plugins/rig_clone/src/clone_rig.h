@@ -80,6 +80,12 @@ struct CloneOptions {
   // the reference at that time of that clip (an index into its animations).
   int reference_pose_clip = -1;
   float reference_pose_seconds = 0;
+  // A fitted pose is then turned along the bones of the skeleton cloned from
+  // it (which the target's shape does not mislead), and the target cloned
+  // again from that pose when it moved some joint by more than a degree.
+  bool refine_pose_by_joints = true;
+  // A pose to clone from as it is (the refinement's second pass).
+  JointRotations fixed_pose;
 };
 
 // What a quality measurement needs beyond the report: where each target input

@@ -239,29 +239,61 @@ PoseFit FitPoseToLandmarks(const SkeletonBind& skeleton, const Eigen::MatrixXd& 
       const double weight = set.weight[static_cast<size_t>(i)];
       const Eigen::Vector3d r = posed - set.wanted.row(i).transpose();
       cost += weight * r.squaredNorm();
-      // d posed / d turn_j = -[part_j - part_weight_j c_j]x / total.
-      std::vector<std::pair<int, Eigen::Matrix3d>> rows;
+      // d posed / d turn_j = -[arm]x and d posed / d log scale_j = arm, with
+      // arm = (part_j - part_weight_j c_j) / total.
+      std::vector<std::pair<int, Eigen::Matrix<double, 3, 4>>> rows;
       for (size_t j = 0; j < joints; ++j) {
         if (unknown_of[j] < 0 || part_weight[j] <= 0) continue;
         const Eigen::Vector3d pivot = bind[j].block<3, 1>(0, 3);
-        rows.push_back({unknown_of[j], -Skew((part[j] - part_weight[j] * pivot) / total)});
+        const Eigen::Vector3d arm = (part[j] - part_weight[j] * pivot) / total;
+        Eigen::Matrix<double, 3, 4> J;
+        J.leftCols<3>() = -Skew(arm);
+        J.col(3) = arm;
+        rows.push_back({unknown_of[j], J});
       }
       for (const auto& [a, Ja] : rows) {
-        Jtr->segment<3>(3 * a) += weight * Ja.transpose() * r;
-        for (const auto& [b, Jb] : rows) JtJ->block<3, 3>(3 * a, 3 * b) += weight * Ja.transpose() * Jb;
+        Jtr->segment<4>(4 * a) += weight * Ja.transpose() * r;
+        for (const auto& [b, Jb] : rows) JtJ->block<4, 4>(4 * a, 4 * b) += weight * Ja.transpose() * Jb;
       }
     }
     return cost;
   };
 
+  // Each joint's subtree also scales about the joint (log scale): limbs
+  // longer or shorter than the reference's are not explained by bending. Only
+  // the turns make the pose.
+  std::vector<double> log_scale(joints, 0.0);
+  auto posed_bind = [&](const JointRotations& pose, const std::vector<double>& scales) {
+    std::vector<Eigen::Matrix4d> bind(joints);
+    for (int j : skeleton.order) {
+      const size_t i = static_cast<size_t>(j);
+      const int parent = skeleton.parent[i];
+      const Eigen::Matrix4d above =
+          parent < 0 ? skeleton.bind[i]
+                     : Eigen::Matrix4d(bind[static_cast<size_t>(parent)] * skeleton.bind[static_cast<size_t>(parent)].inverse() * skeleton.bind[i]);
+      Eigen::Matrix4d own = WithRotation(pose[i]);
+      own.topLeftCorner<3, 3>() *= std::exp(scales[i]);
+      bind[i] = above * own;
+    }
+    return bind;
+  };
+  auto skinning_of = [&](const std::vector<Eigen::Matrix4d>& bind) {
+    std::vector<Eigen::Matrix4d> skinning(joints);
+    for (size_t j = 0; j < joints; ++j) skinning[j] = bind[j] * skeleton.bind[j].inverse();
+    return skinning;
+  };
+  auto posed_landmarks = [&](const std::vector<Eigen::Matrix4d>& skinning) {
+    Eigen::MatrixXd posed(count, 3);
+    for (Eigen::Index i = 0; i < count; ++i) posed.row(i) = SkinPoint(skinning, influences[static_cast<size_t>(i)], reference_points.row(i).transpose()).transpose();
+    return posed;
+  };
+  constexpr int kBlock = 4;
   double damping = 1e-3;
   for (fit.sweeps = 0; fit.sweeps < options.max_sweeps;) {
     ++fit.sweeps;
-    const std::vector<Eigen::Matrix4d> bind = PosedBind(skeleton, fit.pose);
-    std::vector<Eigen::Matrix4d> skinning = bind;
-    for (size_t j = 0; j < joints; ++j) skinning[j] = bind[j] * skeleton.bind[j].inverse();
-    Eigen::MatrixXd posed(count, 3);
-    for (Eigen::Index i = 0; i < count; ++i) posed.row(i) = SkinPoint(skinning, influences[static_cast<size_t>(i)], reference_points.row(i).transpose()).transpose();
+    const std::vector<Eigen::Matrix4d> bind = posed_bind(fit.pose, log_scale);
+    const std::vector<Eigen::Matrix4d> skinning = skinning_of(bind);
+    const Eigen::MatrixXd posed = posed_landmarks(skinning);
     // The target brought into the posed reference's space by the landmarks' similarity.
     const Eigen::Matrix4d to_reference = Similarity(target_points, posed);
     const Eigen::Matrix4d to_target = to_reference.inverse();
@@ -279,23 +311,23 @@ PoseFit FitPoseToLandmarks(const SkeletonBind& skeleton, const Eigen::MatrixXd& 
         if (samples.active[static_cast<size_t>(i)]) samples.wanted.row(i) = (to_reference * closest.point.homogeneous()).head<3>().transpose();
       }
     }
-    // The prior: each joint's whole turn from rest, scaled to the body.
+    // The priors: each joint's whole turn from rest and its scale, scaled to the body.
     const double length = extent * scale;
     const double prior = options.rest_prior * length * length;
-    auto total_cost = [&](const JointRotations& pose) {
-      const std::vector<Eigen::Matrix4d> b = PosedBind(skeleton, pose);
-      std::vector<Eigen::Matrix4d> s = b;
-      for (size_t j = 0; j < joints; ++j) s[j] = b[j] * skeleton.bind[j].inverse();
-      Eigen::MatrixXd unused_JtJ = Eigen::MatrixXd::Zero(3 * unknowns, 3 * unknowns);
-      Eigen::VectorXd unused_Jtr = Eigen::VectorXd::Zero(3 * unknowns);
+    const double scale_prior = options.scale_prior * length * length;
+    auto total_cost = [&](const JointRotations& pose, const std::vector<double>& scales) {
+      const std::vector<Eigen::Matrix4d> b = posed_bind(pose, scales);
+      const std::vector<Eigen::Matrix4d> s = skinning_of(b);
+      Eigen::MatrixXd unused_JtJ = Eigen::MatrixXd::Zero(kBlock * unknowns, kBlock * unknowns);
+      Eigen::VectorXd unused_Jtr = Eigen::VectorXd::Zero(kBlock * unknowns);
       double cost = accumulate(landmarks, s, b, &unused_JtJ, &unused_Jtr) + accumulate(samples, s, b, &unused_JtJ, &unused_Jtr);
       for (size_t j = 0; j < joints; ++j) {
-        if (unknown_of[j] >= 0) cost += prior * RotationVector(pose[j]).squaredNorm();
+        if (unknown_of[j] >= 0) cost += prior * RotationVector(pose[j]).squaredNorm() + scale_prior * scales[j] * scales[j];
       }
       return cost;
     };
-    Eigen::MatrixXd JtJ = Eigen::MatrixXd::Zero(3 * unknowns, 3 * unknowns);
-    Eigen::VectorXd Jtr = Eigen::VectorXd::Zero(3 * unknowns);
+    Eigen::MatrixXd JtJ = Eigen::MatrixXd::Zero(kBlock * unknowns, kBlock * unknowns);
+    Eigen::VectorXd Jtr = Eigen::VectorXd::Zero(kBlock * unknowns);
     double cost = accumulate(landmarks, skinning, bind, &JtJ, &Jtr) + accumulate(samples, skinning, bind, &JtJ, &Jtr);
     for (size_t j = 0; j < joints; ++j) {
       if (unknown_of[j] < 0) continue;
@@ -304,9 +336,11 @@ PoseFit FitPoseToLandmarks(const SkeletonBind& skeleton, const Eigen::MatrixXd& 
       const Eigen::Vector3d r = RotationVector(fit.pose[j]);
       const Eigen::Matrix3d Jp = frame.transpose();
       const int a = unknown_of[j];
-      JtJ.block<3, 3>(3 * a, 3 * a) += prior * Jp.transpose() * Jp;
-      Jtr.segment<3>(3 * a) += prior * Jp.transpose() * r;
-      cost += prior * r.squaredNorm();
+      JtJ.block<3, 3>(kBlock * a, kBlock * a) += prior * Jp.transpose() * Jp;
+      Jtr.segment<3>(kBlock * a) += prior * Jp.transpose() * r;
+      JtJ(kBlock * a + 3, kBlock * a + 3) += scale_prior;
+      Jtr(kBlock * a + 3) += scale_prior * log_scale[j];
+      cost += prior * r.squaredNorm() + scale_prior * log_scale[j] * log_scale[j];
     }
     // Levenberg-Marquardt: a damped step, kept when it lowers the cost.
     double largest_turn = 0;
@@ -316,26 +350,32 @@ PoseFit FitPoseToLandmarks(const SkeletonBind& skeleton, const Eigen::MatrixXd& 
       A.diagonal() += damping * (JtJ.diagonal().array() + 1e-12 * length * length).matrix();
       const Eigen::VectorXd step = -A.ldlt().solve(Jtr);
       JointRotations trial = fit.pose;
-      std::vector<Eigen::Matrix4d> trial_bind = bind;
+      std::vector<double> trial_scale = log_scale;
+      std::vector<Eigen::Matrix4d> trial_bind(joints);
       double turn = 0;
       for (int j : skeleton.order) {
         const size_t joint = static_cast<size_t>(j);
-        if (skeleton.parent[joint] >= 0) {
-          trial_bind[joint] = trial_bind[static_cast<size_t>(skeleton.parent[joint])] *
-                              skeleton.bind[static_cast<size_t>(skeleton.parent[joint])].inverse() * skeleton.bind[joint] *
-                              WithRotation(trial[joint]);
+        const int parent = skeleton.parent[joint];
+        const Eigen::Matrix4d above =
+            parent < 0 ? skeleton.bind[joint]
+                       : Eigen::Matrix4d(trial_bind[static_cast<size_t>(parent)] * skeleton.bind[static_cast<size_t>(parent)].inverse() *
+                                         skeleton.bind[joint]);
+        if (unknown_of[joint] >= 0) {
+          const Eigen::Vector3d omega = step.segment<3>(kBlock * unknown_of[joint]);
+          turn = std::max(turn, omega.norm() * 180 / M_PI);
+          const Eigen::Matrix3d frame = RotationOf(above);
+          const Eigen::Matrix3d world_turn = omega.norm() > 0 ? Eigen::Matrix3d(Eigen::AngleAxisd(omega.norm(), omega.normalized()))
+                                                             : Eigen::Matrix3d::Identity();
+          trial[joint] = Orthonormalize(frame.transpose() * world_turn * frame * trial[joint]);
+          trial_scale[joint] += step(kBlock * unknown_of[joint] + 3);
         }
-        if (unknown_of[joint] < 0) continue;
-        const Eigen::Vector3d omega = step.segment<3>(3 * unknown_of[joint]);
-        turn = std::max(turn, omega.norm() * 180 / M_PI);
-        const Eigen::Matrix3d frame = RotationOf(trial_bind[joint]) * trial[joint].transpose();
-        const Eigen::Matrix3d world_turn = omega.norm() > 0 ? Eigen::Matrix3d(Eigen::AngleAxisd(omega.norm(), omega.normalized()))
-                                                           : Eigen::Matrix3d::Identity();
-        trial[joint] = Orthonormalize(frame.transpose() * world_turn * frame * trial[joint]);
-        trial_bind[joint] = trial_bind[joint] * WithRotation(fit.pose[joint].transpose() * trial[joint]);
+        Eigen::Matrix4d own = WithRotation(trial[joint]);
+        own.topLeftCorner<3, 3>() *= std::exp(trial_scale[joint]);
+        trial_bind[joint] = above * own;
       }
-      if (total_cost(trial) < cost) {
+      if (total_cost(trial, trial_scale) < cost) {
         fit.pose = std::move(trial);
+        log_scale = std::move(trial_scale);
         largest_turn = turn;
         damping = std::max(1e-6, damping / 3);
         stepped = true;
@@ -345,12 +385,8 @@ PoseFit FitPoseToLandmarks(const SkeletonBind& skeleton, const Eigen::MatrixXd& 
     }
     if (!stepped || largest_turn < options.settle_degrees) break;
   }
-  fit.posed_residual = Residual([&] {
-    const std::vector<Eigen::Matrix4d> skinning = SkinningMatrices(skeleton, fit.pose);
-    Eigen::MatrixXd posed(count, 3);
-    for (Eigen::Index i = 0; i < count; ++i) posed.row(i) = SkinPoint(skinning, influences[static_cast<size_t>(i)], reference_points.row(i).transpose()).transpose();
-    return posed;
-  }(), target_points, extent);
+  fit.posed_residual = Residual(posed_landmarks(skinning_of(posed_bind(fit.pose, log_scale))), target_points, extent);
+  fit.log_scales = log_scale;
   return fit;
 }
 

@@ -64,6 +64,10 @@ struct PoseFitOptions {
   // elsewhere it moves a fitted turn by about rest_prior * (extent / lever)^2
   // of itself (0.5% for an upper arm).
   double rest_prior = 1e-4;
+  // Each joint's subtree may also scale about the joint (a limb longer or
+  // shorter than the reference's), with this prior on its log scale: the
+  // misfit a reshaped body leaves is not taken for a bend.
+  double scale_prior = 1e-4;
   // A landmark is moved by a joint when at least this fraction of its weight
   // lies on the joint's subtree.
   double min_subtree_weight = 0.5;
@@ -83,6 +87,8 @@ struct PoseFit {
   // Root-mean-square landmark distance after the best similarity, as a
   // fraction of the target landmarks' extent: in the rest pose, and posed.
   double rest_residual = 0, posed_residual = 0;
+  // Per joint: the log scale of its subtree that came with the pose (not part of it).
+  std::vector<double> log_scales;
 };
 
 // The reference's surface for the fit's surface term: a limb whose landmarks

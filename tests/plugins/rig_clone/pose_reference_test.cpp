@@ -236,5 +236,127 @@ TEST(PoseReference, AClipsPoseIsRecovered) {
   EXPECT_LT(worst, 1e-3);
 }
 
+// The whole clone onto the reference's own body in another pose (arms
+// lowered, a leg lifted with its knee bent), exported static in world space:
+// with the pose estimated (each joint within 3 degrees), the output is bound
+// in the target's pose (its joints where the posed skeleton's are) and its
+// clips play close to the reference posed so.
+TEST(PoseReference, ATargetInAnotherPoseIsClonedInItsPose) {
+  Humanoid humanoid;
+  ASSERT_TRUE(humanoid.Read());
+  const SkeletonBind skeleton = SkeletonBind::Of(humanoid.scene, 0);
+  const JointRotations pose = PoseOf(skeleton, humanoid, ArmsDownBentKnee());
+  const Scene truth = PoseScene(humanoid.scene, 0, skeleton, pose);
+  int mesh_node = -1;
+  for (size_t n = 0; n < truth.nodes.size(); ++n) {
+    if (truth.nodes[n].skin == 0) mesh_node = static_cast<int>(n);
+  }
+  ASSERT_GE(mesh_node, 0);
+  const Skin& skin = humanoid.scene.skins[0];
+  const Eigen::Matrix4d bind_to_world =
+      ToEigen(ComputeWorldMatrices(humanoid.scene)[skin.joints[skeleton.order[0]]]) * ToEigen(skin.inverse_bind_matrices[skeleton.order[0]]);
+  // The target: the posed body, static, in world space.
+  Scene target;
+  Primitive body = truth.meshes[truth.nodes[mesh_node].mesh].primitives[0];
+  body.joints.clear();
+  body.weights.clear();
+  for (Float3& p : body.positions) {
+    const Eigen::Vector3d world = (bind_to_world * Eigen::Vector4d(p[0], p[1], p[2], 1)).head<3>();
+    p = {static_cast<float>(world.x()), static_cast<float>(world.y()), static_cast<float>(world.z())};
+  }
+  body.normals.clear();
+  body.material = -1;
+  target.meshes.push_back(Mesh{"posed", {body}});
+  Node node;
+  node.name = "posed";
+  node.mesh = 0;
+  target.nodes.push_back(node);
+  target.roots = {0};
+  target.source.path = "posed.obj";
+  ASSERT_TRUE(target.Validate().ok());
+  // Its landmarks, posed with it.
+  Eigen::MatrixXd points;
+  const std::vector<Influences> influences = LandmarkInfluences(humanoid, &points);
+  const std::vector<Eigen::Matrix4d> skinning = SkinningMatrices(skeleton, pose);
+  LandmarkSet target_landmarks = humanoid.landmarks;
+  target_landmarks.file = "posed.landmarks.json";
+  for (size_t i = 0; i < target_landmarks.landmarks.size(); ++i) {
+    const Eigen::Vector3d posed = SkinPoint(skinning, influences[i], points.row(static_cast<Eigen::Index>(i)).transpose());
+    target_landmarks.landmarks[i].position = (bind_to_world * posed.homogeneous()).head<3>();
+  }
+  CloneOptions options;
+  options.estimate_pose = true;
+  plugin::Host host(nullptr);
+  json report;
+  StatusOr<Scene> cloned = CloneRig(humanoid.scene, target, humanoid.landmarks, target_landmarks, options, host, &report);
+  ASSERT_TRUE(cloned.ok()) << cloned.status().message();
+  EXPECT_EQ(report["reference_pose"]["source"].get<std::string>().rfind("fitted to the landmarks", 0), 0u)
+      << report["reference_pose"].dump();
+  EXPECT_EQ(report["foldovers"], 0);
+  ASSERT_TRUE(cloned->Validate().ok());
+  double pose_worst = 0;
+  std::string pose_worst_name;
+  for (size_t j = 0; j < pose.size(); ++j) {
+    const json& q = report["reference_pose"]["joints"][j]["rotation"];
+    const Eigen::Matrix3d fitted = Eigen::Quaterniond(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(), q[2].get<double>()).toRotationMatrix();
+    const double e = AngleBetween(fitted, pose[j]);
+    if (e > pose_worst) pose_worst = e, pose_worst_name = report["reference_pose"]["joints"][j]["name"].get<std::string>();
+  }
+  EXPECT_LT(pose_worst, 3.0) << pose_worst_name;
+  double low = 1e9, high = -1e9;
+  for (const Float3& p : body.positions) low = std::min<double>(low, p[1]), high = std::max<double>(high, p[1]);
+  const double height = high - low;
+  // Joints: where the posed skeleton's are, in world space.
+  const std::vector<Eigen::Matrix4d> posed_bind = PosedBind(skeleton, pose);
+  const std::vector<Matrix4> cloned_world = ComputeWorldMatrices(*cloned);
+  double joint_sum = 0, joint_worst = 0;
+  for (size_t j = 0; j < skin.joints.size(); ++j) {
+    const Eigen::Vector3d expected = (bind_to_world * posed_bind[j].col(3)).head<3>();
+    const Matrix4& m = cloned_world[cloned->skins[0].joints[j]];
+    const double e = 100 * (Eigen::Vector3d(m[12], m[13], m[14]) - expected).norm() / height;
+    joint_sum += e / static_cast<double>(skin.joints.size());
+    joint_worst = std::max(joint_worst, e);
+  }
+  EXPECT_LT(joint_sum, 0.25);
+  EXPECT_LT(joint_worst, 0.75);
+  // Animated: each clip as the reference posed so plays it, relative to the root.
+  int cloned_mesh = -1;
+  for (size_t n = 0; n < cloned->nodes.size(); ++n) {
+    if (cloned->nodes[n].skin == 0) cloned_mesh = static_cast<int>(n);
+  }
+  ASSERT_GE(cloned_mesh, 0);
+  ASSERT_EQ(cloned->animations.size(), truth.animations.size());
+  double animated_sum = 0;
+  size_t animated_count = 0;
+  const int root = skin.joints[skeleton.order[0]];
+  for (size_t a = 0; a < truth.animations.size(); ++a) {
+    for (float t : {0.2f, 0.5f, 0.8f}) {
+      const float time = t * truth.animations[a].duration_s();
+      const std::vector<Matrix4> truth_world = PoseWorldMatrices(truth, &truth.animations[a], time);
+      const std::vector<Matrix4> clone_world = PoseWorldMatrices(*cloned, &cloned->animations[a], time);
+      const std::vector<Float3> expected = SkinPositions(truth, mesh_node, 0, truth_world);
+      const std::vector<Float3> moved = SkinPositions(*cloned, cloned_mesh, 0, clone_world);
+      ASSERT_EQ(expected.size(), moved.size());
+      const int cloned_root = cloned->skins[0].joints[skeleton.order[0]];
+      for (size_t v = 0; v < moved.size(); ++v) {
+        Eigen::Vector3d d;
+        for (int k = 0; k < 3; ++k) {
+          // The truth's world: its bind space carried by bind_to_world at rest, as the target was.
+          d[k] = (moved[v][k] - clone_world[cloned_root][12 + k]) - (expected[v][k] - truth_world[root][12 + k]);
+        }
+        animated_sum += 100 * d.norm() / height;
+        ++animated_count;
+      }
+    }
+  }
+  // Measured, not yet at the 0.15% the issue aims at: a joint's bind turned
+  // by a degree moves its limb by that degree in every frame (the quality
+  // benchmark's posed cases track it).
+  const double animated_mean = animated_sum / static_cast<double>(animated_count);
+  EXPECT_LT(animated_mean, 1.0);
+  std::printf("posed clone: pose worst %.2f deg (%s), joints mean %.3f%% max %.3f%%, animated mean %.3f%% of height\n",
+              pose_worst, pose_worst_name.c_str(), joint_sum, joint_worst, animated_mean);
+}
+
 }  // namespace
 }  // namespace rigcook::clone
