@@ -211,6 +211,7 @@ std::vector<std::string> CloneCommand(const Manifest& manifest, const ManifestVa
   command.insert(command.end(), {"clone", "--reference", manifest.reference, "--reference-landmarks",
                                  manifest.reference_landmarks, "--target", variant.asset, "--target-landmarks",
                                  variant.landmarks, "--out", output, "--report", report});
+  if (!variant.reference_pose.empty()) command.insert(command.end(), {"--reference-pose", variant.reference_pose});
   for (const auto& [option, value] : manifest.writer_options) {
     // draco.position_bits -> --position-bits
     std::string flag = "--" + option.substr(option.find('.') + 1);
@@ -336,6 +337,7 @@ VariantResult CookVariant(PluginRegistry& registry, const Manifest& manifest, co
   request.reference_landmarks = manifest.reference_landmarks;
   request.target = keyed.variant->asset;
   request.target_landmarks = keyed.variant->landmarks;
+  request.reference_pose = keyed.variant->reference_pose;
   request.output = result.output;
   request.report = report;
   request.writer_options = manifest.writer_options;
@@ -405,6 +407,8 @@ StatusOr<Prepared> Prepare(PluginRegistry& registry, const std::string& manifest
       key.AddField(prepared.options_text);
       key.AddField(*asset);
       key.AddField(*landmarks);
+      // Only when given, so that the keys of variants without one stay as they were.
+      if (!variant.reference_pose.empty()) key.AddField("reference_pose=" + variant.reference_pose);
       keyed.key = key.Hex();
     }
     prepared.keyed.push_back(std::move(keyed));
@@ -440,7 +444,7 @@ StatusOr<Manifest> ReadManifest(const std::string& path, Reporter& reporter) {
     const Json& item = json["variants"][i];
     const std::string object = "variants[" + std::to_string(i) + "]";
     if (!item.is_object()) return InvalidInput(path, object, "must be an object");
-    UnknownMembers(path, object, item, {"name", "asset", "landmarks"}, reporter);
+    UnknownMembers(path, object, item, {"name", "asset", "landmarks", "reference_pose"}, reporter);
     ManifestVariant variant;
     RIGCOOK_ASSIGN_OR_RETURN(variant.name, StringMember(path, object, item, "name", true));
     if (!SafeName(variant.name)) {
@@ -453,6 +457,10 @@ StatusOr<Manifest> ReadManifest(const std::string& path, Reporter& reporter) {
     RIGCOOK_ASSIGN_OR_RETURN(const std::string landmarks, StringMember(path, object, item, "landmarks", false));
     variant.asset = Resolve(folder, asset);
     variant.landmarks = landmarks.empty() ? DefaultLandmarksPath(variant.asset) : Resolve(folder, landmarks);
+    RIGCOOK_ASSIGN_OR_RETURN(variant.reference_pose, StringMember(path, object, item, "reference_pose", false));
+    if (!variant.reference_pose.empty() && variant.reference_pose.find(':') == std::string::npos) {
+      return InvalidInput(path, object + ".reference_pose", "\"" + variant.reference_pose + "\" is not CLIP:SECONDS");
+    }
     manifest.variants.push_back(std::move(variant));
   }
   std::string output_dir = "cooked";

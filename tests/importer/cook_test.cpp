@@ -167,6 +167,34 @@ TEST(CookManifest, AFailingVariantDoesNotStopTheOthers) {
   EXPECT_NE(cli.standard_error.find("missing.obj"), std::string::npos) << cli.standard_error;
 }
 
+// A variant's reference_pose: it is cloned from the reference posed at that
+// time of that clip (its report says so), in the cook and in the hermetic
+// command alike; a clip that does not exist fails that variant alone.
+TEST(CookManifest, AVariantsReferencePoseIsClonedFromThatPose) {
+  const std::string folder = Fresh(testing::OutputPath("reference_pose"));
+  json manifest = json::parse(testing::ReadFileBytes(WriteManifest(folder, {"heavy", "child"})));
+  manifest["variants"][0]["reference_pose"] = "0:0.25";
+  manifest["variants"][1]["reference_pose"] = "no_such_clip:1";
+  testing::WriteFileBytes(folder + "/manifest.json", manifest.dump());
+  StatusOr<CookSummary> summary = Cook(folder + "/manifest.json");
+  ASSERT_TRUE(summary.ok()) << summary.status().message();
+  EXPECT_EQ(summary->failed, (std::vector<std::string>{"child"}));
+  const json report = json::parse(testing::ReadFileBytes(folder + "/cooked/heavy.report.json"));
+  EXPECT_NE(report["reference_pose"]["source"].get<std::string>().find("at 0.25"), std::string::npos) << report["reference_pose"].dump();
+  const testing::CommandResult planned = testing::RunCli("cook " + testing::ShellQuote(folder + "/manifest.json") + " --plan " +
+                                                         testing::ShellQuote(folder + "/plan.json"));
+  ASSERT_EQ(planned.exit_code, 0) << planned.standard_error;
+  const json plan = json::parse(testing::ReadFileBytes(folder + "/plan.json"));
+  const std::string command = plan["steps"][0]["command"].dump();
+  EXPECT_NE(command.find("\"--reference-pose\",\"0:0.25\""), std::string::npos) << command;
+  // Not CLIP:SECONDS at all: the manifest is refused, naming the member.
+  manifest["variants"][1]["reference_pose"] = "walk";
+  testing::WriteFileBytes(folder + "/bad.json", manifest.dump());
+  StatusOr<CookSummary> refused = Cook(folder + "/bad.json");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("variants[1].reference_pose"), std::string::npos) << refused.status().message();
+}
+
 TEST(CookManifest, ASharedCacheServesAnotherOutputFolder) {
   const std::string cache = Fresh(testing::ScratchPath("shared_cache"));
   CookOptions options;

@@ -36,6 +36,9 @@ struct ManifestVariant {
   std::string name;       // a file name: letters, digits, '_', '-', '.'; unique
   std::string asset;      // resolved against the manifest's folder
   std::string landmarks;  // resolved; default beside the asset
+  // Optional CLIP:SECONDS: clone from the reference posed at that time of
+  // that clip (as clone --reference-pose), for a variant modelled in that pose.
+  std::string reference_pose;
 };
 
 struct Manifest {
