@@ -440,7 +440,7 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
     const Animation& clip = reference.animations[static_cast<size_t>(options.reference_pose_clip)];
     pose = PoseOfClip(reference, skin, skeleton, clip, options.reference_pose_seconds);
     source = "clip '" + clip.name + "' at " + std::to_string(options.reference_pose_seconds) + " s";
-  } else if (options.estimate_pose && shared.size() >= 4) {
+  } else if (options.estimate_pose && static_cast<int>(shared.size()) >= std::max(4, options.min_pose_landmarks)) {
     Eigen::MatrixXd from(static_cast<Eigen::Index>(shared.size()), 3), to(from.rows(), 3);
     std::vector<Influences> carried;
     for (size_t k = 0; k < shared.size(); ++k) {
@@ -462,12 +462,11 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
     const std::vector<double> degrees = PoseDegrees(fit.pose);
     const double largest = degrees.empty() ? 0.0 : *std::max_element(degrees.begin(), degrees.end());
     const bool used = largest >= options.min_pose_degrees &&
-                      fit.posed_residual * options.min_pose_gain <= fit.rest_residual;
-    fitted = {{"largest_turn_degrees", largest},
+                      fit.posed_residual * options.min_pose_gain <= fit.rest_residual;    fitted.update(Json{{"largest_turn_degrees", largest},
               {"landmark_misfit_at_rest", fit.rest_residual},
               {"landmark_misfit_posed", fit.posed_residual},
               {"sweeps", fit.sweeps},
-              {"used", used}};
+              {"used", used}});
     if (used) {
       pose = fit.pose;
       source = "fitted to the landmarks";
@@ -707,7 +706,11 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
     if (change > 1.0) {
       CloneOptions again = options;
       again.fixed_pose = refined;
-      return CloneRig(given_reference, target, given_reference_landmarks, target_landmarks, again, host, report, diagnostics);
+      const Json fitted = report != nullptr ? (*report)["reference_pose"].value("fit", Json::object()) : Json::object();
+      StatusOr<Scene> second = CloneRig(given_reference, target, given_reference_landmarks, target_landmarks, again, host,
+                                        report, diagnostics);
+      if (second.ok() && report != nullptr) (*report)["reference_pose"]["fit"] = fitted;
+      return second;
     }
   }
   timings["transfer_joints"] = Since(start);

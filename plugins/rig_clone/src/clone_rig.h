@@ -67,14 +67,18 @@ struct CloneOptions {
   double landmark_fit_sigma = 0.0005;
   int landmark_fit_count = 8;
   // Clone from the reference posed like the target (pose_reference.h): its
-  // joint rotations fitted to the landmarks, used when some joint turns by at
-  // least min_pose_degrees and the fit cuts the landmarks' misfit by
-  // min_pose_gain at least. Off by default: from landmarks alone a limb's bend
-  // is shared among the joints beyond its last landmark, and noisy landmarks
-  // on a body in the reference's own pose turn joints that should stay.
+  // joint rotations fitted to the landmarks (at least min_pose_landmarks of
+  // them) and the surface, used when some joint turns by at least
+  // min_pose_degrees and the fit cuts the landmarks' misfit by min_pose_gain
+  // at least. A body reshaped in the reference's own pose also fits better
+  // posed (its girth taken for bending): on the quality benchmark's cases the
+  // misfit fell 1.5-11x for those, 16-78x for bodies in another pose. Off by
+  // default: the fit's surface term makes every clone 1.5-4x slower, and a
+  // body both posed and reshaped is left in rest (its gain is 5-10x).
   bool estimate_pose = false;
+  int min_pose_landmarks = 12;
   double min_pose_degrees = 5;
-  double min_pose_gain = 2;
+  double min_pose_gain = 15;
   PoseFitOptions pose_fit;
   // A pose chosen by the user instead (SPEC.md's --reference-pose CLIP:SECONDS):
   // the reference at that time of that clip (an index into its animations).
