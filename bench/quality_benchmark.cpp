@@ -9,7 +9,7 @@
 //                                   [--warp-reference 0|1] [--warp-stiffness S] [--guide-cut 0|1] [--project-boundary 0|1]
 //                                   [--layouts given,sparse,nocuts] [--cesium-cases remesh,tall_thin,...]
 //                                   [--resolve-loops 0|1] [--refine-closest 0|1] [--refine-radius R] [--fit-reference 0|1] [--base-fit-max-edge F] [--fit-follow 0|1] [--fit-rounds N] [--fit-initial-stiffness S] [--fit-final-stiffness S]
-//                                   [--posed-cases tpose,apose,...|all] [--estimate-pose 0|1] [--pose-surface-weight W] [--pose-prior P]
+//                                   [--posed-cases tpose,apose,...|all] [--estimate-pose 0|1] [--pose-surface-weight W] [--pose-prior P] [--pose-samples N] [--pose-sweeps N]
 //
 // The flags after --out set CloneOptions for trying settings; with the
 // environment variable RIGCOOK_QUALITY_DEBUG set, per-joint offsets and the
@@ -1406,6 +1406,8 @@ int main(int argc, char** argv) {
   clone_options.estimate_pose = Argument(argc, argv, "--estimate-pose", clone_options.estimate_pose ? "1" : "0") == "1";
   clone_options.pose_fit.surface_weight = std::stod(Argument(argc, argv, "--pose-surface-weight", std::to_string(clone_options.pose_fit.surface_weight)));
   clone_options.pose_fit.rest_prior = std::stod(Argument(argc, argv, "--pose-prior", std::to_string(clone_options.pose_fit.rest_prior)));
+  clone_options.pose_fit.surface_samples = std::stoi(Argument(argc, argv, "--pose-samples", std::to_string(clone_options.pose_fit.surface_samples)));
+  clone_options.pose_fit.max_sweeps = std::stoi(Argument(argc, argv, "--pose-sweeps", std::to_string(clone_options.pose_fit.max_sweeps)));
   clone_options.correspondence.resolve_loop_landmarks = Argument(argc, argv, "--resolve-loops", "1") == "1";
   clone_options.correspondence.refine_by_closest_point = Argument(argc, argv, "--refine-closest", "1") == "1";
   clone_options.correspondence.refine_radius =
