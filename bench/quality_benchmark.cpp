@@ -818,18 +818,16 @@ constexpr BodyFrame kArnaudFrame{1, 0, 2, 0.1, 0.02, 0.3, 1.2};
 // mapped vertices, so a point at barycentric weights w of mapped triangle t
 // has its pre-image at w in triangle t; joints and landmarks are mapped too.
 
-std::optional<CaseInput> CesiumCase(const std::string& name, const ReferenceCharacter& cesium, const PointMap& map,
-                                    double cell_size_m) {
+// CesiumMan's body with its vertices moved to V (a map, a pose) remeshed by
+// surface nets into a static target named cesium_man_NAME; truth gets the
+// target's height and, per target vertex, its pre-image on CesiumMan (the
+// remesh keeps each vertex's source triangle) and the weights blended there.
+Scene RemeshedCesium(const std::string& name, const ReferenceCharacter& cesium, const Eigen::MatrixXd& V,
+                     double cell_size_m, CaseTruth* truth) {
   const rigcook::Primitive& body = cesium.scene.meshes[0].primitives[0];
   const Eigen::MatrixXd original = PositionsOf(body);
-  Eigen::MatrixXd V(original.rows(), 3);
-  for (Eigen::Index v = 0; v < V.rows(); ++v) V.row(v) = map(original.row(v).transpose()).transpose();
-  Eigen::MatrixXi F(static_cast<Eigen::Index>(body.triangle_count()), 3);
-  for (size_t t = 0; t < body.triangle_count(); ++t) {
-    for (int k = 0; k < 3; ++k) F(static_cast<Eigen::Index>(t), k) = static_cast<int>(body.indices[3 * t + k]);
-  }
   const auto start = std::chrono::steady_clock::now();
-  const rigcook::bench::RemeshedSurface remeshed = rigcook::bench::RemeshSurface(V, F, cell_size_m);
+  const rigcook::bench::RemeshedSurface remeshed = rigcook::bench::RemeshSurface(V, FacesOf(body), cell_size_m);
   std::fprintf(stderr, "quality: %s: %d vertices, %d triangles at %.1f cm cells (%.0f ms)\n", name.c_str(),
                static_cast<int>(remeshed.vertices.rows()), static_cast<int>(remeshed.triangles.rows()), 100 * cell_size_m,
                1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -837,16 +835,13 @@ std::optional<CaseInput> CesiumCase(const std::string& name, const ReferenceChar
   for (Eigen::Index t = 0; t < remeshed.triangles.rows(); ++t) {
     for (int k = 0; k < 3; ++k) indices.push_back(static_cast<uint32_t>(remeshed.triangles(t, k)));
   }
-  const Scene target = StaticScene("cesium_man_" + name, remeshed.vertices, indices);
-  CaseTruth truth;
-  truth.height = BoxHeight(remeshed.vertices, cesium.up_axis);
-  for (const Eigen::Vector3d& joint : BindJointPositions(cesium.scene.skins[0])) truth.joints.push_back(map(joint));
-  truth.pre_images.resize(remeshed.vertices.rows(), 3);
+  truth->height = BoxHeight(remeshed.vertices, cesium.up_axis);
+  truth->pre_images.resize(remeshed.vertices.rows(), 3);
   for (Eigen::Index v = 0; v < remeshed.vertices.rows(); ++v) {
     const int t = remeshed.source_triangle[static_cast<size_t>(v)];
-    truth.pre_images.row(v).setZero();
+    truth->pre_images.row(v).setZero();
     for (int k = 0; k < 3; ++k) {
-      truth.pre_images.row(v) += remeshed.barycentric(v, k) * original.row(body.indices[3 * static_cast<size_t>(t) + k]);
+      truth->pre_images.row(v) += remeshed.barycentric(v, k) * original.row(body.indices[3 * static_cast<size_t>(t) + k]);
     }
     std::map<uint32_t, float> blend;
     for (int k = 0; k < 3; ++k) {
@@ -861,8 +856,19 @@ std::optional<CaseInput> CesiumCase(const std::string& name, const ReferenceChar
     }
     rigcook::clone::Influences influences;
     rigcook::ReduceInfluences(joints.data(), weights.data(), joints.size(), 0, &influences.joints, &influences.weights);
-    truth.influences.push_back(influences);
+    truth->influences.push_back(influences);
   }
+  return StaticScene("cesium_man_" + name, remeshed.vertices, indices);
+}
+
+std::optional<CaseInput> CesiumCase(const std::string& name, const ReferenceCharacter& cesium, const PointMap& map,
+                                    double cell_size_m) {
+  const Eigen::MatrixXd original = PositionsOf(cesium.scene.meshes[0].primitives[0]);
+  Eigen::MatrixXd V(original.rows(), 3);
+  for (Eigen::Index v = 0; v < V.rows(); ++v) V.row(v) = map(original.row(v).transpose()).transpose();
+  CaseTruth truth;
+  const Scene target = RemeshedCesium(name, cesium, V, cell_size_m, &truth);
+  for (const Eigen::Vector3d& joint : BindJointPositions(cesium.scene.skins[0])) truth.joints.push_back(map(joint));
   // The landmarks where the map puts them.
   rigcook::clone::LandmarkSet target_landmarks = cesium.landmarks;
   target_landmarks.file = "cesium_" + name + ".landmarks.json";
@@ -972,44 +978,17 @@ std::optional<CaseInput> PosedCesiumCase(const PosedCaseSpec& spec, const Refere
   for (Eigen::Index v = 0; v < posed.rows(); ++v) {
     posed.row(v) = rigcook::clone::SkinPoint(skinning, vertex_influences[static_cast<size_t>(v)], warped.row(v).transpose()).transpose();
   }
-  const auto start = std::chrono::steady_clock::now();
-  const rigcook::bench::RemeshedSurface remeshed = rigcook::bench::RemeshSurface(posed, F, cell_size_m);
-  std::fprintf(stderr, "quality: %s: %d vertices, %d triangles at %.1f cm cells (%.0f ms)\n", spec.name.c_str(),
-               static_cast<int>(remeshed.vertices.rows()), static_cast<int>(remeshed.triangles.rows()), 100 * cell_size_m,
-               1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  std::vector<uint32_t> indices;
-  for (Eigen::Index t = 0; t < remeshed.triangles.rows(); ++t) {
-    for (int k = 0; k < 3; ++k) indices.push_back(static_cast<uint32_t>(remeshed.triangles(t, k)));
-  }
   CaseInput input;
   input.name = "cesium_" + spec.name;
   input.reference = &cesium;
-  input.target = StaticScene("cesium_man_" + spec.name, remeshed.vertices, indices);
   CaseTruth& truth = input.truth;
-  truth.height = BoxHeight(remeshed.vertices, cesium.up_axis);
+  input.target = RemeshedCesium(spec.name, cesium, posed, cell_size_m, &truth);
   for (size_t j = 0; j < posed_bind.size(); ++j) {
     truth.joints.push_back(posed_bind[j].block<3, 1>(0, 3));
     truth.joint_rotations.push_back(rigcook::clone::Orthonormalize(posed_bind[j].topLeftCorner<3, 3>()));
   }
   truth.posed_reference = std::make_shared<const Scene>(rigcook::clone::PoseScene(cesium.scene, 0, reference_skeleton, pose));
   truth.pose = pose;
-  truth.pre_images.resize(remeshed.vertices.rows(), 3);
-  for (Eigen::Index v = 0; v < remeshed.vertices.rows(); ++v) {
-    const int t = remeshed.source_triangle[static_cast<size_t>(v)];
-    truth.pre_images.row(v).setZero();
-    std::map<uint32_t, float> blend;
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t corner = body.indices[3 * static_cast<size_t>(t) + k];
-      truth.pre_images.row(v) += remeshed.barycentric(v, k) * original.row(corner);
-      for (int i = 0; i < 4; ++i) blend[body.joints[corner][i]] += static_cast<float>(remeshed.barycentric(v, k) * body.weights[corner][i]);
-    }
-    std::vector<uint32_t> joints;
-    std::vector<float> weights;
-    for (const auto& [joint, weight] : blend) joints.push_back(joint), weights.push_back(weight);
-    rigcook::clone::Influences influences;
-    rigcook::ReduceInfluences(joints.data(), weights.data(), joints.size(), 0, &influences.joints, &influences.weights);
-    truth.influences.push_back(influences);
-  }
   // A point of the warped body, posed with the body (the weights at its closest point).
   auto unposed = std::make_shared<CaseInput::Unposed>();
   unposed->V = warped;

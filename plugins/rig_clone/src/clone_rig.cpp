@@ -104,14 +104,6 @@ Eigen::MatrixXd RowsAt(const Eigen::MatrixXd& V, const std::vector<int>& vertice
   return rows;
 }
 
-// The similarity (4 by 4) that best maps the reference landmarks (N by 3) onto
-// the target's; its rotation relates the two characters' frames (a Z-up
-// reference onto a Y-up target, say).
-Eigen::Matrix4d BestSimilarity(const Eigen::MatrixXd& from, const Eigen::MatrixXd& to) {
-  if (from.rows() < 3) return Eigen::Matrix4d::Identity();
-  return Eigen::umeyama(from.transpose(), to.transpose(), true);
-}
-
 Eigen::MatrixXd Transformed(const Eigen::MatrixXd& V, const Eigen::Matrix4d& transform) {
   return (V * transform.topLeftCorner<3, 3>().transpose()).rowwise() + transform.topRightCorner<3, 1>().transpose();
 }
@@ -132,23 +124,11 @@ ReferenceRig DescribeRig(const Scene& scene, int skin_index) {
   const Skin& skin = scene.skins[skin_index];
   rig.joint_nodes = skin.joints;
   const size_t count = skin.joints.size();
-  std::vector<int> joint_of_node(scene.nodes.size(), -1);
-  for (size_t j = 0; j < count; ++j) joint_of_node[skin.joints[j]] = static_cast<int>(j);
-  rig.parent_joint.assign(count, -1);
-  for (size_t j = 0; j < count; ++j) {
-    for (int n = scene.nodes[skin.joints[j]].parent; n >= 0; n = scene.nodes[n].parent) {
-      if (joint_of_node[n] >= 0) {
-        rig.parent_joint[j] = joint_of_node[n];
-        break;
-      }
-    }
-  }
+  SkeletonBind skeleton = SkeletonBind::Of(scene, skin_index);
+  rig.parent_joint = std::move(skeleton.parent);
+  rig.bind = std::move(skeleton.bind);
   rig.positions.resize(static_cast<Eigen::Index>(count), 3);
-  rig.bind.resize(count);
-  for (size_t j = 0; j < count; ++j) {
-    rig.bind[j] = ToEigen(skin.inverse_bind_matrices[j]).inverse();
-    rig.positions.row(static_cast<Eigen::Index>(j)) = rig.bind[j].block<3, 1>(0, 3).transpose();
-  }
+  for (size_t j = 0; j < count; ++j) rig.positions.row(static_cast<Eigen::Index>(j)) = rig.bind[j].block<3, 1>(0, 3).transpose();
   // Bone directions: towards the child joint when there is exactly one, else
   // along the bone from the parent.
   rig.bone_directions = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(count), 3);
@@ -388,14 +368,13 @@ JointRotations PoseAlongClonedBones(const SkeletonBind& skeleton, JointRotations
       H += a.norm() * b.normalized() * a.normalized().transpose();
       single_a = a, single_b = b;
     }
+    // One child: the least turn onto its bone; several: the rotation that
+    // best maps the bones (orthogonal Procrustes, the polar factor of H).
     Eigen::Matrix3d turn = Eigen::Matrix3d::Identity();
     if (children[joint].size() == 1) {
       if (single_a.norm() > 0) turn = Eigen::Quaterniond::FromTwoVectors(single_a, single_b).toRotationMatrix();
     } else {
-      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-      Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-      if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1;
-      turn = svd.matrixU() * d * svd.matrixV().transpose();
+      turn = Orthonormalize(H);
     }
     const Eigen::Matrix3d frame = Orthonormalize(bind[joint].topLeftCorner<3, 3>()) * pose[joint].transpose();
     pose[joint] = Orthonormalize(frame.transpose() * turn * frame * pose[joint]);
@@ -412,6 +391,10 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
                                                    const LandmarkSet& target_landmarks,
                                                    const CharacterSurface& target_surface, const CloneOptions& options,
                                                    plugin::Host& host, Json* report) {
+  if (options.fixed_pose.empty() && options.reference_pose_clip < 0 && !options.estimate_pose) {
+    if (report != nullptr) (*report)["reference_pose"] = {{"source", "rest"}, {"fit", Json::object()}};
+    return std::optional<PosedReference>();
+  }
   const SkeletonBind skeleton = SkeletonBind::Of(reference, skin);
   std::vector<int> shared;  // reference landmarks the target has too
   for (size_t i = 0; i < reference_landmarks.landmarks.size(); ++i) {
@@ -422,9 +405,9 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
     reference_points.row(static_cast<Eigen::Index>(i)) = reference_landmarks.landmarks[i].position.transpose();
   }
   std::vector<int> nearest_vertex;
+  const std::vector<Influences> vertex_influences = ReferenceInfluences(reference, reference_surface);
   const std::vector<Influences> influences =
-      InfluencesAtClosestPoints(reference_points, reference_surface.V, reference_surface.F,
-                                ReferenceInfluences(reference, reference_surface), &nearest_vertex);
+      InfluencesAtClosestPoints(reference_points, reference_surface.V, reference_surface.F, vertex_influences, &nearest_vertex);
   JointRotations pose;
   std::string source;
   Json fitted = Json::object();
@@ -452,7 +435,6 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
       carried.push_back(influences[i]);
     }
     // The surface term: each reference segment's own vertices against the target's surface.
-    const std::vector<Influences> vertex_influences = ReferenceInfluences(reference, reference_surface);
     const SurfaceClosestPoints target_closest(target_surface.V, target_surface.F, target_surface.fill_face_begin);
     PoseSurfaces surfaces;
     surfaces.reference_V = &reference_surface.V;
@@ -462,11 +444,12 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
     const std::vector<double> degrees = PoseDegrees(fit.pose);
     const double largest = degrees.empty() ? 0.0 : *std::max_element(degrees.begin(), degrees.end());
     const bool used = largest >= options.min_pose_degrees &&
-                      fit.posed_residual * options.min_pose_gain <= fit.rest_residual;    fitted.update(Json{{"largest_turn_degrees", largest},
+                      fit.posed_residual * options.min_pose_gain <= fit.rest_residual;
+    fitted = {{"largest_turn_degrees", largest},
               {"landmark_misfit_at_rest", fit.rest_residual},
               {"landmark_misfit_posed", fit.posed_residual},
               {"sweeps", fit.sweeps},
-              {"used", used}});
+              {"used", used}};
     if (used) {
       pose = fit.pose;
       source = "fitted to the landmarks";
@@ -701,7 +684,7 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
     const JointRotations refined = PoseAlongClonedBones(posed->skeleton, posed->pose, cloned);
     double change = 0;
     for (size_t j = 0; j < refined.size(); ++j) {
-      change = std::max(change, PoseDegrees({Eigen::Matrix3d(refined[j].transpose() * posed->pose[j])})[0]);
+      change = std::max(change, RotationDegrees(refined[j].transpose() * posed->pose[j]));
     }
     if (change > 1.0) {
       CloneOptions again = options;

@@ -21,19 +21,41 @@ Eigen::Matrix4d WithRotation(const Eigen::Matrix3d& rotation) {
 // The rotation part of a matrix that may carry a uniform scale.
 Eigen::Matrix3d RotationOf(const Eigen::Matrix4d& m) { return Orthonormalize(m.topLeftCorner<3, 3>()); }
 
-double RotationDegrees(const Eigen::Matrix3d& r) {
-  const double c = std::clamp((r.trace() - 1) / 2, -1.0, 1.0);
-  return std::acos(c) * 180 / M_PI;
+// A joint's parent's posed bind carried to the joint by its bind offset (the
+// joint's own bind for a root): the joint's frame before its own turn.
+Eigen::Matrix4d Above(const SkeletonBind& skeleton, const std::vector<Eigen::Matrix4d>& posed, size_t joint) {
+  const int parent = skeleton.parent[joint];
+  if (parent < 0) return skeleton.bind[joint];
+  const size_t p = static_cast<size_t>(parent);
+  return posed[p] * skeleton.bind[p].inverse() * skeleton.bind[joint];
 }
 
-// Best similarity from -> to (rows are points), as a 4x4 matrix.
-Eigen::Matrix4d Similarity(const Eigen::MatrixXd& from, const Eigen::MatrixXd& to) {
-  if (from.rows() < 3) return Eigen::Matrix4d::Identity();
-  return Eigen::umeyama(from.transpose(), to.transpose(), true);
+// A joint's own turn, scaled by exp(log_scale) about the joint.
+Eigen::Matrix4d Own(const Eigen::Matrix3d& rotation, double log_scale) {
+  Eigen::Matrix4d own = WithRotation(rotation);
+  if (log_scale != 0) own.topLeftCorner<3, 3>() *= std::exp(log_scale);
+  return own;
+}
+
+// The posed bind of every joint, parents first; log_scales may be null (none).
+std::vector<Eigen::Matrix4d> ChainBind(const SkeletonBind& skeleton, const JointRotations& pose,
+                                       const std::vector<double>* log_scales) {
+  std::vector<Eigen::Matrix4d> posed(skeleton.bind.size());
+  for (int j : skeleton.order) {
+    const size_t i = static_cast<size_t>(j);
+    posed[i] = Above(skeleton, posed, i) * Own(pose[i], log_scales ? (*log_scales)[i] : 0.0);
+  }
+  return posed;
+}
+
+// Skinning matrices (posed bind times inverse bind) from posed binds.
+std::vector<Eigen::Matrix4d> SkinningFrom(const SkeletonBind& skeleton, std::vector<Eigen::Matrix4d> posed) {
+  for (size_t j = 0; j < posed.size(); ++j) posed[j] = posed[j] * skeleton.bind[j].inverse();
+  return posed;
 }
 
 double Residual(const Eigen::MatrixXd& posed, const Eigen::MatrixXd& target, double extent) {
-  const Eigen::Matrix4d s = Similarity(posed, target);
+  const Eigen::Matrix4d s = BestSimilarity(posed, target);
   double sum = 0;
   for (Eigen::Index i = 0; i < posed.rows(); ++i) {
     const Eigen::Vector3d p = (s * posed.row(i).transpose().homogeneous()).head<3>();
@@ -43,6 +65,11 @@ double Residual(const Eigen::MatrixXd& posed, const Eigen::MatrixXd& target, dou
 }
 
 }  // namespace
+
+double RotationDegrees(const Eigen::Matrix3d& r) {
+  const double c = std::clamp((r.trace() - 1) / 2, -1.0, 1.0);
+  return std::acos(c) * 180 / M_PI;
+}
 
 SkeletonBind SkeletonBind::Of(const Scene& scene, int skin_index) {
   SkeletonBind skeleton;
@@ -73,23 +100,11 @@ SkeletonBind SkeletonBind::Of(const Scene& scene, int skin_index) {
 }
 
 std::vector<Eigen::Matrix4d> PosedBind(const SkeletonBind& skeleton, const JointRotations& pose) {
-  std::vector<Eigen::Matrix4d> posed(skeleton.bind.size());
-  for (int j : skeleton.order) {
-    const size_t i = static_cast<size_t>(j);
-    const int parent = skeleton.parent[i];
-    const Eigen::Matrix4d above =
-        parent < 0 ? skeleton.bind[i]
-                   : Eigen::Matrix4d(posed[static_cast<size_t>(parent)] * skeleton.bind[static_cast<size_t>(parent)].inverse() *
-                                     skeleton.bind[i]);
-    posed[i] = above * WithRotation(pose[i]);
-  }
-  return posed;
+  return ChainBind(skeleton, pose, nullptr);
 }
 
 std::vector<Eigen::Matrix4d> SkinningMatrices(const SkeletonBind& skeleton, const JointRotations& pose) {
-  std::vector<Eigen::Matrix4d> skinning = PosedBind(skeleton, pose);
-  for (size_t j = 0; j < skinning.size(); ++j) skinning[j] = skinning[j] * skeleton.bind[j].inverse();
-  return skinning;
+  return SkinningFrom(skeleton, PosedBind(skeleton, pose));
 }
 
 Eigen::Vector3d SkinPoint(const std::vector<Eigen::Matrix4d>& skinning, const Influences& influences,
@@ -264,24 +279,9 @@ PoseFit FitPoseToLandmarks(const SkeletonBind& skeleton, const Eigen::MatrixXd& 
   // the turns make the pose.
   std::vector<double> log_scale(joints, 0.0);
   auto posed_bind = [&](const JointRotations& pose, const std::vector<double>& scales) {
-    std::vector<Eigen::Matrix4d> bind(joints);
-    for (int j : skeleton.order) {
-      const size_t i = static_cast<size_t>(j);
-      const int parent = skeleton.parent[i];
-      const Eigen::Matrix4d above =
-          parent < 0 ? skeleton.bind[i]
-                     : Eigen::Matrix4d(bind[static_cast<size_t>(parent)] * skeleton.bind[static_cast<size_t>(parent)].inverse() * skeleton.bind[i]);
-      Eigen::Matrix4d own = WithRotation(pose[i]);
-      own.topLeftCorner<3, 3>() *= std::exp(scales[i]);
-      bind[i] = above * own;
-    }
-    return bind;
+    return ChainBind(skeleton, pose, &scales);
   };
-  auto skinning_of = [&](const std::vector<Eigen::Matrix4d>& bind) {
-    std::vector<Eigen::Matrix4d> skinning(joints);
-    for (size_t j = 0; j < joints; ++j) skinning[j] = bind[j] * skeleton.bind[j].inverse();
-    return skinning;
-  };
+  auto skinning_of = [&](const std::vector<Eigen::Matrix4d>& bind) { return SkinningFrom(skeleton, bind); };
   auto posed_landmarks = [&](const std::vector<Eigen::Matrix4d>& skinning) {
     Eigen::MatrixXd posed(count, 3);
     for (Eigen::Index i = 0; i < count; ++i) posed.row(i) = SkinPoint(skinning, influences[static_cast<size_t>(i)], reference_points.row(i).transpose()).transpose();
@@ -295,7 +295,7 @@ PoseFit FitPoseToLandmarks(const SkeletonBind& skeleton, const Eigen::MatrixXd& 
     const std::vector<Eigen::Matrix4d> skinning = skinning_of(bind);
     const Eigen::MatrixXd posed = posed_landmarks(skinning);
     // The target brought into the posed reference's space by the landmarks' similarity.
-    const Eigen::Matrix4d to_reference = Similarity(target_points, posed);
+    const Eigen::Matrix4d to_reference = BestSimilarity(target_points, posed);
     const Eigen::Matrix4d to_target = to_reference.inverse();
     const double scale = std::cbrt(std::fabs(to_reference.topLeftCorner<3, 3>().determinant()));
     landmarks.wanted.resize(count, 3);
@@ -355,11 +355,7 @@ PoseFit FitPoseToLandmarks(const SkeletonBind& skeleton, const Eigen::MatrixXd& 
       double turn = 0;
       for (int j : skeleton.order) {
         const size_t joint = static_cast<size_t>(j);
-        const int parent = skeleton.parent[joint];
-        const Eigen::Matrix4d above =
-            parent < 0 ? skeleton.bind[joint]
-                       : Eigen::Matrix4d(trial_bind[static_cast<size_t>(parent)] * skeleton.bind[static_cast<size_t>(parent)].inverse() *
-                                         skeleton.bind[joint]);
+        const Eigen::Matrix4d above = Above(skeleton, trial_bind, joint);
         if (unknown_of[joint] >= 0) {
           const Eigen::Vector3d omega = step.segment<3>(kBlock * unknown_of[joint]);
           turn = std::max(turn, omega.norm() * 180 / M_PI);
@@ -369,9 +365,7 @@ PoseFit FitPoseToLandmarks(const SkeletonBind& skeleton, const Eigen::MatrixXd& 
           trial[joint] = Orthonormalize(frame.transpose() * world_turn * frame * trial[joint]);
           trial_scale[joint] += step(kBlock * unknown_of[joint] + 3);
         }
-        Eigen::Matrix4d own = WithRotation(trial[joint]);
-        own.topLeftCorner<3, 3>() *= std::exp(trial_scale[joint]);
-        trial_bind[joint] = above * own;
+        trial_bind[joint] = above * Own(trial[joint], trial_scale[joint]);
       }
       if (total_cost(trial, trial_scale) < cost) {
         fit.pose = std::move(trial);

@@ -51,6 +51,9 @@ std::vector<Eigen::Matrix4d> SkinningMatrices(const SkeletonBind& skeleton, cons
 Eigen::Vector3d SkinPoint(const std::vector<Eigen::Matrix4d>& skinning, const Influences& influences,
                           const Eigen::Vector3d& p);
 
+// A rotation's angle, in degrees.
+double RotationDegrees(const Eigen::Matrix3d& rotation);
+
 // Each joint's rotation from rest, in degrees.
 std::vector<double> PoseDegrees(const JointRotations& pose);
 

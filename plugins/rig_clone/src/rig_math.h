@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 
 #include "rigcook/scene.h"
@@ -30,6 +31,13 @@ inline Eigen::Matrix3d Orthonormalize(const Eigen::Matrix3d& m) {
   Eigen::Matrix3d u = svd.matrixU();
   if ((u * svd.matrixV().transpose()).determinant() < 0) u.col(2) *= -1;
   return u * svd.matrixV().transpose();
+}
+
+// The similarity (4 by 4) that best maps the points `from` (N by 3) onto
+// `to` (Umeyama); the identity for fewer than 3 points.
+inline Eigen::Matrix4d BestSimilarity(const Eigen::MatrixXd& from, const Eigen::MatrixXd& to) {
+  if (from.rows() < 3) return Eigen::Matrix4d::Identity();
+  return Eigen::umeyama(from.transpose(), to.transpose(), true);
 }
 
 }  // namespace rigcook::clone

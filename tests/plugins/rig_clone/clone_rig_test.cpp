@@ -143,21 +143,27 @@ std::string WriteLandmarks(const LandmarkSet& set, const std::string& path) {
   return path;
 }
 
-TEST(CloneCli, WritesAValidCookedFileAndAReport) {
-  RIGCOOK_REQUIRE_SHARED_ASSET(path, "khronos/cesium_man.gltf");
-  Loaded loaded;
-  const Scene reference = loaded.Read(path);
+// `rigcook -q clone` of CesiumMan (at `path`) onto itself, its landmarks
+// files written: the command's start, before --out.
+std::string CesiumOntoItselfCommand(const std::string& path, const Scene& reference) {
   const LandmarkSet landmarks = CesiumLandmarks(reference.meshes[0].primitives[0]);
   const std::string reference_landmarks = WriteLandmarks(landmarks, testing::ScratchPath("ref.landmarks.json"));
   const std::string target_landmarks =
       WriteLandmarks(Transformed(landmarks, ComputeWorldMatrices(reference)[1]), testing::ScratchPath("target.landmarks.json"));
+  return "-q clone --reference " + testing::ShellQuote(path) + " --target " + testing::ShellQuote(path) +
+         " --reference-landmarks " + testing::ShellQuote(reference_landmarks) + " --target-landmarks " +
+         testing::ShellQuote(target_landmarks);
+}
+
+TEST(CloneCli, WritesAValidCookedFileAndAReport) {
+  RIGCOOK_REQUIRE_SHARED_ASSET(path, "khronos/cesium_man.gltf");
+  Loaded loaded;
+  const Scene reference = loaded.Read(path);
   const std::string output = testing::OutputPath("cesium_on_cesium.glb");
   const std::string report_path = testing::ScratchPath("report.json");
-  const testing::CommandResult result = testing::RunCli(
-      "-q clone --reference " + testing::ShellQuote(path) + " --target " + testing::ShellQuote(path) +
-      " --reference-landmarks " + testing::ShellQuote(reference_landmarks) + " --target-landmarks " +
-      testing::ShellQuote(target_landmarks) + " --out " + testing::ShellQuote(output) + " --report " +
-      testing::ShellQuote(report_path));
+  const testing::CommandResult result =
+      testing::RunCli(CesiumOntoItselfCommand(path, reference) + " --out " + testing::ShellQuote(output) + " --report " +
+                      testing::ShellQuote(report_path));
   ASSERT_EQ(result.exit_code, 0) << result.standard_error;
   const Scene cooked = loaded.Read(output);
   EXPECT_TRUE(cooked.source.draco_compressed);
@@ -178,15 +184,10 @@ TEST(CloneCli, ReferencePoseClonesFromTheClipsPose) {
   RIGCOOK_REQUIRE_SHARED_ASSET(path, "khronos/cesium_man.gltf");
   Loaded loaded;
   const Scene reference = loaded.Read(path);
-  const LandmarkSet landmarks = CesiumLandmarks(reference.meshes[0].primitives[0]);
-  const std::string reference_landmarks = WriteLandmarks(landmarks, testing::ScratchPath("ref.landmarks.json"));
-  const std::string target_landmarks =
-      WriteLandmarks(Transformed(landmarks, ComputeWorldMatrices(reference)[1]), testing::ScratchPath("target.landmarks.json"));
+  const std::string command = CesiumOntoItselfCommand(path, reference);
   auto clone = [&](const std::string& pose, const std::string& output, const std::string& report) {
-    return testing::RunCli("-q clone --reference " + testing::ShellQuote(path) + " --target " + testing::ShellQuote(path) +
-                           " --reference-landmarks " + testing::ShellQuote(reference_landmarks) + " --target-landmarks " +
-                           testing::ShellQuote(target_landmarks) + " --reference-pose " + testing::ShellQuote(pose) +
-                           " --out " + testing::ShellQuote(output) + " --report " + testing::ShellQuote(report));
+    return testing::RunCli(command + " --reference-pose " + testing::ShellQuote(pose) + " --out " +
+                           testing::ShellQuote(output) + " --report " + testing::ShellQuote(report));
   };
   const std::string output = testing::OutputPath("cesium_from_walk_pose.glb");
   const std::string report_path = testing::ScratchPath("pose.report.json");

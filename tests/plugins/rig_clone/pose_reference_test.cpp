@@ -25,10 +25,23 @@ namespace {
 
 using nlohmann::json;
 
-// The procedural reference (Y up, facing +Z, its left on +X) and its landmarks.
+// The node drawing the skinned mesh (-1 when none).
+int SkinnedNode(const Scene& scene) {
+  int found = -1;
+  for (size_t n = 0; n < scene.nodes.size(); ++n) {
+    if (scene.nodes[n].skin == 0) found = static_cast<int>(n);
+  }
+  return found;
+}
+
+// The procedural reference (Y up, facing +Z, its left on +X), its landmarks,
+// its skeleton at bind and each landmark's influences (as ChoosePose finds them).
 struct Humanoid {
   Scene scene;
   LandmarkSet landmarks;
+  SkeletonBind skeleton;
+  Eigen::MatrixXd points;  // the landmarks, bind space
+  std::vector<Influences> influences;
 
   bool Read() {
     static const std::string folder = [] {
@@ -52,7 +65,33 @@ struct Humanoid {
     if (!read.ok() || !marks.ok()) return false;
     scene = std::move(read).value();
     landmarks = std::move(marks).value();
+    skeleton = SkeletonBind::Of(scene, 0);
+    plugin::Host host(nullptr);
+    const CharacterSurface surface = *ReferenceSurface(scene, 0, host);
+    points.resize(static_cast<Eigen::Index>(landmarks.landmarks.size()), 3);
+    for (size_t i = 0; i < landmarks.landmarks.size(); ++i) {
+      points.row(static_cast<Eigen::Index>(i)) = landmarks.landmarks[i].position.transpose();
+    }
+    std::vector<int> nearest;
+    influences = InfluencesAtClosestPoints(points, surface.V, surface.F, ReferenceInfluences(scene, surface), &nearest);
     return true;
+  }
+
+  // Bind space -> world, read off the root joint at rest.
+  Eigen::Matrix4d BindToWorld() const {
+    const Skin& skin = scene.skins[0];
+    const int root = skeleton.order[0];
+    return ToEigen(ComputeWorldMatrices(scene)[skin.joints[root]]) * ToEigen(skin.inverse_bind_matrices[root]);
+  }
+
+  // The landmarks skinned by `skinning`, then placed by `placement`.
+  Eigen::MatrixXd PosedLandmarks(const std::vector<Eigen::Matrix4d>& skinning, const Eigen::Matrix4d& placement) const {
+    Eigen::MatrixXd posed(points.rows(), 3);
+    for (Eigen::Index i = 0; i < points.rows(); ++i) {
+      const Eigen::Vector3d p = SkinPoint(skinning, influences[static_cast<size_t>(i)], points.row(i).transpose());
+      posed.row(i) = (placement * p.homogeneous()).head<3>().transpose();
+    }
+    return posed;
   }
 
   int Joint(const std::string& name) const {
@@ -67,8 +106,8 @@ struct Humanoid {
 
 // A pose given as world-space turns (axis, degrees) of named joints, applied
 // parents first, as a person would pose a character in a DCC tool.
-JointRotations PoseOf(const SkeletonBind& skeleton, const Humanoid& humanoid,
-                      const std::map<std::string, std::pair<Eigen::Vector3d, double>>& turns) {
+JointRotations PoseOf(const Humanoid& humanoid, const std::map<std::string, std::pair<Eigen::Vector3d, double>>& turns) {
+  const SkeletonBind& skeleton = humanoid.skeleton;
   JointRotations pose(skeleton.bind.size(), Eigen::Matrix3d::Identity());
   for (int j : skeleton.order) {
     const std::string& name = humanoid.scene.nodes[humanoid.scene.skins[0].joints[j]].name;
@@ -81,21 +120,7 @@ JointRotations PoseOf(const SkeletonBind& skeleton, const Humanoid& humanoid,
   return pose;
 }
 
-double AngleBetween(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-  return std::acos(std::clamp(((a.transpose() * b).trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
-}
-
-// Each landmark's influences, as ChoosePose finds them.
-std::vector<Influences> LandmarkInfluences(const Humanoid& humanoid, Eigen::MatrixXd* points) {
-  plugin::Host host(nullptr);
-  const CharacterSurface surface = *ReferenceSurface(humanoid.scene, 0, host);
-  points->resize(static_cast<Eigen::Index>(humanoid.landmarks.landmarks.size()), 3);
-  for (size_t i = 0; i < humanoid.landmarks.landmarks.size(); ++i) {
-    points->row(static_cast<Eigen::Index>(i)) = humanoid.landmarks.landmarks[i].position.transpose();
-  }
-  std::vector<int> nearest;
-  return InfluencesAtClosestPoints(*points, surface.V, surface.F, ReferenceInfluences(humanoid.scene, surface), &nearest);
-}
+double AngleBetween(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) { return RotationDegrees(a.transpose() * b); }
 
 // Arms lowered, a leg lifted and its knee bent: joints the benchmark layout's
 // landmarks fix (an elbow landmark on each upper arm, knee, ankle, heel and toe
@@ -114,19 +139,14 @@ const std::map<std::string, std::pair<Eigen::Vector3d, double>>& ArmsDownBentKne
 TEST(PoseReference, FitsAKnownPoseFromLandmarksWhateverTheTargetsPlaceAndScale) {
   Humanoid humanoid;
   ASSERT_TRUE(humanoid.Read());
-  const SkeletonBind skeleton = SkeletonBind::Of(humanoid.scene, 0);
-  Eigen::MatrixXd points;
-  const std::vector<Influences> influences = LandmarkInfluences(humanoid, &points);
-  const JointRotations truth = PoseOf(skeleton, humanoid, ArmsDownBentKnee());
-  const std::vector<Eigen::Matrix4d> skinning = SkinningMatrices(skeleton, truth);
+  const SkeletonBind& skeleton = humanoid.skeleton;
+  const JointRotations truth = PoseOf(humanoid, ArmsDownBentKnee());
   // The posed landmarks in another frame: turned, scaled, moved.
-  const Eigen::Matrix3d turn(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, 1, 0.1).normalized()));
-  Eigen::MatrixXd target(points.rows(), 3);
-  for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    const Eigen::Vector3d posed = SkinPoint(skinning, influences[static_cast<size_t>(i)], points.row(i).transpose());
-    target.row(i) = (1.7 * turn * posed + Eigen::Vector3d(3, -1, 2)).transpose();
-  }
-  const PoseFit fit = FitPoseToLandmarks(skeleton, points, influences, target);
+  Eigen::Matrix4d placement = Eigen::Matrix4d::Identity();
+  placement.topLeftCorner<3, 3>() = 1.7 * Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, 1, 0.1).normalized()).toRotationMatrix();
+  placement.topRightCorner<3, 1>() = Eigen::Vector3d(3, -1, 2);
+  const Eigen::MatrixXd target = humanoid.PosedLandmarks(SkinningMatrices(skeleton, truth), placement);
+  const PoseFit fit = FitPoseToLandmarks(skeleton, humanoid.points, humanoid.influences, target);
   EXPECT_LT(fit.posed_residual, 0.1 * fit.rest_residual);
   // Each posed bone (joint to child joint) points where the truth's does; and
   // the whole turn of each joint, twist included, for the record.
@@ -154,25 +174,17 @@ TEST(PoseReference, FitsAKnownPoseFromLandmarksWhateverTheTargetsPlaceAndScale) 
 TEST(PoseReference, TheRestPoseFitsAsRest) {
   Humanoid humanoid;
   ASSERT_TRUE(humanoid.Read());
-  const SkeletonBind skeleton = SkeletonBind::Of(humanoid.scene, 0);
-  Eigen::MatrixXd points;
-  const std::vector<Influences> influences = LandmarkInfluences(humanoid, &points);
-  const PoseFit fit = FitPoseToLandmarks(skeleton, points, influences, 0.5 * points);
+  const PoseFit fit = FitPoseToLandmarks(humanoid.skeleton, humanoid.points, humanoid.influences, 0.5 * humanoid.points);
   for (double degrees : PoseDegrees(fit.pose)) EXPECT_LT(degrees, 0.1);
 }
 
 TEST(PoseReference, ThePosedSceneIsARigBoundInThePose) {
   Humanoid humanoid;
   ASSERT_TRUE(humanoid.Read());
-  const SkeletonBind skeleton = SkeletonBind::Of(humanoid.scene, 0);
-  const JointRotations pose = PoseOf(skeleton, humanoid, ArmsDownBentKnee());
-  const Scene posed = PoseScene(humanoid.scene, 0, skeleton, pose);
+  const Scene posed = PoseScene(humanoid.scene, 0, humanoid.skeleton, PoseOf(humanoid, ArmsDownBentKnee()));
   ASSERT_TRUE(posed.Validate().ok());
   // At rest the posed scene's skin is the identity on its (posed) mesh...
-  int mesh_node = -1;
-  for (size_t n = 0; n < posed.nodes.size(); ++n) {
-    if (posed.nodes[n].skin == 0) mesh_node = static_cast<int>(n);
-  }
+  const int mesh_node = SkinnedNode(posed);
   ASSERT_GE(mesh_node, 0);
   const std::vector<Float3> at_rest = SkinPositions(posed, mesh_node, 0, ComputeWorldMatrices(posed));
   const std::vector<Float3> original_at_rest = SkinPositions(humanoid.scene, mesh_node, 0, ComputeWorldMatrices(humanoid.scene));
@@ -214,7 +226,7 @@ TEST(PoseReference, ThePosedSceneIsARigBoundInThePose) {
 TEST(PoseReference, AClipsPoseIsRecovered) {
   Humanoid humanoid;
   ASSERT_TRUE(humanoid.Read());
-  const SkeletonBind skeleton = SkeletonBind::Of(humanoid.scene, 0);
+  const SkeletonBind& skeleton = humanoid.skeleton;
   ASSERT_FALSE(humanoid.scene.animations.empty());
   const JointRotations pose = PoseOfClip(humanoid.scene, 0, skeleton, humanoid.scene.animations[0], 0.3f);
   // Posed by it, the bind skeleton's joints sit where the clip puts them
@@ -223,7 +235,7 @@ TEST(PoseReference, AClipsPoseIsRecovered) {
   const std::vector<Matrix4> world = PoseWorldMatrices(humanoid.scene, &humanoid.scene.animations[0], 0.3f);
   const Skin& skin = humanoid.scene.skins[0];
   const int root = skeleton.order[0];
-  const Eigen::Matrix4d bind_to_world = ToEigen(ComputeWorldMatrices(humanoid.scene)[skin.joints[root]]) * ToEigen(skin.inverse_bind_matrices[root]);
+  const Eigen::Matrix4d bind_to_world = humanoid.BindToWorld();
   const Eigen::Matrix3d root_turn = Orthonormalize((bind_to_world.inverse() * ToEigen(world[skin.joints[root]])).topLeftCorner<3, 3>()) *
                                     Orthonormalize(bind[root].topLeftCorner<3, 3>()).transpose();
   double worst = 0;
@@ -244,17 +256,13 @@ TEST(PoseReference, AClipsPoseIsRecovered) {
 TEST(PoseReference, ATargetInAnotherPoseIsClonedInItsPose) {
   Humanoid humanoid;
   ASSERT_TRUE(humanoid.Read());
-  const SkeletonBind skeleton = SkeletonBind::Of(humanoid.scene, 0);
-  const JointRotations pose = PoseOf(skeleton, humanoid, ArmsDownBentKnee());
+  const SkeletonBind& skeleton = humanoid.skeleton;
+  const JointRotations pose = PoseOf(humanoid, ArmsDownBentKnee());
   const Scene truth = PoseScene(humanoid.scene, 0, skeleton, pose);
-  int mesh_node = -1;
-  for (size_t n = 0; n < truth.nodes.size(); ++n) {
-    if (truth.nodes[n].skin == 0) mesh_node = static_cast<int>(n);
-  }
+  const int mesh_node = SkinnedNode(truth);
   ASSERT_GE(mesh_node, 0);
   const Skin& skin = humanoid.scene.skins[0];
-  const Eigen::Matrix4d bind_to_world =
-      ToEigen(ComputeWorldMatrices(humanoid.scene)[skin.joints[skeleton.order[0]]]) * ToEigen(skin.inverse_bind_matrices[skeleton.order[0]]);
+  const Eigen::Matrix4d bind_to_world = humanoid.BindToWorld();
   // The target: the posed body, static, in world space.
   Scene target;
   Primitive body = truth.meshes[truth.nodes[mesh_node].mesh].primitives[0];
@@ -275,14 +283,11 @@ TEST(PoseReference, ATargetInAnotherPoseIsClonedInItsPose) {
   target.source.path = "posed.obj";
   ASSERT_TRUE(target.Validate().ok());
   // Its landmarks, posed with it.
-  Eigen::MatrixXd points;
-  const std::vector<Influences> influences = LandmarkInfluences(humanoid, &points);
-  const std::vector<Eigen::Matrix4d> skinning = SkinningMatrices(skeleton, pose);
+  const Eigen::MatrixXd posed_points = humanoid.PosedLandmarks(SkinningMatrices(skeleton, pose), bind_to_world);
   LandmarkSet target_landmarks = humanoid.landmarks;
   target_landmarks.file = "posed.landmarks.json";
   for (size_t i = 0; i < target_landmarks.landmarks.size(); ++i) {
-    const Eigen::Vector3d posed = SkinPoint(skinning, influences[i], points.row(static_cast<Eigen::Index>(i)).transpose());
-    target_landmarks.landmarks[i].position = (bind_to_world * posed.homogeneous()).head<3>();
+    target_landmarks.landmarks[i].position = posed_points.row(static_cast<Eigen::Index>(i)).transpose();
   }
   CloneOptions options;
   options.estimate_pose = true;
@@ -320,10 +325,7 @@ TEST(PoseReference, ATargetInAnotherPoseIsClonedInItsPose) {
   EXPECT_LT(joint_sum, 0.25);
   EXPECT_LT(joint_worst, 0.75);
   // Animated: each clip as the reference posed so plays it, relative to the root.
-  int cloned_mesh = -1;
-  for (size_t n = 0; n < cloned->nodes.size(); ++n) {
-    if (cloned->nodes[n].skin == 0) cloned_mesh = static_cast<int>(n);
-  }
+  const int cloned_mesh = SkinnedNode(*cloned);
   ASSERT_GE(cloned_mesh, 0);
   ASSERT_EQ(cloned->animations.size(), truth.animations.size());
   double animated_sum = 0;
