@@ -2,6 +2,7 @@
 //
 // Exit status: 0 success, 1 a failure (one line on stderr names the file, the
 // object and what is wrong), 2 a usage error.
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -63,9 +64,17 @@ rigcook::PluginRegistry Discover(const GlobalOptions& global) {
   return registry;
 }
 
+// The shortest text that reads back as the same double.
+std::string ShortestNumber(double value) {
+  char text[32];
+  const std::to_chars_result written = std::to_chars(text, text + sizeof(text), value);
+  return std::string(text, written.ptr);
+}
+
 // Draco quantization in bits, as convert and clone take it.
 struct QuantizationOptions {
   int position_bits = 14, normal_bits = 10, texcoord_bits = 12, generic_bits = 12;
+  double clip_error = 1e-4;
 
   void AddTo(CLI::App* command) {
     command->add_option("--position-bits", position_bits, "Draco position quantization")
@@ -76,12 +85,17 @@ struct QuantizationOptions {
         ->check(CLI::Range(1, 30))->capture_default_str();
     command->add_option("--generic-bits", generic_bits, "Draco quantization of skin weights")
         ->check(CLI::Range(2, 30))->capture_default_str();
+    command->add_option("--clip-error", clip_error,
+                        "Largest displacement of a skinned vertex that compacting the clips may cause, as a fraction "
+                        "of the bounding-box diagonal (0: every key kept, as floats)")
+        ->check(CLI::Range(0.0, 0.1))->capture_default_str();
   }
   rigcook::Options WriterOptions() const {
     return {{"draco.position_bits", std::to_string(position_bits)},
             {"draco.normal_bits", std::to_string(normal_bits)},
             {"draco.texcoord_bits", std::to_string(texcoord_bits)},
-            {"draco.generic_bits", std::to_string(generic_bits)}};
+            {"draco.generic_bits", std::to_string(generic_bits)},
+            {"clips.max_error", ShortestNumber(clip_error)}};
   }
 };
 

@@ -1,5 +1,6 @@
 # GLB writer: every primitive Draco-compressed (KHR_draco_mesh_compression).
 add_library(rigcook_glb_writer_core STATIC
+  src/compact_clips.cpp
   src/draco_encode.cpp
   src/write_glb.cpp)
 target_include_directories(rigcook_glb_writer_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")

@@ -47,6 +47,8 @@ constexpr uint32_t kGlbMagic = 0x46546C67;  // "glTF"
 constexpr uint32_t kJsonChunk = 0x4E4F534A;  // "JSON"
 constexpr uint32_t kBinChunk = 0x004E4942;   // "BIN\0"
 constexpr int kFloat = 5126;
+constexpr int kByte = 5120;
+constexpr int kShort = 5122;
 constexpr size_t kMaxJoints = 256;           // joints are stored in 8 bits
 constexpr size_t kMaxElements = size_t{1} << 26;
 constexpr int kMaxNodeDepth = 1024;
@@ -173,6 +175,8 @@ LoadResult ViewAccessor(const Json& gltf, const Glb& glb, size_t index, const st
   return {};
 }
 
+LoadResult CheckFinite(const std::vector<float>& values, const std::string& object, size_t index);
+
 // The accessor's floats, `components` per element, checked finite.
 LoadResult ReadFloats(const Json& gltf, const Glb& glb, size_t index, int components, const std::string& object,
                       std::vector<float>* values) {
@@ -188,7 +192,44 @@ LoadResult ReadFloats(const Json& gltf, const Glb& glb, size_t index, int compon
     std::memcpy(values->data() + i * static_cast<size_t>(components), view.data + i * view.stride,
                 sizeof(float) * static_cast<size_t>(components));
   }
-  for (float v : *values) {
+  return CheckFinite(*values, object, index);
+}
+
+// Floats, or normalized signed bytes or shorts (as glTF allows for rotation
+// outputs), as floats.
+LoadResult ReadFloatsOrNormalized(const Json& gltf, const Glb& glb, size_t index, int components,
+                                  const std::string& object, std::vector<float>* values) {
+  AccessorView view;
+  LoadResult result = ViewAccessor(gltf, glb, index, object, &view);
+  if (!result.ok()) return result;
+  const Json& accessor = gltf.at("accessors")[index];
+  if (view.component_type == kFloat || view.components != components) {
+    return ReadFloats(gltf, glb, index, components, object, values);
+  }
+  if ((view.component_type != kShort && view.component_type != kByte) || !accessor.value("normalized", false)) {
+    return Fail(LoadStatus::kOutsideContract, object + ": accessor " + std::to_string(index) +
+                                                  " is neither floats nor normalized signed integers");
+  }
+  const size_t n = static_cast<size_t>(components);
+  values->resize(view.count * n);
+  for (size_t i = 0; i < view.count; ++i) {
+    const uint8_t* element = view.data + i * view.stride;
+    for (size_t c = 0; c < n; ++c) {
+      if (view.component_type == kShort) {
+        int16_t v;
+        std::memcpy(&v, element + 2 * c, sizeof(v));
+        (*values)[i * n + c] = std::max(static_cast<float>(v) / 32767.0f, -1.0f);
+      } else {
+        const int8_t v = static_cast<int8_t>(element[c]);
+        (*values)[i * n + c] = std::max(static_cast<float>(v) / 127.0f, -1.0f);
+      }
+    }
+  }
+  return {};
+}
+
+LoadResult CheckFinite(const std::vector<float>& values, const std::string& object, size_t index) {
+  for (float v : values) {
     if (!std::isfinite(v)) return Fail(LoadStatus::kBadData, object + ": accessor " + std::to_string(index) + " holds a non-finite value");
   }
   return {};
@@ -575,7 +616,12 @@ class CharacterLoader {
         }
         std::vector<float> times, values;
         LoadResult read = ReadFloats(gltf_, glb_, sampler.at("input").get<size_t>(), 1, object, &times);
-        if (read.ok()) read = ReadFloats(gltf_, glb_, sampler.at("output").get<size_t>(), components, object, &values);
+        if (read.ok()) {
+          const size_t output = sampler.at("output").get<size_t>();
+          read = track_path == TrackPath::kRotation && track.interpolation != Interpolation::kCubicSpline
+                     ? ReadFloatsOrNormalized(gltf_, glb_, output, components, object, &values)
+                     : ReadFloats(gltf_, glb_, output, components, object, &values);
+        }
         if (!read.ok()) return read;
         const size_t per_key = static_cast<size_t>(components) * (track.interpolation == Interpolation::kCubicSpline ? 3 : 1);
         if (values.size() != times.size() * per_key) {

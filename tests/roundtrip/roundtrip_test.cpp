@@ -1,5 +1,6 @@
 // Read -> Draco GLB -> read back, through the real plugins: geometry within the
-// quantization steps, everything else exact, and byte-identical re-encodes.
+// quantization steps, clips within the writer's pose error bound, everything
+// else exact, and byte-identical re-encodes.
 #include <gtest/gtest.h>
 
 #include "rigcook/pipeline.h"
@@ -35,6 +36,8 @@ class RoundTrip : public ::testing::Test {
     const Scene after = Read(output);
     EXPECT_TRUE(after.source.draco_compressed);
     EXPECT_EQ(CompareExactParts(before, after), "");
+    // The writer compacts clips within 1e-4 of the diagonal (its default).
+    EXPECT_LE(LargestClipError(before, after), 1e-4 * (1 + 1e-3));
     ASSERT_EQ(before.meshes.size(), after.meshes.size());
     for (size_t m = 0; m < before.meshes.size(); ++m) {
       ASSERT_EQ(before.meshes[m].primitives.size(), after.meshes[m].primitives.size());
@@ -133,6 +136,35 @@ INSTANTIATE_TEST_SUITE_P(
                       CharacterCase{"unnormalized", CharacterOptions(true, true, false), "did not sum to 1"},
                       CharacterCase{"eight_influences", CharacterOptions(true, false, true), "more than 4"}),
     [](const ::testing::TestParamInfo<CharacterCase>& param) { return std::string(param.param.name); });
+
+TEST_F(RoundTrip, ClipErrorZeroKeepsEveryKeyExactly) {
+  RIGCOOK_REQUIRE_SHARED_ASSET(input, "khronos/cesium_man.gltf");
+  const std::string exact = OutputPath("cesium_man_exact_clips.glb");
+  const std::string compact = OutputPath("cesium_man_compact_clips.glb");
+  Convert(input, exact, {{"clips.max_error", "0"}});
+  Convert(input, compact);
+  const Scene before = Read(input);
+  const Scene after = Read(exact);
+  ASSERT_EQ(before.animations.size(), after.animations.size());
+  for (size_t a = 0; a < before.animations.size(); ++a) {
+    const std::vector<Channel>& x = before.animations[a].channels;
+    const std::vector<Channel>& y = after.animations[a].channels;
+    ASSERT_EQ(x.size(), y.size());
+    for (size_t c = 0; c < x.size(); ++c) {
+      EXPECT_EQ(x[c].node, y[c].node);
+      EXPECT_EQ(x[c].path, y[c].path);
+      EXPECT_EQ(x[c].times, y[c].times) << "channel " << c;
+      EXPECT_EQ(x[c].values, y[c].values) << "channel " << c;
+    }
+  }
+  EXPECT_EQ(LargestClipError(before, after), 0.0);
+  // The default compacts: fewer bytes, within its bound.
+  EXPECT_LT(ReadFileBytes(compact).size(), ReadFileBytes(exact).size());
+  EXPECT_LE(LargestClipError(before, Read(compact)), 1e-4 * (1 + 1e-3));
+  Reporter quiet;
+  EXPECT_FALSE(rigcook::Convert(registry_, input, OutputPath("bad.glb"), {}, {{"clips.max_error", "-1"}}, quiet).ok());
+  EXPECT_FALSE(rigcook::Convert(registry_, input, OutputPath("bad.glb"), {}, {{"clips.max_error", "x"}}, quiet).ok());
+}
 
 TEST_F(RoundTrip, StaticObj) {
   const std::string input = ScratchPath("box.obj");

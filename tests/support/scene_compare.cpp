@@ -7,6 +7,8 @@
 #include <map>
 #include <set>
 
+#include "rigcook/scene_evaluation.h"
+
 namespace rigcook::testing {
 namespace {
 
@@ -215,16 +217,6 @@ std::string CompareExactParts(const Scene& input, const Scene& output) {
     const Animation& y = output.animations[a];
     const std::string at = "animation " + std::to_string(a) + ": ";
     if (x.name != y.name) return at + "name";
-    if (x.channels.size() != y.channels.size()) return at + "channel counts";
-    for (size_t c = 0; c < x.channels.size(); ++c) {
-      const Channel& p = x.channels[c];
-      const Channel& q = y.channels[c];
-      if (p.node != q.node || p.path != q.path || p.interpolation != q.interpolation) {
-        return at + "channel " + std::to_string(c) + " target or interpolation";
-      }
-      if (p.times != q.times) return at + "channel " + std::to_string(c) + " key times";
-      if (p.values != q.values) return at + "channel " + std::to_string(c) + " key values";
-    }
   }
   if (input.materials.size() != output.materials.size()) return "material counts";
   for (size_t m = 0; m < input.materials.size(); ++m) {
@@ -241,6 +233,51 @@ std::string CompareExactParts(const Scene& input, const Scene& output) {
     if (input.images[i].mime_type != output.images[i].mime_type) return "image " + std::to_string(i) + " type";
   }
   return "";
+}
+
+namespace {
+
+// Every node's origin, then every vertex of every mesh node, posed by world.
+std::vector<Float3> PosedPoints(const Scene& scene, const std::vector<Matrix4>& world) {
+  std::vector<Float3> points;
+  for (const Matrix4& m : world) points.push_back({m[12], m[13], m[14]});
+  for (size_t n = 0; n < scene.nodes.size(); ++n) {
+    if (scene.nodes[n].mesh < 0) continue;
+    for (size_t p = 0; p < scene.meshes[scene.nodes[n].mesh].primitives.size(); ++p) {
+      const std::vector<Float3> posed = SkinPositions(scene, static_cast<int>(n), static_cast<int>(p), world);
+      points.insert(points.end(), posed.begin(), posed.end());
+    }
+  }
+  return points;
+}
+
+}  // namespace
+
+double LargestClipError(const Scene& input, const Scene& output) {
+  const std::vector<Float3> rest = PosedPoints(input, PoseWorldMatrices(input, nullptr, 0.0f));
+  if (rest.empty()) return 0.0;
+  Float3 low = rest[0], high = rest[0];
+  for (const Float3& p : rest) {
+    for (int c = 0; c < 3; ++c) low[c] = std::min(low[c], p[c]), high[c] = std::max(high[c], p[c]);
+  }
+  const double diagonal = std::hypot(double(high[0]) - low[0], double(high[1]) - low[1], double(high[2]) - low[2]);
+  double largest = 0.0;
+  for (size_t a = 0; a < input.animations.size() && a < output.animations.size(); ++a) {
+    std::vector<float> times;
+    for (const Channel& channel : input.animations[a].channels) {
+      times.insert(times.end(), channel.times.begin(), channel.times.end());
+    }
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    for (float t : times) {
+      const std::vector<Float3> x = PosedPoints(input, PoseWorldMatrices(input, &input.animations[a], t));
+      const std::vector<Float3> y = PosedPoints(input, PoseWorldMatrices(input, &output.animations[a], t));
+      for (size_t i = 0; i < x.size(); ++i) {
+        largest = std::max(largest, std::hypot(double(x[i][0]) - y[i][0], double(x[i][1]) - y[i][1], double(x[i][2]) - y[i][2]));
+      }
+    }
+  }
+  return diagonal > 0.0 ? largest / diagonal : 0.0;
 }
 
 }  // namespace rigcook::testing

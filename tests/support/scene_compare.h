@@ -35,10 +35,16 @@ struct PrimitiveComparison {
 PrimitiveComparison ComparePrimitives(const Primitive& input, const Primitive& output,
                                       const PrimitiveTolerance& tolerance);
 
-// Everything but the meshes must survive exactly: nodes (names, parents,
-// transforms), roots, skins (joints, inverse bind matrices), every animation
-// key, materials, textures, samplers and image bytes. Returns "" when equal,
-// else the first difference.
+// Everything but the meshes and the clips' keys must survive exactly: nodes
+// (names, parents, transforms), roots, skins (joints, inverse bind matrices),
+// the clips' count and names, materials, textures, samplers and image bytes.
+// Returns "" when equal, else the first difference.
 std::string CompareExactParts(const Scene& input, const Scene& output);
+
+// How far output's clips move anything from where input's put it: the largest
+// distance, over every original key time of every clip, of a node origin or a
+// skinned vertex of input's meshes posed by each side's clip, as a fraction of
+// the rest pose's bounding-box diagonal. Clips are matched by index.
+double LargestClipError(const Scene& input, const Scene& output);
 
 }  // namespace rigcook::testing

@@ -27,6 +27,14 @@ int AddAttribute(draco::Mesh* mesh, draco::GeometryAttribute::Type type, int com
   return id;
 }
 
+// Joints by how much weight they carry, heaviest first (ties: lower index).
+std::vector<int> JointsByWeight(const std::vector<double>& total) {
+  std::vector<int> order(total.size());
+  for (size_t j = 0; j < order.size(); ++j) order[j] = static_cast<int>(j);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return total[a] > total[b]; });
+  return order;
+}
+
 Status Verify(const draco::Mesh& decoded, const std::map<std::string, int>& ids,
               size_t joint_count, const std::string& object, EncodedPrimitive* out) {
   out->point_count = decoded.num_points();
@@ -98,9 +106,101 @@ std::array<uint32_t, 4> QuantizeWeights(const Float4& weights, uint32_t max_quan
   return quantized;
 }
 
+void ArrangeInfluenceSlots(const std::vector<Joints4>& joints, const std::vector<Float4>& weights,
+                           std::vector<Joints4>* arranged_joints,
+                           std::vector<Float4>* arranged_weights) {
+  const size_t points = joints.size();
+  arranged_joints->assign(points, Joints4{0, 0, 0, 0});
+  arranged_weights->assign(points, Float4{0, 0, 0, 0});
+  size_t joint_count = 0;
+  for (size_t v = 0; v < points; ++v) {
+    for (int k = 0; k < 4; ++k) {
+      if (weights[v][k] > 0.0f) joint_count = std::max<size_t>(joint_count, joints[v][k] + size_t{1});
+    }
+  }
+  // How strongly each pair of joints shares vertices (the smaller weight of the
+  // two, summed), as sorted adjacency lists.
+  struct Pair {
+    uint32_t a, b;
+    double weight;
+  };
+  std::vector<Pair> pairs;
+  std::vector<double> total(joint_count, 0.0);
+  for (size_t v = 0; v < points; ++v) {
+    for (int a = 0; a < 4; ++a) {
+      if (!(weights[v][a] > 0.0f)) continue;
+      total[joints[v][a]] += weights[v][a];
+      for (int b = 0; b < 4; ++b) {
+        if (b == a || !(weights[v][b] > 0.0f) || joints[v][b] == joints[v][a]) continue;
+        pairs.push_back({joints[v][a], joints[v][b], std::min(weights[v][a], weights[v][b])});
+      }
+    }
+  }
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const Pair& x, const Pair& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+  std::vector<std::vector<std::pair<uint32_t, double>>> shared(joint_count);
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    auto& list = shared[pairs[i].a];
+    if (!list.empty() && list.back().first == pairs[i].b) {
+      list.back().second += pairs[i].weight;
+    } else {
+      list.emplace_back(pairs[i].b, pairs[i].weight);
+    }
+  }
+  // Each joint's home slot: greedily, heaviest joint first, the slot where it
+  // shares the least weight with the joints already placed there.
+  std::vector<int> slot(joint_count, -1);
+  for (int j : JointsByWeight(total)) {
+    double cost[4] = {0, 0, 0, 0};
+    for (const auto& [other, weight] : shared[j]) {
+      if (slot[other] >= 0) cost[slot[other]] += weight;
+    }
+    slot[j] = static_cast<int>(std::min_element(cost, cost + 4) - cost);
+  }
+  // The joint an empty slot names: the home joint of that slot that shares the
+  // most weight with the vertex's strongest joint (itself when there is none), so
+  // neighbouring vertices name the same joints in the same slots.
+  std::vector<std::array<uint16_t, 4>> filler(joint_count);
+  for (size_t j = 0; j < joint_count; ++j) {
+    double best[4] = {0, 0, 0, 0};
+    for (int s = 0; s < 4; ++s) filler[j][s] = static_cast<uint16_t>(j);
+    for (const auto& [other, weight] : shared[j]) {
+      const int s = slot[other];
+      if (weight > best[s]) best[s] = weight, filler[j][s] = static_cast<uint16_t>(other);
+    }
+  }
+  for (size_t v = 0; v < points; ++v) {
+    std::array<int, 4> order = {0, 1, 2, 3};
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return weights[v][a] > weights[v][b]; });
+    Joints4& out_joints = (*arranged_joints)[v];
+    Float4& out_weights = (*arranged_weights)[v];
+    bool used[4] = {false, false, false, false};
+    int displaced[4], displaced_count = 0;
+    for (int k : order) {
+      if (!(weights[v][k] > 0.0f)) continue;
+      const int s = slot[joints[v][k]];
+      if (used[s]) {
+        displaced[displaced_count++] = k;
+        continue;
+      }
+      used[s] = true, out_joints[s] = joints[v][k], out_weights[s] = weights[v][k];
+    }
+    for (int i = 0; i < displaced_count; ++i) {
+      const int s = static_cast<int>(std::find(used, used + 4, false) - used);
+      used[s] = true, out_joints[s] = joints[v][displaced[i]], out_weights[s] = weights[v][displaced[i]];
+    }
+    if (!(weights[v][order[0]] > 0.0f)) continue;  // no influence at all: left to the validator
+    const uint16_t strongest = joints[v][order[0]];
+    for (int s = 0; s < 4; ++s) {
+      if (!used[s]) out_joints[s] = filler[strongest][s];
+    }
+  }
+}
+
 StatusOr<EncodedPrimitive> EncodePrimitive(const Primitive& primitive, size_t joint_count,
                                            const QuantizationBits& bits,
-                                           const std::string& object) {
+                                           const DracoSpeed& speed, const std::string& object) {
   const size_t points = primitive.vertex_count();
   draco::Mesh mesh;
   mesh.set_num_points(static_cast<uint32_t>(points));
@@ -126,11 +226,14 @@ StatusOr<EncodedPrimitive> EncodePrimitive(const Primitive& primitive, size_t jo
   }
   const uint32_t weight_grid = (1u << bits.generic) - 1u;
   if (primitive.skinned()) {
+    std::vector<Joints4> joints;
+    std::vector<Float4> weights;
+    ArrangeInfluenceSlots(primitive.joints, primitive.weights, &joints, &weights);
     attribute_ids["JOINTS_0"] = AddAttribute(&mesh, draco::GeometryAttribute::GENERIC, 4,
-                                             draco::DT_UINT16, primitive.joints.front().data(), points);
+                                             draco::DT_UINT16, joints.front().data(), points);
     std::vector<float> snapped(points * 4);
     for (size_t v = 0; v < points; ++v) {
-      const std::array<uint32_t, 4> q = QuantizeWeights(primitive.weights[v], weight_grid);
+      const std::array<uint32_t, 4> q = QuantizeWeights(weights[v], weight_grid);
       for (int k = 0; k < 4; ++k) {
         snapped[v * 4 + k] = static_cast<float>(q[k]) / static_cast<float>(weight_grid);
       }
@@ -143,8 +246,15 @@ StatusOr<EncodedPrimitive> EncodePrimitive(const Primitive& primitive, size_t jo
   // but read it back rather than assume.
   for (auto& [semantic, id] : attribute_ids) id = static_cast<int>(mesh.attribute(id)->unique_id());
 
+  // Points that share a value (a position on a texture seam) share it in the
+  // encoded mesh too, so the connectivity stays whole across seams and each
+  // value is predicted and stored once.
+  mesh.DeduplicateAttributeValues();
+  mesh.DeduplicatePointIds();
+
   draco::ExpertEncoder encoder(mesh);
   encoder.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
+  encoder.SetSpeedOptions(speed.encoding, speed.decoding);
   encoder.SetAttributeQuantization(position_id, bits.position);
   if (normal_id >= 0) encoder.SetAttributeQuantization(normal_id, bits.normal);
   if (texcoord_id >= 0) encoder.SetAttributeQuantization(texcoord_id, bits.texcoord);

@@ -1,5 +1,11 @@
 // Draco-encodes one primitive for KHR_draco_mesh_compression.
 //
+// Attribute values shared by several points are merged before encoding (a
+// position on a texture seam is stored once, and the connectivity stays whole
+// across the seam). The four influence slots of every vertex are arranged so
+// that each joint keeps one slot wherever it can (see ArrangeInfluenceSlots):
+// the weights then vary smoothly within a slot and Draco predicts them well.
+//
 // POSITION, NORMAL and TEXCOORD_0 are quantized with the given bits over their
 // bounding range. WEIGHTS_0 is snapped, before encoding, to the exact grid the
 // decoder reconstructs (k / (2^generic_bits - 1)) with the integers of each
@@ -29,6 +35,14 @@ struct QuantizationBits {
   int generic = 12;
 };
 
+// Draco's speed settings, 0 (smallest data) to 10 (fastest). The defaults favour
+// size: the valence-driven Edgebreaker and constrained multi-parallelogram
+// prediction.
+struct DracoSpeed {
+  int encoding = 0;
+  int decoding = 0;
+};
+
 struct EncodedPrimitive {
   std::vector<uint8_t> bytes;
   std::map<std::string, int> attribute_ids;  // glTF semantic -> Draco unique id
@@ -42,9 +56,19 @@ struct EncodedPrimitive {
 // exactly to max_quantized, by largest remainder; ties go to the lower slot.
 std::array<uint32_t, 4> QuantizeWeights(const Float4& weights, uint32_t max_quantized);
 
+// Rearranges each vertex's (joint, weight) pairs among the four slots, keeping
+// every pair: each joint gets a home slot (greedily, heaviest joint first, the
+// slot where it shares the least weight with the joints already there) and
+// takes it unless a stronger influence of the vertex holds it; empty slots get
+// weight 0 and the joint that most often shares that slot's weight with the
+// vertex's strongest joint. Deterministic.
+void ArrangeInfluenceSlots(const std::vector<Joints4>& joints, const std::vector<Float4>& weights,
+                           std::vector<Joints4>* arranged_joints,
+                           std::vector<Float4>* arranged_weights);
+
 // joint_count: joints in the skin the primitive is drawn with (0: not skinned).
 StatusOr<EncodedPrimitive> EncodePrimitive(const Primitive& primitive, size_t joint_count,
                                            const QuantizationBits& bits,
-                                           const std::string& object);
+                                           const DracoSpeed& speed, const std::string& object);
 
 }  // namespace rigcook::glb

@@ -1,6 +1,9 @@
 #include "write_glb.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <map>
@@ -8,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "compact_clips.h"
 #include "draco_encode.h"
 #include "rigcook/file_io.h"
 #include "rigcook/glb_container.h"
@@ -19,12 +23,24 @@ using Json = nlohmann::json;
 
 constexpr const char* kDracoExtension = "KHR_draco_mesh_compression";
 constexpr int kFloat = 5126;
+constexpr int kShort = 5122;
 constexpr int kUnsignedShort = 5123;
 constexpr int kUnsignedInt = 5125;
 
+// Each float as the double nearest its shortest decimal form, so that the JSON
+// spells "0.1" rather than the float's exact binary value (0.100000001490116):
+// the number a reader parses back rounds to the same float.
+double ShortestDecimal(float value) {
+  char text[32];
+  const std::to_chars_result written = std::to_chars(text, text + sizeof(text), value);
+  double shortest = static_cast<double>(value);
+  std::from_chars(text, written.ptr, shortest);
+  return shortest;
+}
+
 Json FloatArray(const float* values, size_t count) {
   Json array = Json::array();
-  for (size_t i = 0; i < count; ++i) array.push_back(static_cast<double>(values[i]));
+  for (size_t i = 0; i < count; ++i) array.push_back(ShortestDecimal(values[i]));
   return array;
 }
 
@@ -64,15 +80,16 @@ class BinaryBuilder {
 
 class GlbBuilder {
  public:
-  GlbBuilder(const Scene& scene, const QuantizationBits& bits, plugin::Host& host)
-      : scene_(scene), bits_(bits), host_(host) {}
+  GlbBuilder(const Scene& scene, const QuantizationBits& bits, const ClipOptions& clip_options,
+             plugin::Host& host)
+      : scene_(scene), bits_(bits), clip_options_(clip_options), host_(host) {}
 
   StatusOr<std::vector<uint8_t>> Build() {
     root_["asset"] = {{"version", "2.0"}, {"generator", std::string("rigcook ") + RIGCOOK_VERSION}};
     WriteNodes();
     RIGCOOK_RETURN_IF_ERROR(WriteMeshes());
     WriteSkins();
-    WriteAnimations();
+    RIGCOOK_RETURN_IF_ERROR(WriteAnimations());
     RIGCOOK_RETURN_IF_ERROR(WriteMaterials());
     WriteImages();
     std::set<std::string> used = extensions_used_;
@@ -167,7 +184,7 @@ class GlbBuilder {
         const std::string object = "mesh " + std::to_string(m) + " primitive " + std::to_string(p);
         RIGCOOK_ASSIGN_OR_RETURN(
             EncodedPrimitive encoded,
-            EncodePrimitive(mesh.primitives[p], joint_counts[m], bits_, object));
+            EncodePrimitive(mesh.primitives[p], joint_counts[m], bits_, DracoSpeed{}, object));
         primitives.push_back(PrimitiveJson(mesh.primitives[p], encoded));
       }
       Json out = {{"primitives", std::move(primitives)}};
@@ -225,41 +242,82 @@ class GlbBuilder {
     if (!skins.empty()) root_["skins"] = std::move(skins);
   }
 
-  void WriteAnimations() {
-    // Channels often share key times; identical time arrays share one accessor.
+  // Every clip compacted (see compact_clips.h), all of its keys in one buffer
+  // view; tracks with the same key times share one input accessor.
+  Status WriteAnimations() {
+    RIGCOOK_ASSIGN_OR_RETURN(const std::vector<CompactClip> clips, CompactClips(scene_, clip_options_));
+    std::vector<uint8_t> bytes;
+    auto append = [&](const void* data, size_t size) {
+      while (bytes.size() % 4 != 0) bytes.push_back(0);
+      const size_t offset = bytes.size();
+      const auto* begin = static_cast<const uint8_t*>(data);
+      bytes.insert(bytes.end(), begin, begin + size);
+      return offset;
+    };
+    std::vector<size_t> pending;  // accessors whose bufferView is the clip view
+    auto add = [&](const void* data, size_t size, Json accessor) {
+      accessor["byteOffset"] = append(data, size);
+      pending.push_back(accessors_.size());
+      return AddAccessor(std::move(accessor));
+    };
     std::map<std::vector<float>, int> time_accessors;
     Json animations = Json::array();
-    for (const Animation& animation : scene_.animations) {
+    for (size_t a = 0; a < scene_.animations.size(); ++a) {
+      const Animation& animation = scene_.animations[a];
+      const CompactClip& clip = clips[a];
       Json samplers = Json::array();
       Json channels = Json::array();
-      for (const Channel& channel : animation.channels) {
-        auto found = time_accessors.find(channel.times);
+      for (const CompactTrack& track : clip.tracks) {
+        auto found = time_accessors.find(track.times);
         int input = 0;
         if (found != time_accessors.end()) {
           input = found->second;
         } else {
-          input = AddFloatAccessor(channel.times.data(), channel.times.size(), 1, "SCALAR", true);
-          time_accessors.emplace(channel.times, input);
+          const float first = track.times.front(), last = track.times.back();
+          input = add(track.times.data(), track.times.size() * sizeof(float),
+                      {{"componentType", kFloat}, {"count", track.times.size()}, {"type", "SCALAR"},
+                       {"min", FloatArray(&first, 1)}, {"max", FloatArray(&last, 1)}});
+          time_accessors.emplace(track.times, input);
         }
-        const int components = ComponentCount(channel.path);
-        const int output = AddFloatAccessor(channel.values.data(), channel.values.size() / components,
-                                            components, components == 4 ? "VEC4" : "VEC3", false);
+        const int components = ComponentCount(track.path);
+        const char* type = components == 4 ? "VEC4" : "VEC3";
+        int output = 0;
+        if (track.short_rotation()) {
+          output = add(track.short_values.data(), track.short_values.size() * sizeof(int16_t),
+                       {{"componentType", kShort}, {"normalized", true},
+                        {"count", track.short_values.size() / 4}, {"type", type}});
+        } else {
+          output = add(track.values.data(), track.values.size() * sizeof(float),
+                       {{"componentType", kFloat}, {"count", track.values.size() / components}, {"type", type}});
+        }
         samplers.push_back({{"input", input},
                             {"output", output},
-                            {"interpolation", InterpolationName(channel.interpolation)}});
+                            {"interpolation", InterpolationName(track.interpolation)}});
         channels.push_back({{"sampler", samplers.size() - 1},
-                            {"target", {{"node", channel.node}, {"path", AnimationPathName(channel.path)}}}});
+                            {"target", {{"node", track.node}, {"path", AnimationPathName(track.path)}}}});
       }
+      const std::string object = "animation '" + animation.name + "'";
       if (channels.empty()) {
-        host_.Warn(scene_.source.path, "animation '" + animation.name + "'",
-                   "has no channels; not written");
+        host_.Warn(scene_.source.path, object, "has no channels; not written");
         continue;
+      }
+      if (clip_options_.max_error > 0.0) {
+        char line[200];
+        std::snprintf(line, sizeof(line), "%zu of %zu keys kept in %zu of %zu tracks, pose error %.2g of the diagonal (bound %.2g)",
+                      clip.keys_after, clip.keys_before, clip.tracks.size(), clip.tracks_before, clip.max_error,
+                      clip_options_.max_error);
+        host_.Info(scene_.source.path, object, line);
       }
       Json out = {{"samplers", std::move(samplers)}, {"channels", std::move(channels)}};
       if (!animation.name.empty()) out["name"] = animation.name;
       animations.push_back(std::move(out));
     }
     if (!animations.empty()) root_["animations"] = std::move(animations);
+    if (!pending.empty()) {
+      const int view = binary_.AddView(bytes.data(), bytes.size());
+      for (size_t accessor : pending) accessors_[accessor]["bufferView"] = view;
+    }
+    return Status::Ok();
   }
 
   Status WriteMaterials() {
@@ -295,6 +353,7 @@ class GlbBuilder {
 
   const Scene& scene_;
   const QuantizationBits bits_;
+  const ClipOptions clip_options_;
   plugin::Host& host_;
   Json root_ = Json::object();
   Json accessors_ = Json::array();
@@ -311,13 +370,29 @@ StatusOr<QuantizationBits> ParseBits(const plugin::Options& options) {
   return bits;
 }
 
+StatusOr<ClipOptions> ParseClipOptions(const plugin::Options& options) {
+  ClipOptions clip_options;
+  const auto found = options.find("clips.max_error");
+  if (found == options.end()) return clip_options;
+  const std::string& text = found->second;
+  double value = 0.0;
+  const std::from_chars_result parsed = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (parsed.ec != std::errc() || parsed.ptr != text.data() + text.size() || !std::isfinite(value) || value < 0.0 ||
+      value > 0.1) {
+    return InvalidArgument("clips.max_error: '" + text + "' is not a number from 0 to 0.1 (a fraction of the diagonal)");
+  }
+  clip_options.max_error = value;
+  return clip_options;
+}
+
 }  // namespace
 
 StatusOr<std::vector<uint8_t>> EncodeGlb(const Scene& scene, const plugin::Options& options,
                                          plugin::Host& host) {
   RIGCOOK_RETURN_IF_ERROR(scene.Validate());
   RIGCOOK_ASSIGN_OR_RETURN(QuantizationBits bits, ParseBits(options));
-  return GlbBuilder(scene, bits, host).Build();
+  RIGCOOK_ASSIGN_OR_RETURN(ClipOptions clip_options, ParseClipOptions(options));
+  return GlbBuilder(scene, bits, clip_options, host).Build();
 }
 
 Status WriteGlb(const Scene& scene, const std::string& path, const plugin::Options& options,

@@ -655,6 +655,18 @@ class Converter {
                                    " output values for " + std::to_string(channel.key_count()) +
                                    " keys with " + InterpolationName(channel.interpolation));
         }
+        if (channel.path == AnimationPath::kRotation && channel.interpolation != Interpolation::kCubicSpline) {
+          // Keys stored as normalized integers are unit length only to within a
+          // step; players normalize them, and so does the scene.
+          for (size_t k = 0; k + 4 <= channel.values.size(); k += 4) {
+            double length = 0.0;
+            for (int i = 0; i < 4; ++i) length += double(channel.values[k + i]) * channel.values[k + i];
+            length = std::sqrt(length);
+            if (!(length > 0.0)) return Error(object, "key " + std::to_string(k / 4) + " is not a valid quaternion");
+            if (std::fabs(length - 1.0) <= 5e-7) continue;  // a unit float quaternion: kept exactly
+            for (int i = 0; i < 4; ++i) channel.values[k + i] = static_cast<float>(channel.values[k + i] / length);
+          }
+        }
         animation.channels.push_back(std::move(channel));
       }
       scene_.animations.push_back(std::move(animation));

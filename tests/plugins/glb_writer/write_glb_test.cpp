@@ -142,11 +142,12 @@ TEST(EncodeGlb, EveryPrimitiveIsDracoAndRequiredAndDecodesToValidSkinData) {
     }
     EXPECT_NEAR(sum, 1.0f, 1e-6f);
   }
-  // Animation keys are stored as plain float accessors, exactly.
+  // The STEP rotation's three distinct keys are kept, as normalized shorts.
   const json& sampler = document["animations"][0]["samplers"][0];
   EXPECT_EQ(sampler["interpolation"], "STEP");
   const json& output = document["accessors"][sampler["output"].get<int>()];
-  EXPECT_EQ(output["componentType"], 5126);
+  EXPECT_EQ(output["componentType"], 5122);
+  EXPECT_EQ(output["normalized"], true);
   EXPECT_EQ(output["count"], 3);
 }
 
