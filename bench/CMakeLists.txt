@@ -32,3 +32,11 @@ rigcook_add_bench(NAME rigcook_bench_cook SOURCES cook_benchmark.cpp
   LIBRARIES rigcook_procedural nlohmann_json::nlohmann_json)
 target_compile_definitions(rigcook_bench_cook PRIVATE RIGCOOK_BENCH_CLI="$<TARGET_FILE:rigcook>")
 add_dependencies(rigcook_bench_cook rigcook)
+
+# Bytes, error and load time beside other encoders (draco_transcoder,
+# gltf-transform, gltfpack: scripts/setup.sh --bench installs them).
+rigcook_add_bench(NAME rigcook_bench_size SOURCES size_benchmark.cpp
+  LIBRARIES rigcook_importer rigcook_runtime nanoflann::nanoflann nlohmann_json::nlohmann_json)
+target_compile_definitions(rigcook_bench_size PRIVATE
+  RIGCOOK_BENCH_CLI="$<TARGET_FILE:rigcook>" RIGCOOK_BENCH_REPO_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(rigcook_bench_size rigcook)

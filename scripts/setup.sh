@@ -4,6 +4,9 @@
 # checked with), and two pinned npm packages in tools/: the Khronos glTF
 # validator and three.js.
 # Idempotent: when everything is present it only checks, in about a second.
+#   --bench   also the other encoders the size benchmark (rigcook_bench_size)
+#             compares with: Debian's draco tools, and gltfpack and
+#             gltf-transform from npm into tools/encoders
 set -euo pipefail
 
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -106,6 +109,19 @@ install_npm_package() {
     die "npm finished but ${package}@${version} is not in ${prefix}/node_modules"
 }
 
+with_bench_tools=0
+for argument in "$@"; do
+  case "${argument}" in
+    --bench) with_bench_tools=1 ;;
+    *) printf 'usage: %s [--bench]\n' "$0" >&2; exit 2 ;;
+  esac
+done
+if [[ ${with_bench_tools} -eq 1 ]]; then apt_packages+=(draco); fi
+
 install_apt_packages
 install_npm_package "${validator_prefix}" "${validator_package}" "${validator_version}"
 install_npm_package "${threejs_prefix}" three "${threejs_version}"
+if [[ ${with_bench_tools} -eq 1 ]]; then
+  install_npm_package "${repo_root}/tools/encoders" gltfpack 1.3.0
+  install_npm_package "${repo_root}/tools/encoders" @gltf-transform/cli 4.5.1
+fi

@@ -47,8 +47,8 @@ rigcook::Reporter MakeReporter(const GlobalOptions& global) {
   return rigcook::Reporter([quiet = global.quiet](rigcook::Severity severity, const std::string& file,
                                                   const std::string& object,
                                                   const std::string& message) {
-    if (quiet || severity == rigcook::Severity::kInfo) return;
-    std::fprintf(stderr, "rigcook: warning: %s\n",
+    if (quiet) return;
+    std::fprintf(stderr, "rigcook: %s%s\n", severity == rigcook::Severity::kInfo ? "" : "warning: ",
                  rigcook::FormatMessage(file, object, message).c_str());
   });
 }

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <atomic>
 #include <cctype>
 #include <cerrno>
@@ -213,8 +214,8 @@ std::vector<std::string> CloneCommand(const Manifest& manifest, const ManifestVa
                                  variant.landmarks, "--out", output, "--report", report});
   if (!variant.reference_pose.empty()) command.insert(command.end(), {"--reference-pose", variant.reference_pose});
   for (const auto& [option, value] : manifest.writer_options) {
-    // draco.position_bits -> --position-bits
-    std::string flag = "--" + option.substr(option.find('.') + 1);
+    // draco.position_bits -> --position-bits, clips.max_error -> --clip-error
+    std::string flag = option == "clips.max_error" ? "--clip-error" : "--" + option.substr(option.find('.') + 1);
     std::replace(flag.begin(), flag.end(), '_', '-');
     command.push_back(flag);
     command.push_back(value);
@@ -474,7 +475,22 @@ StatusOr<Manifest> ReadManifest(const std::string& path, Reporter& reporter) {
   if (json.contains("options")) {
     const Json& options = json["options"];
     if (!options.is_object()) return InvalidInput(path, "options", "must be an object");
-    UnknownMembers(path, "options", options, {"draco"}, reporter);
+    UnknownMembers(path, "options", options, {"draco", "clips"}, reporter);
+    if (options.contains("clips")) {
+      const Json& clips = options["clips"];
+      if (!clips.is_object()) return InvalidInput(path, "options.clips", "must be an object");
+      UnknownMembers(path, "options.clips", clips, {"max_error"}, reporter);
+      if (clips.contains("max_error")) {
+        const Json& value = clips["max_error"];
+        if (!value.is_number() || !(value.get<double>() >= 0.0) || value.get<double>() > 0.1) {
+          return InvalidInput(path, "options.clips.max_error",
+                              "must be a number from 0 to 0.1 (a fraction of the bounding-box diagonal; 0 keeps every key)");
+        }
+        char text[32];
+        const std::to_chars_result written = std::to_chars(text, text + sizeof(text), value.get<double>());
+        manifest.writer_options["clips.max_error"] = std::string(text, written.ptr);
+      }
+    }
     if (options.contains("draco")) {
       const Json& draco = options["draco"];
       if (!draco.is_object()) return InvalidInput(path, "options.draco", "must be an object");

@@ -6,11 +6,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "rigcook/cook.h"
+#include "rigcook/glb_container.h"
 #include "rigcook/procedural/humanoid.h"
 #include "support/test_support.h"
 
@@ -147,6 +149,46 @@ TEST(CookManifest, IsolatedCooksGiveTheSameBytesAndKeepFailuresApart) {
     EXPECT_EQ(testing::ReadFileBytes(threads + "/cooked/" + name + ".glb"), testing::ReadFileBytes(processes + "/cooked/" + name + ".glb"))
         << name;
   }
+}
+
+TEST(CookManifest, TheClipErrorOptionReachesTheWriterInThreadsAndInProcesses) {
+  // 0 keeps every key as floats; the default stores compact rotations as shorts.
+  auto rotation_types = [](const std::string& glb_path) {
+    const std::string bytes = testing::ReadFileBytes(glb_path);
+    StatusOr<GlbChunks> chunks = ParseGlb(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), glb_path);
+    EXPECT_TRUE(chunks.ok());
+    std::set<int> types;
+    if (!chunks.ok()) return types;
+    const json gltf = json::parse(std::string(reinterpret_cast<const char*>(chunks->json), chunks->json_size));
+    for (const json& animation : gltf["animations"]) {
+      for (const json& channel : animation["channels"]) {
+        if (channel["target"]["path"] != "rotation") continue;
+        const json& sampler = animation["samplers"][channel["sampler"].get<int>()];
+        types.insert(gltf["accessors"][sampler["output"].get<int>()]["componentType"].get<int>());
+      }
+    }
+    return types;
+  };
+  const std::string threads = Fresh(testing::ScratchPath("clip_error_threads"));
+  const std::string processes = Fresh(testing::ScratchPath("clip_error_processes"));
+  const std::string compact = Fresh(testing::ScratchPath("clip_error_default"));
+  for (const std::string& folder : {threads, processes}) {
+    const std::string path = WriteManifest(folder, {"child"});
+    json manifest = json::parse(testing::ReadFileBytes(path));
+    manifest["options"]["clips"] = {{"max_error", 0}};
+    testing::WriteFileBytes(path, manifest.dump());
+  }
+  ASSERT_TRUE(Cook(threads + "/manifest.json").ok());
+  CookOptions isolated;
+  isolated.isolate_with = testing::CliPath();
+  ASSERT_TRUE(Cook(processes + "/manifest.json", isolated).ok());
+  ASSERT_TRUE(Cook(WriteManifest(compact, {"child"})).ok());
+  EXPECT_EQ(rotation_types(threads + "/cooked/child.glb"), (std::set<int>{5126}));
+  // (a track whose joint reaches far enough that shorts would cost half the bound stays float)
+  EXPECT_EQ(rotation_types(compact + "/cooked/child.glb").count(5122), 1u);
+  EXPECT_EQ(testing::ReadFileBytes(threads + "/cooked/child.glb"), testing::ReadFileBytes(processes + "/cooked/child.glb"));
+  EXPECT_LT(testing::ReadFileBytes(compact + "/cooked/child.glb").size(),
+            testing::ReadFileBytes(threads + "/cooked/child.glb").size());
 }
 
 TEST(CookManifest, AFailingVariantDoesNotStopTheOthers) {
@@ -286,6 +328,12 @@ TEST(CookManifest, BadManifestsAreClearErrors) {
       {"bits out of range",
        {{"reference", reference}, {"variants", {variant}}, {"options", {{"draco", {{"position_bits", 40}}}}}},
        "options.draco.position_bits"},
+      {"a negative clip error",
+       {{"reference", reference}, {"variants", {variant}}, {"options", {{"clips", {{"max_error", -0.1}}}}}},
+       "options.clips.max_error"},
+      {"a clip error that is text",
+       {{"reference", reference}, {"variants", {variant}}, {"options", {{"clips", {{"max_error", "small"}}}}}},
+       "options.clips.max_error"},
       {"an asset that is a number", {{"reference", {{"asset", 7}}}, {"variants", {variant}}}, "reference.asset"},
   };
   for (const Case& c : cases) {
