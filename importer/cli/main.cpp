@@ -74,6 +74,7 @@ std::string ShortestNumber(double value) {
 // Draco quantization in bits, as convert and clone take it.
 struct QuantizationOptions {
   int position_bits = 14, normal_bits = 10, texcoord_bits = 12, generic_bits = 12;
+  int decode_speed = 0;
   double clip_error = 1e-4;
 
   void AddTo(CLI::App* command) {
@@ -85,6 +86,9 @@ struct QuantizationOptions {
         ->check(CLI::Range(1, 30))->capture_default_str();
     command->add_option("--generic-bits", generic_bits, "Draco quantization of skin weights")
         ->check(CLI::Range(2, 30))->capture_default_str();
+    command->add_option("--draco-decode-speed", decode_speed,
+                        "Draco decoding speed: 0 gives the smallest files, higher values decode faster and are larger")
+        ->check(CLI::Range(0, 10))->capture_default_str();
     command->add_option("--clip-error", clip_error,
                         "Largest displacement of a skinned vertex that compacting the clips may cause, as a fraction "
                         "of the bounding-box diagonal (0: every key kept, as floats)")
@@ -95,6 +99,7 @@ struct QuantizationOptions {
             {"draco.normal_bits", std::to_string(normal_bits)},
             {"draco.texcoord_bits", std::to_string(texcoord_bits)},
             {"draco.generic_bits", std::to_string(generic_bits)},
+            {"draco.decode_speed", std::to_string(decode_speed)},
             {"clips.max_error", ShortestNumber(clip_error)}};
   }
 };

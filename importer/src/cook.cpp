@@ -214,8 +214,11 @@ std::vector<std::string> CloneCommand(const Manifest& manifest, const ManifestVa
                                  variant.landmarks, "--out", output, "--report", report});
   if (!variant.reference_pose.empty()) command.insert(command.end(), {"--reference-pose", variant.reference_pose});
   for (const auto& [option, value] : manifest.writer_options) {
-    // draco.position_bits -> --position-bits, clips.max_error -> --clip-error
-    std::string flag = option == "clips.max_error" ? "--clip-error" : "--" + option.substr(option.find('.') + 1);
+    // draco.position_bits -> --position-bits, clips.max_error -> --clip-error,
+    // draco.decode_speed -> --draco-decode-speed
+    std::string flag = option == "clips.max_error"      ? std::string("--clip-error")
+                       : option == "draco.decode_speed" ? std::string("--draco-decode-speed")
+                                                        : "--" + option.substr(option.find('.') + 1);
     std::replace(flag.begin(), flag.end(), '_', '-');
     command.push_back(flag);
     command.push_back(value);
@@ -495,7 +498,16 @@ StatusOr<Manifest> ReadManifest(const std::string& path, Reporter& reporter) {
       const Json& draco = options["draco"];
       if (!draco.is_object()) return InvalidInput(path, "options.draco", "must be an object");
       const std::set<std::string> bits = {"position_bits", "normal_bits", "texcoord_bits", "generic_bits"};
-      UnknownMembers(path, "options.draco", draco, bits, reporter);
+      std::set<std::string> members = bits;
+      members.insert("decode_speed");
+      UnknownMembers(path, "options.draco", draco, members, reporter);
+      if (draco.contains("decode_speed")) {
+        const Json& value = draco["decode_speed"];
+        if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > 10) {
+          return InvalidInput(path, "options.draco.decode_speed", "must be a whole number from 0 to 10");
+        }
+        manifest.writer_options["draco.decode_speed"] = std::to_string(value.get<int64_t>());
+      }
       for (const std::string& name : bits) {
         if (!draco.contains(name)) continue;
         const Json& value = draco[name];

@@ -80,9 +80,9 @@ class BinaryBuilder {
 
 class GlbBuilder {
  public:
-  GlbBuilder(const Scene& scene, const QuantizationBits& bits, const ClipOptions& clip_options,
-             plugin::Host& host)
-      : scene_(scene), bits_(bits), clip_options_(clip_options), host_(host) {}
+  GlbBuilder(const Scene& scene, const QuantizationBits& bits, const DracoSpeed& speed,
+             const ClipOptions& clip_options, plugin::Host& host)
+      : scene_(scene), bits_(bits), speed_(speed), clip_options_(clip_options), host_(host) {}
 
   StatusOr<std::vector<uint8_t>> Build() {
     root_["asset"] = {{"version", "2.0"}, {"generator", std::string("rigcook ") + RIGCOOK_VERSION}};
@@ -184,7 +184,7 @@ class GlbBuilder {
         const std::string object = "mesh " + std::to_string(m) + " primitive " + std::to_string(p);
         RIGCOOK_ASSIGN_OR_RETURN(
             EncodedPrimitive encoded,
-            EncodePrimitive(mesh.primitives[p], joint_counts[m], bits_, DracoSpeed{}, object));
+            EncodePrimitive(mesh.primitives[p], joint_counts[m], bits_, speed_, object));
         primitives.push_back(PrimitiveJson(mesh.primitives[p], encoded));
       }
       Json out = {{"primitives", std::move(primitives)}};
@@ -353,6 +353,7 @@ class GlbBuilder {
 
   const Scene& scene_;
   const QuantizationBits bits_;
+  const DracoSpeed speed_;
   const ClipOptions clip_options_;
   plugin::Host& host_;
   Json root_ = Json::object();
@@ -392,7 +393,9 @@ StatusOr<std::vector<uint8_t>> EncodeGlb(const Scene& scene, const plugin::Optio
   RIGCOOK_RETURN_IF_ERROR(scene.Validate());
   RIGCOOK_ASSIGN_OR_RETURN(QuantizationBits bits, ParseBits(options));
   RIGCOOK_ASSIGN_OR_RETURN(ClipOptions clip_options, ParseClipOptions(options));
-  return GlbBuilder(scene, bits, clip_options, host).Build();
+  DracoSpeed speed;
+  RIGCOOK_ASSIGN_OR_RETURN(speed.decoding, plugin::IntegerOption(options, "draco.decode_speed", 0, 0, 10));
+  return GlbBuilder(scene, bits, speed, clip_options, host).Build();
 }
 
 Status WriteGlb(const Scene& scene, const std::string& path, const plugin::Options& options,

@@ -8,7 +8,9 @@
 // options.
 //
 // Options (all optional): draco.position_bits (default 14), draco.normal_bits
-// (10), draco.texcoord_bits (12), draco.generic_bits (12, used for weights).
+// (10), draco.texcoord_bits (12), draco.generic_bits (12, used for weights),
+// draco.decode_speed (0, the smallest data, to 10: faster to decode, larger),
+// clips.max_error (1e-4 of the diagonal; see compact_clips.h).
 #pragma once
 
 #include <string>

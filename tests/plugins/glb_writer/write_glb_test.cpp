@@ -168,6 +168,19 @@ TEST(EncodeGlb, QuantizationBitsAreOptions) {
   EXPECT_FALSE(EncodeGlb(scene, {{"draco.normal_bits", "31"}}, host).ok());
 }
 
+TEST(EncodeGlb, DecodeSpeedIsAnOption) {
+  const Scene scene = MakeSkinnedStrip(200);
+  const std::vector<uint8_t> smallest = Encode(scene);
+  const std::vector<uint8_t> fastest = Encode(scene, {{"draco.decode_speed", "10"}});
+  ASSERT_FALSE(smallest.empty());
+  ASSERT_FALSE(fastest.empty());
+  EXPECT_NE(smallest, fastest);
+  EXPECT_EQ(Encode(scene, {{"draco.decode_speed", "0"}}), smallest);
+  plugin::Host host(nullptr);
+  EXPECT_FALSE(EncodeGlb(scene, {{"draco.decode_speed", "11"}}, host).ok());
+  EXPECT_FALSE(EncodeGlb(scene, {{"draco.decode_speed", "fast"}}, host).ok());
+}
+
 TEST(EncodeGlb, RefusesAnInvalidScene) {
   Scene scene = MakeSkinnedStrip(2);
   scene.meshes[0].primitives[0].indices[0] = 999;
