@@ -535,12 +535,12 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
     }
     result.pose_error_mean = result.pose_error_max = 0;
     for (size_t j = 0; j < fitted.size(); ++j) {
-      const double e = std::acos(std::clamp(((fitted[j].transpose() * truth.pose[j]).trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+      using rigcook::clone::RotationDegrees;
+      const double e = RotationDegrees(fitted[j].transpose() * truth.pose[j]);
       result.pose_error_mean += e / static_cast<double>(fitted.size());
       if (std::getenv("RIGCOOK_QUALITY_DEBUG")) {
         std::fprintf(stderr, "debug %s pose joint %zu fitted %.1f true %.1f error %.1f\n", name.c_str(), j,
-                     std::acos(std::clamp((fitted[j].trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI,
-                     std::acos(std::clamp((truth.pose[j].trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI, e);
+                     RotationDegrees(fitted[j]), RotationDegrees(truth.pose[j]), e);
       }
       result.pose_error_max = std::max(result.pose_error_max, e);
     }
@@ -593,13 +593,13 @@ std::optional<std::pair<rigcook::clone::LandmarkSet, rigcook::clone::LandmarkSet
   if (layout == "given") return std::make_pair(reference.landmarks, input.landmarks);
   const rigcook::Primitive& shape = input.target.meshes[0].primitives[0];
   std::string error;
-  std::optional<rigcook::clone::LandmarkSet> target =
-      input.unposed ? rigcook::bench::PlaceAnatomicalLandmarks(
-                          input.unposed->V, input.unposed->F, rigcook::bench::JointsByRole(reference.roles, input.unposed->joints),
-                          input.frame.value_or(reference.frame), layout == "sparse", input.name + ".landmarks.json", &error)
-                    : rigcook::bench::PlaceAnatomicalLandmarks(
-                          PositionsOf(shape), FacesOf(shape), rigcook::bench::JointsByRole(reference.roles, input.truth.joints),
-                          input.frame.value_or(reference.frame), layout == "sparse", input.name + ".landmarks.json", &error);
+  // A posed target's landmarks are placed on its body before posing, then posed with it.
+  const Eigen::MatrixXd V = input.unposed ? input.unposed->V : PositionsOf(shape);
+  const Eigen::MatrixXi F = input.unposed ? input.unposed->F : FacesOf(shape);
+  const std::vector<Eigen::Vector3d>& joints = input.unposed ? input.unposed->joints : input.truth.joints;
+  std::optional<rigcook::clone::LandmarkSet> target = rigcook::bench::PlaceAnatomicalLandmarks(
+      V, F, rigcook::bench::JointsByRole(reference.roles, joints), input.frame.value_or(reference.frame),
+      layout == "sparse", input.name + ".landmarks.json", &error);
   if (target && input.unposed) {
     for (rigcook::clone::Landmark& landmark : target->landmarks) landmark.position = input.unposed->pose_point(landmark.position);
   }

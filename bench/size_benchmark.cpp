@@ -10,7 +10,7 @@
 // error (symmetric Hausdorff distance between the input's and the output's
 // skinned vertices at 25 % and 75 % of the first clip, or at rest, over the
 // input's bounding-box diagonal); the clip error (the largest displacement of a
-// vertex of the input posed by the output's clip rather than its own, at every
+// vertex or joint of the input posed by the output's clip rather than its own, at every
 // key time of the input, over the diagonal); and the runtime loader's time for
 // the file (the fastest of --runs). Quantization is the same everywhere:
 // position 14, normal 10, texcoord 12, weights 12 bits. Encoders that are not
@@ -142,28 +142,6 @@ std::optional<Bytes> CountBytes(const std::string& path) {
   return bytes;
 }
 
-// Every skinned (or rigid) vertex of every mesh node, posed by world.
-std::vector<Float3> Posed(const Scene& scene, const std::vector<Matrix4>& world) {
-  std::vector<Float3> points;
-  for (size_t n = 0; n < scene.nodes.size(); ++n) {
-    if (scene.nodes[n].mesh < 0) continue;
-    for (size_t p = 0; p < scene.meshes[scene.nodes[n].mesh].primitives.size(); ++p) {
-      const std::vector<Float3> posed = SkinPositions(scene, static_cast<int>(n), static_cast<int>(p), world);
-      points.insert(points.end(), posed.begin(), posed.end());
-    }
-  }
-  return points;
-}
-
-double Diagonal(const std::vector<Float3>& points) {
-  if (points.empty()) return 0.0;
-  Float3 low = points[0], high = points[0];
-  for (const Float3& p : points) {
-    for (int c = 0; c < 3; ++c) low[c] = std::min(low[c], p[c]), high[c] = std::max(high[c], p[c]);
-  }
-  return std::hypot(double(high[0]) - low[0], double(high[1]) - low[1], double(high[2]) - low[2]);
-}
-
 struct Cloud {
   const std::vector<Float3>& points;
   size_t kdtree_get_point_count() const { return points.size(); }
@@ -197,14 +175,14 @@ std::vector<float> ShapeTimes(const Scene& scene) {
 // Symmetric Hausdorff distance of the posed vertices at ShapeTimes (or at
 // rest), over the input's rest diagonal.
 double ShapeError(const Scene& input, const Scene& output) {
-  const double diagonal = Diagonal(Posed(input, PoseWorldMatrices(input, nullptr, 0.0f)));
+  const double diagonal = BoundsDiagonal(PosedVertices(input, PoseWorldMatrices(input, nullptr, 0.0f)));
   std::vector<float> times = ShapeTimes(input);
   double largest = 0.0;
   const bool animated = !times.empty() && !output.animations.empty();
   if (!animated) times = {0.0f};
   for (float t : times) {
-    const std::vector<Float3> a = Posed(input, PoseWorldMatrices(input, animated ? &input.animations[0] : nullptr, t));
-    const std::vector<Float3> b = Posed(output, PoseWorldMatrices(output, animated ? &output.animations[0] : nullptr, t));
+    const std::vector<Float3> a = PosedVertices(input, PoseWorldMatrices(input, animated ? &input.animations[0] : nullptr, t));
+    const std::vector<Float3> b = PosedVertices(output, PoseWorldMatrices(output, animated ? &output.animations[0] : nullptr, t));
     if (a.empty() || b.empty()) return std::numeric_limits<double>::quiet_NaN();
     largest = std::max({largest, OneSidedHausdorff(a, b), OneSidedHausdorff(b, a)});
   }
@@ -223,20 +201,11 @@ double ClipError(const Scene& input, const Scene& output) {
       return std::numeric_limits<double>::quiet_NaN();
     }
   }
-  const double diagonal = Diagonal(Posed(input, PoseWorldMatrices(input, nullptr, 0.0f)));
+  const double diagonal = BoundsDiagonal(PosedVertices(input, PoseWorldMatrices(input, nullptr, 0.0f)));
   double largest = 0.0;
   for (size_t a = 0; a < input.animations.size(); ++a) {
-    std::vector<float> times;
-    for (const Channel& channel : input.animations[a].channels) times.insert(times.end(), channel.times.begin(), channel.times.end());
-    std::sort(times.begin(), times.end());
-    times.erase(std::unique(times.begin(), times.end()), times.end());
-    for (float t : times) {
-      const std::vector<Float3> x = Posed(input, PoseWorldMatrices(input, &input.animations[a], t));
-      const std::vector<Float3> y = Posed(input, PoseWorldMatrices(input, &output.animations[a], t));
-      for (size_t i = 0; i < x.size(); ++i) {
-        largest = std::max(largest, std::hypot(double(x[i][0]) - y[i][0], double(x[i][1]) - y[i][1], double(x[i][2]) - y[i][2]));
-      }
-    }
+    largest = std::max(largest, LargestDisplacement(input, input.animations[a], output.animations[a],
+                                                    KeyTimes(input.animations[a])));
   }
   return largest / diagonal;
 }

@@ -9,14 +9,15 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <charconv>
 #include <atomic>
 #include <cctype>
+#include <charconv>
 #include <cerrno>
 #include <cstring>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -213,14 +214,13 @@ std::vector<std::string> CloneCommand(const Manifest& manifest, const ManifestVa
                                  manifest.reference_landmarks, "--target", variant.asset, "--target-landmarks",
                                  variant.landmarks, "--out", output, "--report", report});
   if (!variant.reference_pose.empty()) command.insert(command.end(), {"--reference-pose", variant.reference_pose});
+  // Each writer option the manifest sets, as the clone command's flag.
+  static const std::map<std::string, std::string> kFlags = {
+      {"draco.position_bits", "--position-bits"}, {"draco.normal_bits", "--normal-bits"},
+      {"draco.texcoord_bits", "--texcoord-bits"}, {"draco.generic_bits", "--generic-bits"},
+      {"draco.decode_speed", "--draco-decode-speed"}, {"clips.max_error", "--clip-error"}};
   for (const auto& [option, value] : manifest.writer_options) {
-    // draco.position_bits -> --position-bits, clips.max_error -> --clip-error,
-    // draco.decode_speed -> --draco-decode-speed
-    std::string flag = option == "clips.max_error"      ? std::string("--clip-error")
-                       : option == "draco.decode_speed" ? std::string("--draco-decode-speed")
-                                                        : "--" + option.substr(option.find('.') + 1);
-    std::replace(flag.begin(), flag.end(), '_', '-');
-    command.push_back(flag);
+    command.push_back(kFlags.at(option));
     command.push_back(value);
   }
   return command;
@@ -498,9 +498,8 @@ StatusOr<Manifest> ReadManifest(const std::string& path, Reporter& reporter) {
       const Json& draco = options["draco"];
       if (!draco.is_object()) return InvalidInput(path, "options.draco", "must be an object");
       const std::set<std::string> bits = {"position_bits", "normal_bits", "texcoord_bits", "generic_bits"};
-      std::set<std::string> members = bits;
-      members.insert("decode_speed");
-      UnknownMembers(path, "options.draco", draco, members, reporter);
+      UnknownMembers(path, "options.draco", draco,
+                     {"position_bits", "normal_bits", "texcoord_bits", "generic_bits", "decode_speed"}, reporter);
       if (draco.contains("decode_speed")) {
         const Json& value = draco["decode_speed"];
         if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > 10) {

@@ -2,6 +2,8 @@
 #include "rigcook/plugin_sdk.h"
 
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <memory>
@@ -154,6 +156,31 @@ StatusOr<int> IntegerOption(const Options& options, const std::string& key, int 
                            std::to_string(minimum) + " to " + std::to_string(maximum));
   }
   return static_cast<int>(value);
+}
+
+namespace {
+
+std::string ShortestNumber(double value) {
+  char text[32];
+  const std::to_chars_result written = std::to_chars(text, text + sizeof(text), value);
+  return std::string(text, written.ptr);
+}
+
+}  // namespace
+
+StatusOr<double> NumberOption(const Options& options, const std::string& key, double fallback,
+                              double minimum, double maximum) {
+  auto it = options.find(key);
+  if (it == options.end()) return fallback;
+  const std::string& text = it->second;
+  double value = 0.0;
+  const std::from_chars_result parsed = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || parsed.ec != std::errc() || parsed.ptr != text.data() + text.size() || !std::isfinite(value) ||
+      value < minimum || value > maximum) {
+    return InvalidArgument("option " + key + " = '" + text + "': expected a number from " + ShortestNumber(minimum) +
+                           " to " + ShortestNumber(maximum));
+  }
+  return value;
 }
 
 }  // namespace rigcook::plugin

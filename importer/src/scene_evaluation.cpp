@@ -124,4 +124,62 @@ std::vector<Float3> SkinPositions(const Scene& scene, int node, int primitive,
   return out;
 }
 
+std::vector<Float3> PosedVertices(const Scene& scene, const std::vector<Matrix4>& world) {
+  std::vector<Float3> points;
+  for (size_t n = 0; n < scene.nodes.size(); ++n) {
+    const int mesh = scene.nodes[n].mesh;
+    if (mesh < 0) continue;
+    for (size_t p = 0; p < scene.meshes[static_cast<size_t>(mesh)].primitives.size(); ++p) {
+      const std::vector<Float3> posed = SkinPositions(scene, static_cast<int>(n), static_cast<int>(p), world);
+      points.insert(points.end(), posed.begin(), posed.end());
+    }
+  }
+  return points;
+}
+
+std::vector<Float3> PosedPoints(const Scene& scene, const std::vector<Matrix4>& world) {
+  std::vector<Float3> points;
+  points.reserve(world.size());
+  for (const Matrix4& m : world) points.push_back({m[12], m[13], m[14]});
+  const std::vector<Float3> vertices = PosedVertices(scene, world);
+  points.insert(points.end(), vertices.begin(), vertices.end());
+  return points;
+}
+
+namespace {
+
+double Distance(const Float3& a, const Float3& b) {
+  const double x = double(a[0]) - b[0], y = double(a[1]) - b[1], z = double(a[2]) - b[2];
+  return std::sqrt(x * x + y * y + z * z);
+}
+
+}  // namespace
+
+double BoundsDiagonal(const std::vector<Float3>& points) {
+  if (points.empty()) return 0.0;
+  Float3 low = points[0], high = points[0];
+  for (const Float3& p : points) {
+    for (int c = 0; c < 3; ++c) low[c] = std::min(low[c], p[c]), high[c] = std::max(high[c], p[c]);
+  }
+  return Distance(low, high);
+}
+
+std::vector<float> KeyTimes(const Animation& animation) {
+  std::vector<float> times;
+  for (const Channel& channel : animation.channels) times.insert(times.end(), channel.times.begin(), channel.times.end());
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
+}
+
+double LargestDisplacement(const Scene& scene, const Animation& a, const Animation& b, const std::vector<float>& times) {
+  double largest = 0.0;
+  for (float t : times) {
+    const std::vector<Float3> x = PosedPoints(scene, PoseWorldMatrices(scene, &a, t));
+    const std::vector<Float3> y = PosedPoints(scene, PoseWorldMatrices(scene, &b, t));
+    for (size_t i = 0; i < x.size() && i < y.size(); ++i) largest = std::max(largest, Distance(x[i], y[i]));
+  }
+  return largest;
+}
+
 }  // namespace rigcook

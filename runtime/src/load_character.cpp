@@ -175,61 +175,40 @@ LoadResult ViewAccessor(const Json& gltf, const Glb& glb, size_t index, const st
   return {};
 }
 
-LoadResult CheckFinite(const std::vector<float>& values, const std::string& object, size_t index);
-
-// The accessor's floats, `components` per element, checked finite.
+// The accessor's floats, `components` per element, checked finite; with
+// allow_normalized also normalized signed bytes or shorts (as glTF allows for
+// rotation outputs), as floats.
 LoadResult ReadFloats(const Json& gltf, const Glb& glb, size_t index, int components, const std::string& object,
-                      std::vector<float>* values) {
+                      std::vector<float>* values, bool allow_normalized = false) {
   AccessorView view;
   LoadResult result = ViewAccessor(gltf, glb, index, object, &view);
   if (!result.ok()) return result;
-  if (view.component_type != kFloat || view.components != components) {
+  const bool normalized = allow_normalized && (view.component_type == kShort || view.component_type == kByte) &&
+                          gltf.at("accessors")[index].value("normalized", false);
+  if ((view.component_type != kFloat && !normalized) || view.components != components) {
     return Fail(LoadStatus::kOutsideContract, object + ": accessor " + std::to_string(index) + " is not " +
-                                                  std::to_string(components) + " floats per element");
-  }
-  values->resize(view.count * static_cast<size_t>(components));
-  for (size_t i = 0; i < view.count; ++i) {
-    std::memcpy(values->data() + i * static_cast<size_t>(components), view.data + i * view.stride,
-                sizeof(float) * static_cast<size_t>(components));
-  }
-  return CheckFinite(*values, object, index);
-}
-
-// Floats, or normalized signed bytes or shorts (as glTF allows for rotation
-// outputs), as floats.
-LoadResult ReadFloatsOrNormalized(const Json& gltf, const Glb& glb, size_t index, int components,
-                                  const std::string& object, std::vector<float>* values) {
-  AccessorView view;
-  LoadResult result = ViewAccessor(gltf, glb, index, object, &view);
-  if (!result.ok()) return result;
-  const Json& accessor = gltf.at("accessors")[index];
-  if (view.component_type == kFloat || view.components != components) {
-    return ReadFloats(gltf, glb, index, components, object, values);
-  }
-  if ((view.component_type != kShort && view.component_type != kByte) || !accessor.value("normalized", false)) {
-    return Fail(LoadStatus::kOutsideContract, object + ": accessor " + std::to_string(index) +
-                                                  " is neither floats nor normalized signed integers");
+                                                  std::to_string(components) +
+                                                  (allow_normalized ? " floats or normalized signed integers per element"
+                                                                    : " floats per element"));
   }
   const size_t n = static_cast<size_t>(components);
   values->resize(view.count * n);
   for (size_t i = 0; i < view.count; ++i) {
     const uint8_t* element = view.data + i * view.stride;
-    for (size_t c = 0; c < n; ++c) {
-      if (view.component_type == kShort) {
+    float* out = values->data() + i * n;
+    if (view.component_type == kFloat) {
+      std::memcpy(out, element, sizeof(float) * n);
+    } else if (view.component_type == kShort) {
+      for (size_t c = 0; c < n; ++c) {
         int16_t v;
         std::memcpy(&v, element + 2 * c, sizeof(v));
-        (*values)[i * n + c] = std::max(static_cast<float>(v) / 32767.0f, -1.0f);
-      } else {
-        const int8_t v = static_cast<int8_t>(element[c]);
-        (*values)[i * n + c] = std::max(static_cast<float>(v) / 127.0f, -1.0f);
+        out[c] = std::max(static_cast<float>(v) / 32767.0f, -1.0f);
       }
+    } else {
+      for (size_t c = 0; c < n; ++c) out[c] = std::max(static_cast<float>(static_cast<int8_t>(element[c])) / 127.0f, -1.0f);
     }
   }
-  return {};
-}
-
-LoadResult CheckFinite(const std::vector<float>& values, const std::string& object, size_t index) {
-  for (float v : values) {
+  for (float v : *values) {
     if (!std::isfinite(v)) return Fail(LoadStatus::kBadData, object + ": accessor " + std::to_string(index) + " holds a non-finite value");
   }
   return {};
@@ -618,9 +597,8 @@ class CharacterLoader {
         LoadResult read = ReadFloats(gltf_, glb_, sampler.at("input").get<size_t>(), 1, object, &times);
         if (read.ok()) {
           const size_t output = sampler.at("output").get<size_t>();
-          read = track_path == TrackPath::kRotation && track.interpolation != Interpolation::kCubicSpline
-                     ? ReadFloatsOrNormalized(gltf_, glb_, output, components, object, &values)
-                     : ReadFloats(gltf_, glb_, output, components, object, &values);
+          const bool rotation_keys = track_path == TrackPath::kRotation && track.interpolation != Interpolation::kCubicSpline;
+          read = ReadFloats(gltf_, glb_, output, components, object, &values, rotation_keys);
         }
         if (!read.ok()) return read;
         const size_t per_key = static_cast<size_t>(components) * (track.interpolation == Interpolation::kCubicSpline ? 3 : 1);

@@ -235,47 +235,12 @@ std::string CompareExactParts(const Scene& input, const Scene& output) {
   return "";
 }
 
-namespace {
-
-// Every node's origin, then every vertex of every mesh node, posed by world.
-std::vector<Float3> PosedPoints(const Scene& scene, const std::vector<Matrix4>& world) {
-  std::vector<Float3> points;
-  for (const Matrix4& m : world) points.push_back({m[12], m[13], m[14]});
-  for (size_t n = 0; n < scene.nodes.size(); ++n) {
-    if (scene.nodes[n].mesh < 0) continue;
-    for (size_t p = 0; p < scene.meshes[scene.nodes[n].mesh].primitives.size(); ++p) {
-      const std::vector<Float3> posed = SkinPositions(scene, static_cast<int>(n), static_cast<int>(p), world);
-      points.insert(points.end(), posed.begin(), posed.end());
-    }
-  }
-  return points;
-}
-
-}  // namespace
-
 double LargestClipError(const Scene& input, const Scene& output) {
-  const std::vector<Float3> rest = PosedPoints(input, PoseWorldMatrices(input, nullptr, 0.0f));
-  if (rest.empty()) return 0.0;
-  Float3 low = rest[0], high = rest[0];
-  for (const Float3& p : rest) {
-    for (int c = 0; c < 3; ++c) low[c] = std::min(low[c], p[c]), high[c] = std::max(high[c], p[c]);
-  }
-  const double diagonal = std::hypot(double(high[0]) - low[0], double(high[1]) - low[1], double(high[2]) - low[2]);
+  const double diagonal = BoundsDiagonal(PosedPoints(input, PoseWorldMatrices(input, nullptr, 0.0f)));
   double largest = 0.0;
   for (size_t a = 0; a < input.animations.size() && a < output.animations.size(); ++a) {
-    std::vector<float> times;
-    for (const Channel& channel : input.animations[a].channels) {
-      times.insert(times.end(), channel.times.begin(), channel.times.end());
-    }
-    std::sort(times.begin(), times.end());
-    times.erase(std::unique(times.begin(), times.end()), times.end());
-    for (float t : times) {
-      const std::vector<Float3> x = PosedPoints(input, PoseWorldMatrices(input, &input.animations[a], t));
-      const std::vector<Float3> y = PosedPoints(input, PoseWorldMatrices(input, &output.animations[a], t));
-      for (size_t i = 0; i < x.size(); ++i) {
-        largest = std::max(largest, std::hypot(double(x[i][0]) - y[i][0], double(x[i][1]) - y[i][1], double(x[i][2]) - y[i][2]));
-      }
-    }
+    largest = std::max(largest, LargestDisplacement(input, input.animations[a], output.animations[a],
+                                                    KeyTimes(input.animations[a])));
   }
   return diagonal > 0.0 ? largest / diagonal : 0.0;
 }

@@ -71,6 +71,8 @@ const rc_plugin* Describe(const char* name, const char* version, Functions funct
 // A present but malformed value is an error naming the key.
 StatusOr<int> IntegerOption(const Options& options, const std::string& key, int fallback,
                             int minimum, int maximum);
+StatusOr<double> NumberOption(const Options& options, const std::string& key, double fallback,
+                              double minimum, double maximum);
 
 }  // namespace rigcook::plugin
 

@@ -27,4 +27,23 @@ std::vector<Matrix4> PoseWorldMatrices(const Scene& scene, const Animation* anim
 std::vector<Float3> SkinPositions(const Scene& scene, int node, int primitive,
                                   const std::vector<Matrix4>& world);
 
+// Every vertex of every primitive of every mesh node, posed by world (skinned,
+// or carried rigidly), in node then primitive order.
+std::vector<Float3> PosedVertices(const Scene& scene, const std::vector<Matrix4>& world);
+
+// Every node's origin (in node order), then PosedVertices: the points a pose
+// is judged by.
+std::vector<Float3> PosedPoints(const Scene& scene, const std::vector<Matrix4>& world);
+
+// The length of the diagonal of the points' bounding box (0 for none).
+double BoundsDiagonal(const std::vector<Float3>& points);
+
+// Every key time of the clip's channels, sorted, each once.
+std::vector<float> KeyTimes(const Animation& animation);
+
+// The largest distance, at any of the times, between where clip a and clip b
+// put a node origin or a vertex of the scene (PosedPoints), in metres.
+double LargestDisplacement(const Scene& scene, const Animation& a, const Animation& b,
+                           const std::vector<float>& times);
+
 }  // namespace rigcook

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <cstdio>
-#include <cstdlib>
 
 #include "rigcook/scene_evaluation.h"
 
@@ -60,23 +58,6 @@ double Distance(const Float3& a, const Float3& b) {
   return std::sqrt(x * x + y * y + z * z);
 }
 
-// The points the error is measured at: every node's origin, then every vertex
-// of every primitive of every mesh node, skinned (or carried rigidly) by world.
-std::vector<Float3> PosePoints(const Scene& scene, const std::vector<Matrix4>& world) {
-  std::vector<Float3> points;
-  points.reserve(scene.nodes.size());
-  for (const Matrix4& m : world) points.push_back({m[12], m[13], m[14]});
-  for (size_t n = 0; n < scene.nodes.size(); ++n) {
-    const int mesh = scene.nodes[n].mesh;
-    if (mesh < 0) continue;
-    for (size_t p = 0; p < scene.meshes[mesh].primitives.size(); ++p) {
-      const std::vector<Float3> skinned = SkinPositions(scene, static_cast<int>(n), static_cast<int>(p), world);
-      points.insert(points.end(), skinned.begin(), skinned.end());
-    }
-  }
-  return points;
-}
-
 // How far each node reaches at rest: the largest distance from its origin to a
 // node origin below it or to a vertex that it, or a joint below it, moves.
 std::vector<double> NodeReach(const Scene& scene, const std::vector<Matrix4>& rest) {
@@ -109,37 +90,55 @@ std::vector<double> NodeReach(const Scene& scene, const std::vector<Matrix4>& re
   return reach;
 }
 
+// A track for the channel's target, with no keys yet.
+CompactTrack TrackFor(const Channel& channel) {
+  CompactTrack track;
+  track.node = channel.node;
+  track.path = channel.path;
+  track.interpolation = channel.interpolation;
+  return track;
+}
+
+// The channel's keys as they are, as floats.
+CompactTrack ExactTrack(const Channel& channel) {
+  CompactTrack track = TrackFor(channel);
+  track.times = channel.times;
+  track.values = channel.values;
+  return track;
+}
+
 // Reduces one track to a tolerance (metres of displacement it may cause).
+// What does not depend on the tolerance (the keys as shorts, what that costs)
+// is worked out once, for every tolerance tried.
 class TrackCompactor {
  public:
   TrackCompactor(const Channel& channel, const Node& node, double reach, double parent_scale)
       : channel_(channel), node_(node), reach_(std::max(reach, 1e-9)), parent_scale_(parent_scale),
-        components_(ComponentCount(channel.path)) {}
+        components_(ComponentCount(channel.path)) {
+    segment_.path = channel.path;
+    segment_.interpolation = Interpolation::kLinear;
+    segment_.times.resize(2);
+    segment_.values.resize(2 * static_cast<size_t>(components_));
+    if (channel.path != AnimationPath::kRotation || channel.interpolation == Interpolation::kCubicSpline) return;
+    quantization_error_ = QuantizationError();
+    quantized_.resize(channel.values.size());
+    dequantized_.resize(channel.values.size());
+    for (size_t k = 0; k < channel.key_count(); ++k) {
+      QuantizeRotation(Value(k), quantized_.data() + 4 * k);
+      DequantizeRotation(quantized_.data() + 4 * k, dequantized_.data() + 4 * k);
+    }
+  }
 
   // Returns false when the track is dropped (all keys at the node's rest value).
   bool Compact(double tolerance, CompactTrack* out) const {
-    out->node = channel_.node;
-    out->path = channel_.path;
-    out->interpolation = channel_.interpolation;
-    out->times.clear(), out->values.clear(), out->short_values.clear();
     const size_t keys = channel_.key_count();
     if (channel_.interpolation == Interpolation::kCubicSpline || tolerance <= 0.0 || keys == 0) {
-      out->times = channel_.times;
-      out->values = channel_.values;
+      *out = ExactTrack(channel_);
       return true;
     }
-    const bool shorts = channel_.path == AnimationPath::kRotation && QuantizationError() <= 0.5 * tolerance;
-    std::vector<float> stored(channel_.values.size());
-    std::vector<int16_t> quantized;
-    if (shorts) {
-      quantized.resize(channel_.values.size());
-      for (size_t k = 0; k < keys; ++k) {
-        QuantizeRotation(Value(k), quantized.data() + 4 * k);
-        DequantizeRotation(quantized.data() + 4 * k, stored.data() + 4 * k);
-      }
-    } else {
-      stored = channel_.values;
-    }
+    *out = TrackFor(channel_);
+    const bool shorts = quantization_error_ <= 0.5 * tolerance;
+    const std::vector<float>& stored = shorts ? dequantized_ : channel_.values;
     auto stored_value = [&](size_t k) { return stored.data() + k * components_; };
 
     std::vector<size_t> kept;
@@ -178,7 +177,7 @@ class TrackCompactor {
     for (size_t k : kept) {
       out->times.push_back(channel_.times[k]);
       if (shorts) {
-        out->short_values.insert(out->short_values.end(), quantized.begin() + 4 * k, quantized.begin() + 4 * k + 4);
+        out->short_values.insert(out->short_values.end(), quantized_.begin() + 4 * k, quantized_.begin() + 4 * k + 4);
       } else {
         out->values.insert(out->values.end(), Value(k), Value(k) + components_);
       }
@@ -233,15 +232,12 @@ class TrackCompactor {
   // True when interpolating between stored keys i and j reproduces every
   // original key strictly between them within the tolerance.
   bool SegmentHolds(size_t i, size_t j, const float* a, const float* b, double tolerance) const {
-    Channel segment;
-    segment.path = channel_.path;
-    segment.interpolation = Interpolation::kLinear;
-    segment.times = {channel_.times[i], channel_.times[j]};
-    segment.values.assign(a, a + components_);
-    segment.values.insert(segment.values.end(), b, b + components_);
+    segment_.times[0] = channel_.times[i], segment_.times[1] = channel_.times[j];
+    std::copy(a, a + components_, segment_.values.begin());
+    std::copy(b, b + components_, segment_.values.begin() + components_);
     float value[4];
     for (size_t k = i + 1; k < j; ++k) {
-      SampleChannel(segment, channel_.times[k], value);
+      SampleChannel(segment_, channel_.times[k], value);
       if (Error(Value(k), value) > tolerance) return false;
     }
     return true;
@@ -252,31 +248,49 @@ class TrackCompactor {
   const double reach_;
   const double parent_scale_;
   const int components_;
+  // Rotations (not cubic splines): every key as shorts, as a reader decodes
+  // them, and the largest displacement that costs (infinite otherwise).
+  std::vector<int16_t> quantized_;
+  std::vector<float> dequantized_;
+  double quantization_error_ = std::numeric_limits<double>::infinity();
+  mutable Channel segment_;  // two keys, refilled by SegmentHolds
 };
-
-double LargestDisplacement(const Scene& scene, const Animation& original, const Animation& compact,
-                           const std::vector<float>& times) {
-  double largest = 0.0;
-  for (float t : times) {
-    const std::vector<Float3> a = PosePoints(scene, PoseWorldMatrices(scene, &original, t));
-    const std::vector<Float3> b = PosePoints(scene, PoseWorldMatrices(scene, &compact, t));
-    for (size_t i = 0; i < a.size(); ++i) largest = std::max(largest, Distance(a[i], b[i]));
-  }
-  return largest;
-}
 
 CompactClip ExactClip(const Animation& animation) {
   CompactClip clip;
-  for (const Channel& channel : animation.channels) {
-    CompactTrack track;
-    track.node = channel.node;
-    track.path = channel.path;
-    track.interpolation = channel.interpolation;
-    track.times = channel.times;
-    track.values = channel.values;
-    clip.tracks.push_back(std::move(track));
-  }
+  for (const Channel& channel : animation.channels) clip.tracks.push_back(ExactTrack(channel));
   return clip;
+}
+
+// Keeps the clip as long as it was: when no compacted track still reaches the
+// original last key time, the first track that did (held at its first key if
+// it was dropped) is held to that time.
+void KeepClipEnd(const Animation& animation, float end, CompactClip* clip) {
+  for (const CompactTrack& track : clip->tracks) {
+    if (!track.times.empty() && track.times.back() >= end) return;
+  }
+  for (const Channel& channel : animation.channels) {
+    if (channel.times.empty() || channel.times.back() != end) continue;
+    auto found = std::find_if(clip->tracks.begin(), clip->tracks.end(), [&](const CompactTrack& t) {
+      return t.node == channel.node && t.path == channel.path;
+    });
+    if (found == clip->tracks.end()) {
+      CompactTrack held = TrackFor(channel);
+      held.times = {channel.times.front()};
+      held.values.assign(channel.values.begin(), channel.values.begin() + ComponentCount(channel.path));
+      found = clip->tracks.insert(clip->tracks.end(), std::move(held));
+    }
+    if (found->times.back() == end) return;
+    found->times.push_back(end);
+    if (found->short_rotation()) {
+      found->short_values.insert(found->short_values.end(), found->short_values.end() - 4, found->short_values.end());
+    } else {
+      const size_t n = static_cast<size_t>(ComponentCount(found->path));
+      const std::vector<float> last(found->values.end() - n, found->values.end());
+      found->values.insert(found->values.end(), last.begin(), last.end());
+    }
+    return;
+  }
 }
 
 }  // namespace
@@ -310,26 +324,22 @@ StatusOr<std::vector<CompactClip>> CompactClips(const Scene& scene, const ClipOp
   std::vector<CompactClip> clips;
   if (scene.animations.empty()) return clips;
   const std::vector<Matrix4> rest = PoseWorldMatrices(scene, nullptr, 0.0f);
-  const std::vector<Float3> rest_points = PosePoints(scene, rest);
-  Float3 low = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(), std::numeric_limits<float>::max()};
-  Float3 high = {-low[0], -low[1], -low[2]};
-  for (const Float3& p : rest_points) {
-    for (int c = 0; c < 3; ++c) low[c] = std::min(low[c], p[c]), high[c] = std::max(high[c], p[c]);
-  }
-  const double diagonal = rest_points.empty() ? 0.0 : Distance(low, high);
+  const double diagonal = BoundsDiagonal(PosedPoints(scene, rest));
   const std::vector<double> reach = NodeReach(scene, rest);
 
   for (const Animation& animation : scene.animations) {
     size_t keys_before = 0;
-    std::vector<float> times;
     float end = -std::numeric_limits<float>::max();
+    std::vector<TrackCompactor> compactors;
+    compactors.reserve(animation.channels.size());
     for (const Channel& channel : animation.channels) {
       keys_before += channel.key_count();
-      times.insert(times.end(), channel.times.begin(), channel.times.end());
       if (!channel.times.empty()) end = std::max(end, channel.times.back());
+      const Node& node = scene.nodes[static_cast<size_t>(channel.node)];
+      const double parent_scale = node.parent >= 0 ? LargestScale(rest[static_cast<size_t>(node.parent)]) : 1.0;
+      compactors.emplace_back(channel, node, reach[static_cast<size_t>(channel.node)], parent_scale);
     }
-    std::sort(times.begin(), times.end());
-    times.erase(std::unique(times.begin(), times.end()), times.end());
+    const std::vector<float> times = KeyTimes(animation);
 
     const double bound = options.max_error * diagonal;
     CompactClip clip;
@@ -337,50 +347,12 @@ StatusOr<std::vector<CompactClip>> CompactClips(const Scene& scene, const ClipOp
     double tolerance = bound;
     for (int attempt = 0; attempt <= kMaxAttempts && bound > 0.0 && !accepted; ++attempt) {
       clip = CompactClip();
-      for (const Channel& channel : animation.channels) {
-        const Node& node = scene.nodes[channel.node];
-        const double parent_scale = node.parent >= 0 ? LargestScale(rest[node.parent]) : 1.0;
+      for (const TrackCompactor& compactor : compactors) {
         CompactTrack track;
-        if (TrackCompactor(channel, node, reach[channel.node], parent_scale).Compact(tolerance, &track)) {
-          clip.tracks.push_back(std::move(track));
-        }
+        if (compactor.Compact(tolerance, &track)) clip.tracks.push_back(std::move(track));
       }
-      // Keep the clip as long as it was: the last key time must survive.
-      float compact_end = -std::numeric_limits<float>::max();
-      for (const CompactTrack& track : clip.tracks) {
-        if (!track.times.empty()) compact_end = std::max(compact_end, track.times.back());
-      }
-      if (compact_end < end) {
-        for (const Channel& channel : animation.channels) {
-          if (channel.times.empty() || channel.times.back() != end) continue;
-          auto found = std::find_if(clip.tracks.begin(), clip.tracks.end(), [&](const CompactTrack& t) {
-            return t.node == channel.node && t.path == channel.path;
-          });
-          if (found == clip.tracks.end()) {  // dropped: held at its first key instead
-            CompactTrack held;
-            held.node = channel.node;
-            held.path = channel.path;
-            held.interpolation = channel.interpolation;
-            held.times = {channel.times.front()};
-            held.values.assign(channel.values.begin(), channel.values.begin() + ComponentCount(channel.path));
-            found = clip.tracks.insert(clip.tracks.end(), std::move(held));
-          }
-          if (found->times.back() == end) break;
-          // A single held key: hold it to the end too.
-          found->times.push_back(end);
-          if (found->short_rotation()) {
-            found->short_values.insert(found->short_values.end(), found->short_values.end() - 4, found->short_values.end());
-          } else {
-            const size_t n = static_cast<size_t>(ComponentCount(found->path));
-            std::vector<float> last(found->values.end() - n, found->values.end());
-            found->values.insert(found->values.end(), last.begin(), last.end());
-          }
-          break;
-        }
-      }
-      const Animation decoded = DecodedClip(clip, animation.name);
-      const double error = LargestDisplacement(scene, animation, decoded, times);
-      if (std::getenv("RIGCOOK_CLIP_DEBUG")) fprintf(stderr, "attempt %d tol %g error %g bound %g keys %zu\n", attempt, tolerance, error, bound, [&]{size_t n=0; for (auto& t : clip.tracks) n += t.times.size(); return n;}());
+      KeepClipEnd(animation, end, &clip);
+      const double error = LargestDisplacement(scene, animation, DecodedClip(clip, animation.name), times);
       if (error <= bound) {
         clip.max_error = error / diagonal;
         accepted = true;

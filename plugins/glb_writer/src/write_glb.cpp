@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
-#include <cmath>
 #include <cstring>
-#include <limits>
 #include <map>
 #include <set>
 
@@ -108,26 +106,12 @@ class GlbBuilder {
     return static_cast<int>(accessors_.size() - 1);
   }
 
-  // A float accessor over data stored in the BIN chunk.
-  int AddFloatAccessor(const float* values, size_t count, int components, const char* type,
-                       bool with_bounds) {
-    Json accessor = {{"bufferView", binary_.AddView(values, count * components * sizeof(float))},
-                     {"componentType", kFloat},
-                     {"count", count},
-                     {"type", type}};
-    if (with_bounds) {
-      std::vector<float> minimum(components, std::numeric_limits<float>::max());
-      std::vector<float> maximum(components, -std::numeric_limits<float>::max());
-      for (size_t i = 0; i < count; ++i) {
-        for (int c = 0; c < components; ++c) {
-          minimum[c] = std::min(minimum[c], values[i * components + c]);
-          maximum[c] = std::max(maximum[c], values[i * components + c]);
-        }
-      }
-      accessor["min"] = FloatArray(minimum.data(), components);
-      accessor["max"] = FloatArray(maximum.data(), components);
-    }
-    return AddAccessor(std::move(accessor));
+  // A float accessor over data stored in a view of its own.
+  int AddFloatAccessor(const float* values, size_t count, int components, const char* type) {
+    return AddAccessor({{"bufferView", binary_.AddView(values, count * components * sizeof(float))},
+                        {"componentType", kFloat},
+                        {"count", count},
+                        {"type", type}});
   }
 
   void WriteNodes() {
@@ -234,7 +218,7 @@ class GlbBuilder {
       Json out = {{"joints", skin.joints},
                   {"inverseBindMatrices",
                    AddFloatAccessor(skin.inverse_bind_matrices.front().data(),
-                                    skin.inverse_bind_matrices.size(), 16, "MAT4", false)}};
+                                    skin.inverse_bind_matrices.size(), 16, "MAT4")}};
       if (!skin.name.empty()) out["name"] = skin.name;
       if (skin.skeleton >= 0) out["skeleton"] = skin.skeleton;
       skins.push_back(std::move(out));
@@ -246,18 +230,15 @@ class GlbBuilder {
   // view; tracks with the same key times share one input accessor.
   Status WriteAnimations() {
     RIGCOOK_ASSIGN_OR_RETURN(const std::vector<CompactClip> clips, CompactClips(scene_, clip_options_));
+    // Every clip's keys go in one view, added last: its index is the next one.
+    const int view = static_cast<int>(binary_.views().size());
     std::vector<uint8_t> bytes;
-    auto append = [&](const void* data, size_t size) {
+    auto add = [&](const void* data, size_t size, Json accessor) {
       while (bytes.size() % 4 != 0) bytes.push_back(0);
-      const size_t offset = bytes.size();
+      accessor["bufferView"] = view;
+      accessor["byteOffset"] = bytes.size();
       const auto* begin = static_cast<const uint8_t*>(data);
       bytes.insert(bytes.end(), begin, begin + size);
-      return offset;
-    };
-    std::vector<size_t> pending;  // accessors whose bufferView is the clip view
-    auto add = [&](const void* data, size_t size, Json accessor) {
-      accessor["byteOffset"] = append(data, size);
-      pending.push_back(accessors_.size());
       return AddAccessor(std::move(accessor));
     };
     std::map<std::vector<float>, int> time_accessors;
@@ -313,10 +294,7 @@ class GlbBuilder {
       animations.push_back(std::move(out));
     }
     if (!animations.empty()) root_["animations"] = std::move(animations);
-    if (!pending.empty()) {
-      const int view = binary_.AddView(bytes.data(), bytes.size());
-      for (size_t accessor : pending) accessors_[accessor]["bufferView"] = view;
-    }
+    if (!bytes.empty()) binary_.AddView(bytes.data(), bytes.size());
     return Status::Ok();
   }
 
@@ -371,28 +349,15 @@ StatusOr<QuantizationBits> ParseBits(const plugin::Options& options) {
   return bits;
 }
 
-StatusOr<ClipOptions> ParseClipOptions(const plugin::Options& options) {
-  ClipOptions clip_options;
-  const auto found = options.find("clips.max_error");
-  if (found == options.end()) return clip_options;
-  const std::string& text = found->second;
-  double value = 0.0;
-  const std::from_chars_result parsed = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (parsed.ec != std::errc() || parsed.ptr != text.data() + text.size() || !std::isfinite(value) || value < 0.0 ||
-      value > 0.1) {
-    return InvalidArgument("clips.max_error: '" + text + "' is not a number from 0 to 0.1 (a fraction of the diagonal)");
-  }
-  clip_options.max_error = value;
-  return clip_options;
-}
-
 }  // namespace
 
 StatusOr<std::vector<uint8_t>> EncodeGlb(const Scene& scene, const plugin::Options& options,
                                          plugin::Host& host) {
   RIGCOOK_RETURN_IF_ERROR(scene.Validate());
   RIGCOOK_ASSIGN_OR_RETURN(QuantizationBits bits, ParseBits(options));
-  RIGCOOK_ASSIGN_OR_RETURN(ClipOptions clip_options, ParseClipOptions(options));
+  ClipOptions clip_options;
+  RIGCOOK_ASSIGN_OR_RETURN(clip_options.max_error,
+                           plugin::NumberOption(options, "clips.max_error", clip_options.max_error, 0.0, 0.1));
   DracoSpeed speed;
   RIGCOOK_ASSIGN_OR_RETURN(speed.decoding, plugin::IntegerOption(options, "draco.decode_speed", 0, 0, 10));
   return GlbBuilder(scene, bits, speed, clip_options, host).Build();

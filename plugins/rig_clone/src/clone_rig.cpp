@@ -791,11 +791,8 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
       if (!posed) return p;
       Eigen::Matrix4d blend = Eigen::Matrix4d::Zero();
       for (int c = 0; c < 3; ++c) {
-        const Influences& influence = surface_influences[static_cast<size_t>(reference_surface.F(point.face, c))];
-        for (int k = 0; k < 4; ++k) {
-          const size_t joint = influence.joints[static_cast<size_t>(k)];
-          if (joint < pose_skinning.size()) blend += point.barycentric[c] * influence.weights[static_cast<size_t>(k)] * pose_skinning[joint];
-        }
+        blend += point.barycentric[c] *
+                 BlendedSkinning(pose_skinning, surface_influences[static_cast<size_t>(reference_surface.F(point.face, c))]);
       }
       return Eigen::Vector3d((blend.inverse() * p.homogeneous()).head<3>());
     };

@@ -121,6 +121,19 @@ Eigen::Vector3d SkinPoint(const std::vector<Eigen::Matrix4d>& skinning, const In
   return total > 0 ? Eigen::Vector3d(out / total) : p;
 }
 
+Eigen::Matrix4d BlendedSkinning(const std::vector<Eigen::Matrix4d>& skinning, const Influences& influences) {
+  Eigen::Matrix4d blend = Eigen::Matrix4d::Zero();
+  double total = 0;
+  for (int k = 0; k < 4; ++k) {
+    const double w = influences.weights[static_cast<size_t>(k)];
+    const size_t joint = influences.joints[static_cast<size_t>(k)];
+    if (w <= 0 || joint >= skinning.size()) continue;
+    blend += w * skinning[joint];
+    total += w;
+  }
+  return total > 0 ? Eigen::Matrix4d(blend / total) : Eigen::Matrix4d::Identity();
+}
+
 std::vector<double> PoseDegrees(const JointRotations& pose) {
   std::vector<double> degrees;
   for (const Eigen::Matrix3d& r : pose) degrees.push_back(RotationDegrees(r));
@@ -140,9 +153,8 @@ Eigen::Vector3d RotationVector(const Eigen::Matrix3d& r) {
   return axis_angle.angle() * axis_angle.axis();
 }
 
-// Points carried by influences, with what a least-squares pose step needs of
-// each: its posed place and, per joint, the part of it that joint's subtree
-// carries (sum of w_k S_k p over k in the subtree) and that part's weight.
+// Points carried by influences (the landmarks, or surface samples), with the
+// weight of each one's residual, where it should go, and whether it counts.
 struct CarriedPoints {
   const Eigen::MatrixXd* points = nullptr;
   const std::vector<Influences>* influences = nullptr;
@@ -221,7 +233,8 @@ PoseFit FitPoseToLandmarks(const SkeletonBind& skeleton, const Eigen::MatrixXd& 
   }
 
   // Accumulates J^T J and J^T r of a point set's residuals under `skinning`
-  // (posed bind `bind`), and returns its weighted squared residual.
+  // (posed bind `bind`) unless JtJ is null, and returns its weighted squared
+  // residual.
   auto accumulate = [&](const CarriedPoints& set, const std::vector<Eigen::Matrix4d>& skinning,
                         const std::vector<Eigen::Matrix4d>& bind, Eigen::MatrixXd* JtJ, Eigen::VectorXd* Jtr) {
     double cost = 0;
@@ -244,6 +257,7 @@ PoseFit FitPoseToLandmarks(const SkeletonBind& skeleton, const Eigen::MatrixXd& 
         const Eigen::Vector3d carried = (skinning[joint] * p.homogeneous()).head<3>();
         posed += w * carried;
         total += w;
+        if (JtJ == nullptr) continue;
         for (int j : carriers[joint]) {
           part[static_cast<size_t>(j)] += w * carried;
           part_weight[static_cast<size_t>(j)] += w;
@@ -254,6 +268,7 @@ PoseFit FitPoseToLandmarks(const SkeletonBind& skeleton, const Eigen::MatrixXd& 
       const double weight = set.weight[static_cast<size_t>(i)];
       const Eigen::Vector3d r = posed - set.wanted.row(i).transpose();
       cost += weight * r.squaredNorm();
+      if (JtJ == nullptr) continue;
       // d posed / d turn_j = -[arm]x and d posed / d log scale_j = arm, with
       // arm = (part_j - part_weight_j c_j) / total.
       std::vector<std::pair<int, Eigen::Matrix<double, 3, 4>>> rows;
@@ -318,9 +333,7 @@ PoseFit FitPoseToLandmarks(const SkeletonBind& skeleton, const Eigen::MatrixXd& 
     auto total_cost = [&](const JointRotations& pose, const std::vector<double>& scales) {
       const std::vector<Eigen::Matrix4d> b = posed_bind(pose, scales);
       const std::vector<Eigen::Matrix4d> s = skinning_of(b);
-      Eigen::MatrixXd unused_JtJ = Eigen::MatrixXd::Zero(kBlock * unknowns, kBlock * unknowns);
-      Eigen::VectorXd unused_Jtr = Eigen::VectorXd::Zero(kBlock * unknowns);
-      double cost = accumulate(landmarks, s, b, &unused_JtJ, &unused_Jtr) + accumulate(samples, s, b, &unused_JtJ, &unused_Jtr);
+      double cost = accumulate(landmarks, s, b, nullptr, nullptr) + accumulate(samples, s, b, nullptr, nullptr);
       for (size_t j = 0; j < joints; ++j) {
         if (unknown_of[j] >= 0) cost += prior * RotationVector(pose[j]).squaredNorm() + scale_prior * scales[j] * scales[j];
       }
@@ -380,7 +393,6 @@ PoseFit FitPoseToLandmarks(const SkeletonBind& skeleton, const Eigen::MatrixXd& 
     if (!stepped || largest_turn < options.settle_degrees) break;
   }
   fit.posed_residual = Residual(posed_landmarks(skinning_of(posed_bind(fit.pose, log_scale))), target_points, extent);
-  fit.log_scales = log_scale;
   return fit;
 }
 
@@ -462,17 +474,7 @@ Scene PoseScene(const Scene& reference, int skin_index, const SkeletonBind& skel
     for (Primitive& primitive : posed.meshes[static_cast<size_t>(node.mesh)].primitives) {
       if (!primitive.skinned()) continue;
       for (size_t v = 0; v < primitive.vertex_count(); ++v) {
-        Eigen::Matrix4d blend = Eigen::Matrix4d::Zero();
-        double total = 0;
-        for (int k = 0; k < 4; ++k) {
-          const double w = primitive.weights[v][static_cast<size_t>(k)];
-          const size_t joint = primitive.joints[v][static_cast<size_t>(k)];
-          if (w <= 0 || joint >= skinning.size()) continue;
-          blend += w * skinning[joint];
-          total += w;
-        }
-        if (total <= 0) continue;
-        blend /= total;
+        const Eigen::Matrix4d blend = BlendedSkinning(skinning, Influences{primitive.joints[v], primitive.weights[v]});
         const Float3& p = primitive.positions[v];
         const Eigen::Vector3d moved = (blend * Eigen::Vector4d(p[0], p[1], p[2], 1)).head<3>();
         primitive.positions[v] = {static_cast<float>(moved.x()), static_cast<float>(moved.y()), static_cast<float>(moved.z())};

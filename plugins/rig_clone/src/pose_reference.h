@@ -7,9 +7,10 @@
 //   their closest surface points) under a pose; the pose minimizes the
 //   distance between them and the target's landmarks after the similarity that
 //   best maps one set onto the other (so the target's units, axes and place do
-//   not matter), plus a prior towards the rest pose. It is solved one joint at
-//   a time, parents first, each step an orthogonal Procrustes rotation about
-//   the joint of the landmarks its subtree moves, sweeping until it settles.
+//   not matter), optionally the distance of each segment's own vertices to the
+//   target's surface, plus priors towards the rest pose. All joints' turns
+//   (and a log scale of each joint's subtree, so that a longer limb is not
+//   taken for a bend) are solved together by Levenberg-Marquardt.
 //
 // The posed reference (PoseScene) is a rigged scene bound in that pose: its
 // mesh skinned into it, its joints' rest rotations and inverse bind matrices
@@ -51,6 +52,10 @@ std::vector<Eigen::Matrix4d> SkinningMatrices(const SkeletonBind& skeleton, cons
 Eigen::Vector3d SkinPoint(const std::vector<Eigen::Matrix4d>& skinning, const Influences& influences,
                           const Eigen::Vector3d& p);
 
+// The influences' blend of their joints' skinning matrices (weights
+// normalized; the identity when no influence names a joint of `skinning`).
+Eigen::Matrix4d BlendedSkinning(const std::vector<Eigen::Matrix4d>& skinning, const Influences& influences);
+
 // A rotation's angle, in degrees.
 double RotationDegrees(const Eigen::Matrix3d& rotation);
 
@@ -71,9 +76,6 @@ struct PoseFitOptions {
   // shorter than the reference's), with this prior on its log scale: the
   // misfit a reshaped body leaves is not taken for a bend.
   double scale_prior = 1e-4;
-  // A landmark is moved by a joint when at least this fraction of its weight
-  // lies on the joint's subtree.
-  double min_subtree_weight = 0.5;
   // The surface term: up to this many reference vertices (evenly picked), each
   // turning the joint that carries at least min_segment_weight of it, towards
   // its closest target point when nearer than max_surface_distance (a fraction
@@ -90,8 +92,6 @@ struct PoseFit {
   // Root-mean-square landmark distance after the best similarity, as a
   // fraction of the target landmarks' extent: in the rest pose, and posed.
   double rest_residual = 0, posed_residual = 0;
-  // Per joint: the log scale of its subtree that came with the pose (not part of it).
-  std::vector<double> log_scales;
 };
 
 // The reference's surface for the fit's surface term: a limb whose landmarks

@@ -93,7 +93,7 @@ Channel RotationTrack(int node, int keys, float seconds, float (*angle)(float)) 
 
 // The largest distance between where two clips put any vertex or joint, over
 // the given times, measured here independently of the compactor.
-double LargestDisplacement(const Scene& scene, const Animation& a, const Animation& b, const std::vector<float>& times) {
+double MeasuredDisplacement(const Scene& scene, const Animation& a, const Animation& b, const std::vector<float>& times) {
   double largest = 0.0;
   const int mesh_node = static_cast<int>(scene.nodes.size()) - 1;
   for (float t : times) {
@@ -153,7 +153,7 @@ TEST(CompactClips, ASteadyTurnNeedsOnlyItsEndsAndRestingTracksAreDropped) {
   EXPECT_EQ(result.tracks_before, 3u);
 
   const Animation decoded = DecodedClip(result, "turn");
-  const double error = LargestDisplacement(scene, clip, decoded, clip.channels[0].times) / RestDiagonal(scene);
+  const double error = MeasuredDisplacement(scene, clip, decoded, clip.channels[0].times) / RestDiagonal(scene);
   EXPECT_LE(error, 1e-4);
   EXPECT_NEAR(result.max_error, error, 1e-6);
 }
@@ -191,7 +191,7 @@ TEST(CompactClips, EveryOriginalKeyStaysWithinTheBoundAndTheClipKeepsItsLength) 
     ASSERT_TRUE(compact.ok()) << compact.status().message();
     const CompactClip& result = compact.value()[0];
     const Animation decoded = DecodedClip(result, "wave");
-    EXPECT_LE(LargestDisplacement(scene, clip, decoded, times) / RestDiagonal(scene), bound) << bound;
+    EXPECT_LE(MeasuredDisplacement(scene, clip, decoded, times) / RestDiagonal(scene), bound) << bound;
     EXPECT_FLOAT_EQ(decoded.duration_s(), 5.0f) << bound;
     EXPECT_LT(result.keys_after, result.keys_before) << bound;
     for (const Channel& channel : decoded.channels) {
