@@ -5,8 +5,10 @@
 # the files the tests and the sample build wrote (build/), runs each for
 # SECONDS (default 30), and prints executions and crashes per target.
 #   scripts/fuzz.sh [SECONDS]
-# Exit status is non-zero when a target crashed or leaked; its input is kept
-# in build-fuzz/crashes/TARGET/. The last line is
+# Exit status is non-zero when a target crashed, leaked, ran out of memory or
+# took longer than the timeout (20 s) on one input; its input is kept in
+# build-fuzz/crashes/TARGET/. Inputs slower than 10 s but within the timeout
+# are listed as slow (libFuzzer's slow-unit-* files) without failing. The last line is
 #   fuzz.sh: N targets, M crashed
 set -euo pipefail
 
@@ -49,7 +51,7 @@ printf '{"reference": {"asset": "r.glb"}, "variants": [{"name": "v", "asset": "v
 
 targets=(fuzz_gltf_reader fuzz_obj_reader fuzz_landmarks fuzz_manifest fuzz_runtime_loader)
 crashed=0
-printf '%-22s %12s %10s %8s\n' target executions "exec/s" crashes
+printf '%-22s %12s %10s %8s %6s\n' target executions "exec/s" crashes slow
 for target in "${targets[@]}"; do
   corpus="build-fuzz/corpus/${target}"
   crashes="build-fuzz/crashes/${target}"
@@ -60,8 +62,13 @@ for target in "${targets[@]}"; do
     -print_final_stats=1 -artifact_prefix="${crashes}/" "${corpus}" "${seed_dir}/${target}" >"${log}" 2>&1 || status=$?
   executions="$(sed -n 's/^stat::number_of_executed_units: *//p' "${log}" | tail -n 1)"
   per_second="$(sed -n 's/^stat::average_exec_per_sec: *//p' "${log}" | tail -n 1)"
-  found="$(find "${crashes}" -type f | wc -l)"
-  printf '%-22s %12s %10s %8s\n' "${target}" "${executions:-?}" "${per_second:-?}" "${found}"
+  found="$(find "${crashes}" -type f ! -name 'slow-unit-*' | wc -l)"
+  slow="$(find "${crashes}" -type f -name 'slow-unit-*' | wc -l)"
+  printf '%-22s %12s %10s %8s %6s\n' "${target}" "${executions:-?}" "${per_second:-?}" "${found}" "${slow}"
+  if [[ ${slow} -gt 0 ]]; then
+    echo "fuzz.sh: ${target}: ${slow} input(s) took over 10 s (kept in ${crashes}/slow-unit-*):" >&2
+    grep -A1 '^Slowest unit' "${log}" >&2 || true
+  fi
   if [[ ${status} -ne 0 || ${found} -gt 0 ]]; then
     crashed=$((crashed + 1))
     echo "fuzz.sh: ${target} failed (exit status ${status}); the end of ${log}:" >&2

@@ -19,6 +19,7 @@ apt_packages=(
   libnanoflann-dev libtbb-dev libmeshoptimizer-dev libembree-dev libssl-dev
   libglfw3-dev libepoxy-dev libpng-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   chromium clang libclang-rt-14-dev
+  libassimp-dev assimp-testmodels
 )
 
 validator_package="gltf-validator"

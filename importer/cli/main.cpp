@@ -76,6 +76,7 @@ struct QuantizationOptions {
   int position_bits = 14, normal_bits = 10, texcoord_bits = 12, generic_bits = 12;
   int decode_speed = 0;
   double clip_error = 1e-4;
+  std::string compression = "draco";
 
   void AddTo(CLI::App* command) {
     command->add_option("--position-bits", position_bits, "Draco position quantization")
@@ -93,6 +94,12 @@ struct QuantizationOptions {
                         "Largest displacement of a skinned vertex that compacting the clips may cause, as a fraction "
                         "of the bounding-box diagonal (0: every key kept, as floats)")
         ->check(CLI::Range(0.0, 0.1))->capture_default_str();
+    AddCompression(command, &compression);
+  }
+  static void AddCompression(CLI::App* command, std::string* compression) {
+    command->add_option("--compression", *compression,
+                        "draco: Draco-compressed meshes; none: plain accessors, for tools without a Draco decoder")
+        ->check(CLI::IsMember({"draco", "none"}))->capture_default_str();
   }
   rigcook::Options WriterOptions() const {
     return {{"draco.position_bits", std::to_string(position_bits)},
@@ -100,7 +107,8 @@ struct QuantizationOptions {
             {"draco.texcoord_bits", std::to_string(texcoord_bits)},
             {"draco.generic_bits", std::to_string(generic_bits)},
             {"draco.decode_speed", std::to_string(decode_speed)},
-            {"clips.max_error", ShortestNumber(clip_error)}};
+            {"clips.max_error", ShortestNumber(clip_error)},
+            {"compression", compression}};
   }
 };
 
@@ -181,6 +189,11 @@ struct CookCommandOptions {
   std::string plan;
   bool previews = false;
   bool isolate = false;
+  std::string compression;  // empty: as the manifest says
+  std::map<std::string, std::string> WriterOptions() const {
+    if (compression.empty()) return {};
+    return {{"compression", compression}};
+  }
 };
 
 int RunPreview(const std::string& glb, const std::string& png, const rigcook::cli::PreviewOptions& options) {
@@ -246,7 +259,7 @@ int RunCook(const GlobalOptions& global, const CookCommandOptions& options) {
   rigcook::PluginRegistry registry = Discover(global);
   rigcook::Reporter reporter = MakeReporter(global);
   if (!options.plan.empty()) {
-    rigcook::StatusOr<std::string> plan = rigcook::CookPlan(registry, options.manifest, SelfPath(), reporter);
+    rigcook::StatusOr<std::string> plan = rigcook::CookPlan(registry, options.manifest, SelfPath(), reporter, options.WriterOptions());
     if (!plan.ok()) return Fail(plan.status());
     const rigcook::Status written = rigcook::WriteFileAtomically(options.plan, plan->data(), plan->size());
     if (!written.ok()) return Fail(written);
@@ -257,6 +270,7 @@ int RunCook(const GlobalOptions& global, const CookCommandOptions& options) {
   cook.force = options.force;
   cook.cache_dir = options.cache;
   cook.reader_options = global.ReaderOptions();
+  cook.writer_options = options.WriterOptions();
   if (options.isolate) cook.isolate_with = SelfPath();
   const bool terminal = isatty(STDERR_FILENO) != 0;
   if (!global.quiet) {
@@ -347,6 +361,9 @@ int main(int argc, char** argv) {
                          "Render NAME.preview.png beside each cooked variant (headless EGL) and link it from the summary");
   cook_command->add_option("--plan", cook.plan,
                            "Write each variant's hermetic rigcook clone command, inputs, outputs and key as JSON, and cook nothing");
+  cook_command->add_option("--compression", cook.compression,
+                           "draco or none (plain accessors); overrides the manifest's options.compression")
+      ->check(CLI::IsMember({"draco", "none"}));
 
   try {
     app.parse(argc, argv);

@@ -218,7 +218,8 @@ std::vector<std::string> CloneCommand(const Manifest& manifest, const ManifestVa
   static const std::map<std::string, std::string> kFlags = {
       {"draco.position_bits", "--position-bits"}, {"draco.normal_bits", "--normal-bits"},
       {"draco.texcoord_bits", "--texcoord-bits"}, {"draco.generic_bits", "--generic-bits"},
-      {"draco.decode_speed", "--draco-decode-speed"}, {"clips.max_error", "--clip-error"}};
+      {"draco.decode_speed", "--draco-decode-speed"}, {"clips.max_error", "--clip-error"},
+      {"compression", "--compression"}};
   for (const auto& [option, value] : manifest.writer_options) {
     command.push_back(kFlags.at(option));
     command.push_back(value);
@@ -385,9 +386,11 @@ struct Prepared {
 };
 
 // Reads the manifest and computes every variant's key.
-StatusOr<Prepared> Prepare(PluginRegistry& registry, const std::string& manifest_path, Reporter& reporter) {
+StatusOr<Prepared> Prepare(PluginRegistry& registry, const std::string& manifest_path,
+                           const std::map<std::string, std::string>& writer_options, Reporter& reporter) {
   Prepared prepared;
   RIGCOOK_ASSIGN_OR_RETURN(prepared.manifest, ReadManifest(manifest_path, reporter));
+  for (const auto& [option, value] : writer_options) prepared.manifest.writer_options[option] = value;
   const Manifest& manifest = prepared.manifest;
   RIGCOOK_ASSIGN_OR_RETURN(prepared.cooker_hash, HashCooker(registry));
   Sha256 reference;
@@ -478,7 +481,14 @@ StatusOr<Manifest> ReadManifest(const std::string& path, Reporter& reporter) {
   if (json.contains("options")) {
     const Json& options = json["options"];
     if (!options.is_object()) return InvalidInput(path, "options", "must be an object");
-    UnknownMembers(path, "options", options, {"draco", "clips"}, reporter);
+    UnknownMembers(path, "options", options, {"draco", "clips", "compression"}, reporter);
+    if (options.contains("compression")) {
+      const Json& value = options["compression"];
+      if (!value.is_string() || (value.get<std::string>() != "draco" && value.get<std::string>() != "none")) {
+        return InvalidInput(path, "options.compression", "must be \"draco\" or \"none\"");
+      }
+      manifest.writer_options["compression"] = value.get<std::string>();
+    }
     if (options.contains("clips")) {
       const Json& clips = options["clips"];
       if (!clips.is_object()) return InvalidInput(path, "options.clips", "must be an object");
@@ -524,7 +534,7 @@ StatusOr<Manifest> ReadManifest(const std::string& path, Reporter& reporter) {
 StatusOr<CookSummary> CookManifest(PluginRegistry& registry, const std::string& manifest_path, const CookOptions& options,
                                    Reporter& reporter) {
   const auto start = Clock::now();
-  RIGCOOK_ASSIGN_OR_RETURN(Prepared prepared, Prepare(registry, manifest_path, reporter));
+  RIGCOOK_ASSIGN_OR_RETURN(Prepared prepared, Prepare(registry, manifest_path, options.writer_options, reporter));
   const Manifest& manifest = prepared.manifest;
   std::error_code code;
   fs::create_directories(fs::path(manifest.output_dir) / ".rigcook", code);
@@ -593,8 +603,8 @@ StatusOr<CookSummary> CookManifest(PluginRegistry& registry, const std::string& 
 }
 
 StatusOr<std::string> CookPlan(PluginRegistry& registry, const std::string& manifest_path, const std::string& cli_path,
-                               Reporter& reporter) {
-  RIGCOOK_ASSIGN_OR_RETURN(Prepared prepared, Prepare(registry, manifest_path, reporter));
+                               Reporter& reporter, const std::map<std::string, std::string>& writer_options) {
+  RIGCOOK_ASSIGN_OR_RETURN(Prepared prepared, Prepare(registry, manifest_path, writer_options, reporter));
   const Manifest& manifest = prepared.manifest;
   Json steps = Json::array();
   for (const KeyedVariant& keyed : prepared.keyed) {

@@ -89,4 +89,19 @@ std::string LowercaseExtension(const std::string& path) {
   return extension;
 }
 
+bool IsInsideFolder(const std::string& path, const std::string& folder) {
+  std::error_code error;
+  const std::filesystem::path root = std::filesystem::weakly_canonical(folder, error);
+  if (error) return false;
+  const std::filesystem::path target = std::filesystem::weakly_canonical(path, error);
+  if (error) return false;
+  auto root_it = root.begin();
+  auto target_it = target.begin();
+  for (; root_it != root.end(); ++root_it, ++target_it) {
+    if (root_it->empty()) break;  // a trailing separator
+    if (target_it == target.end() || *root_it != *target_it) return false;
+  }
+  return true;
+}
+
 }  // namespace rigcook

@@ -1,7 +1,8 @@
 // Builds a runtime Character from a cooked GLB: the GLB container, the JSON
 // (nlohmann, header only, exceptions caught here and turned into statuses),
 // accessors read with every offset checked, and the Draco-compressed
-// primitives decoded with Draco's decoder.
+// primitives decoded with Draco's decoder (uncompressed ones, as
+// `--compression none` writes them, read from their accessors).
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -49,6 +50,9 @@ constexpr uint32_t kBinChunk = 0x004E4942;   // "BIN\0"
 constexpr int kFloat = 5126;
 constexpr int kByte = 5120;
 constexpr int kShort = 5122;
+constexpr int kUnsignedByte = 5121;
+constexpr int kUnsignedShort = 5123;
+constexpr int kUnsignedInt = 5125;
 constexpr size_t kMaxJoints = 256;           // joints are stored in 8 bits
 constexpr size_t kMaxElements = size_t{1} << 26;
 constexpr int kMaxNodeDepth = 1024;
@@ -210,6 +214,47 @@ LoadResult ReadFloats(const Json& gltf, const Glb& glb, size_t index, int compon
   }
   for (float v : *values) {
     if (!std::isfinite(v)) return Fail(LoadStatus::kBadData, object + ": accessor " + std::to_string(index) + " holds a non-finite value");
+  }
+  return {};
+}
+
+// A vertex attribute or index accessor's values as floats, `components` per
+// element: floats, unsigned integers (as their values, or with `normalized`
+// scaled to 0..1), exactly the types in `allowed`.
+LoadResult ReadElements(const Json& gltf, const Glb& glb, size_t index, int components, std::initializer_list<int> allowed,
+                        const std::string& object, std::vector<float>* values) {
+  AccessorView view;
+  LoadResult result = ViewAccessor(gltf, glb, index, object, &view);
+  if (!result.ok()) return result;
+  const std::string name = object + ": accessor " + std::to_string(index);
+  if (view.components != components || std::find(allowed.begin(), allowed.end(), view.component_type) == allowed.end()) {
+    return Fail(LoadStatus::kOutsideContract, name + " has a type or component type outside the contract");
+  }
+  const bool normalized = gltf.at("accessors")[index].value("normalized", false);
+  const size_t n = static_cast<size_t>(components);
+  values->resize(view.count * n);
+  for (size_t i = 0; i < view.count; ++i) {
+    const uint8_t* element = view.data + i * view.stride;
+    float* out = values->data() + i * n;
+    for (size_t c = 0; c < n; ++c) {
+      switch (view.component_type) {
+        case kFloat: std::memcpy(&out[c], element + 4 * c, 4); break;
+        case kUnsignedByte: out[c] = normalized ? element[c] / 255.0f : element[c]; break;
+        case kUnsignedShort: {
+          uint16_t v;
+          std::memcpy(&v, element + 2 * c, 2);
+          out[c] = normalized ? v / 65535.0f : v;
+          break;
+        }
+        default: {
+          uint32_t v;
+          std::memcpy(&v, element + 4 * c, 4);
+          out[c] = static_cast<float>(v);
+          if (static_cast<uint32_t>(out[c]) != v) return Fail(LoadStatus::kTooLarge, name + " holds an index above 2^24");
+        }
+      }
+      if (!std::isfinite(out[c])) return Fail(LoadStatus::kBadData, name + " holds a non-finite value");
+    }
   }
   return {};
 }
@@ -437,47 +482,80 @@ class CharacterLoader {
 
   LoadResult AddPrimitive(const Json& primitive, const std::string& object, SkinnedMesh* mesh) {
     if (primitive.value("mode", 4) != 4) return Fail(LoadStatus::kOutsideContract, object + ": not triangles");
-    if (!primitive.contains("extensions") || !primitive.at("extensions").contains("KHR_draco_mesh_compression")) {
-      return Fail(LoadStatus::kOutsideContract, object + ": not Draco-compressed");
-    }
-    const Json& draco_extension = primitive.at("extensions").at("KHR_draco_mesh_compression");
-    const uint8_t* bytes = nullptr;
-    size_t size = 0;
-    LoadResult viewed = ViewBytes(gltf_, glb_, draco_extension.at("bufferView").get<size_t>(), object, &bytes, &size, nullptr);
-    if (!viewed.ok()) return viewed;
-    draco::DecoderBuffer buffer;
-    buffer.Init(reinterpret_cast<const char*>(bytes), size);
-    draco::Decoder decoder;
-    auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
-    if (!decoded.ok()) return Fail(LoadStatus::kBadData, object + ": Draco data does not decode: " + decoded.status().error_msg_string());
-    const std::unique_ptr<draco::Mesh> draco_mesh = std::move(decoded).value();
-    const size_t points = draco_mesh->num_points();
-    if (points == 0 || draco_mesh->num_faces() == 0) return Fail(LoadStatus::kBadData, object + ": Draco mesh is empty");
-    if (mesh->vertices_.size() + points > kMaxElements) return Fail(LoadStatus::kTooLarge, object + ": too many vertices");
-
-    const Json& ids = draco_extension.at("attributes");
     const struct {
       const char* semantic;
       int components;
     } wanted[] = {{"POSITION", 3}, {"NORMAL", 3}, {"JOINTS_0", 4}, {"WEIGHTS_0", 4}};
     std::vector<float> values[4];
-    for (int a = 0; a < 4; ++a) {
-      if (!ids.contains(wanted[a].semantic)) {
-        return Fail(LoadStatus::kOutsideContract, object + ": no Draco " + std::string(wanted[a].semantic));
-      }
-      const draco::PointAttribute* attribute = draco_mesh->GetAttributeByUniqueId(ids.at(wanted[a].semantic).get<uint32_t>());
-      if (attribute == nullptr || attribute->num_components() != wanted[a].components) {
-        return Fail(LoadStatus::kBadData, object + ": Draco " + std::string(wanted[a].semantic) + " is missing or has the wrong size");
-      }
-      values[a].resize(points * static_cast<size_t>(wanted[a].components));
-      for (draco::PointIndex p(0); p < draco_mesh->num_points(); ++p) {
-        const draco::AttributeValueIndex mapped = attribute->mapped_index(p);
-        if (mapped.value() >= attribute->size() ||
-            !attribute->ConvertValue<float>(mapped, static_cast<int8_t>(wanted[a].components),
-                                            &values[a][static_cast<size_t>(p.value()) * static_cast<size_t>(wanted[a].components)])) {
-          return Fail(LoadStatus::kBadData, object + ": Draco " + std::string(wanted[a].semantic) + " does not convert");
+    std::vector<uint32_t> corners;  // 3 per triangle, into this primitive's points
+    size_t points = 0;
+    const bool draco =
+        primitive.contains("extensions") && primitive.at("extensions").contains("KHR_draco_mesh_compression");
+    if (draco) {
+      const Json& draco_extension = primitive.at("extensions").at("KHR_draco_mesh_compression");
+      const uint8_t* bytes = nullptr;
+      size_t size = 0;
+      LoadResult viewed = ViewBytes(gltf_, glb_, draco_extension.at("bufferView").get<size_t>(), object, &bytes, &size, nullptr);
+      if (!viewed.ok()) return viewed;
+      draco::DecoderBuffer buffer;
+      buffer.Init(reinterpret_cast<const char*>(bytes), size);
+      draco::Decoder decoder;
+      auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+      if (!decoded.ok()) return Fail(LoadStatus::kBadData, object + ": Draco data does not decode: " + decoded.status().error_msg_string());
+      const std::unique_ptr<draco::Mesh> draco_mesh = std::move(decoded).value();
+      points = draco_mesh->num_points();
+      if (points == 0 || draco_mesh->num_faces() == 0) return Fail(LoadStatus::kBadData, object + ": Draco mesh is empty");
+      if (mesh->vertices_.size() + points > kMaxElements) return Fail(LoadStatus::kTooLarge, object + ": too many vertices");
+      const Json& ids = draco_extension.at("attributes");
+      for (int a = 0; a < 4; ++a) {
+        if (!ids.contains(wanted[a].semantic)) {
+          return Fail(LoadStatus::kOutsideContract, object + ": no Draco " + std::string(wanted[a].semantic));
+        }
+        const draco::PointAttribute* attribute = draco_mesh->GetAttributeByUniqueId(ids.at(wanted[a].semantic).get<uint32_t>());
+        if (attribute == nullptr || attribute->num_components() != wanted[a].components) {
+          return Fail(LoadStatus::kBadData, object + ": Draco " + std::string(wanted[a].semantic) + " is missing or has the wrong size");
+        }
+        values[a].resize(points * static_cast<size_t>(wanted[a].components));
+        for (draco::PointIndex p(0); p < draco_mesh->num_points(); ++p) {
+          const draco::AttributeValueIndex mapped = attribute->mapped_index(p);
+          if (mapped.value() >= attribute->size() ||
+              !attribute->ConvertValue<float>(mapped, static_cast<int8_t>(wanted[a].components),
+                                              &values[a][static_cast<size_t>(p.value()) * static_cast<size_t>(wanted[a].components)])) {
+            return Fail(LoadStatus::kBadData, object + ": Draco " + std::string(wanted[a].semantic) + " does not convert");
+          }
         }
       }
+      corners.reserve(static_cast<size_t>(draco_mesh->num_faces()) * 3);
+      for (draco::FaceIndex f(0); f < draco_mesh->num_faces(); ++f) {
+        const draco::Mesh::Face& face = draco_mesh->face(f);
+        for (int k = 0; k < 3; ++k) corners.push_back(face[k].value());
+      }
+    } else {
+      // Plain accessors (--compression none).
+      const Json& attributes = primitive.at("attributes");
+      static const std::initializer_list<int> kTypes[4] = {
+          {kFloat}, {kFloat}, {kUnsignedByte, kUnsignedShort}, {kFloat, kUnsignedByte, kUnsignedShort}};
+      for (int a = 0; a < 4; ++a) {
+        if (!attributes.contains(wanted[a].semantic)) {
+          return Fail(LoadStatus::kOutsideContract, object + ": no " + std::string(wanted[a].semantic));
+        }
+        LoadResult read = ReadElements(gltf_, glb_, attributes.at(wanted[a].semantic).get<size_t>(), wanted[a].components,
+                                       kTypes[a], object + " " + wanted[a].semantic, &values[a]);
+        if (!read.ok()) return read;
+        const size_t count = values[a].size() / static_cast<size_t>(wanted[a].components);
+        if (a > 0 && count != points) {
+          return Fail(LoadStatus::kBadData, object + ": " + std::string(wanted[a].semantic) + " has a count other than POSITION's");
+        }
+        points = count;
+      }
+      if (mesh->vertices_.size() + points > kMaxElements) return Fail(LoadStatus::kTooLarge, object + ": too many vertices");
+      if (!primitive.contains("indices")) return Fail(LoadStatus::kOutsideContract, object + ": no indices");
+      std::vector<float> indices;
+      LoadResult read = ReadElements(gltf_, glb_, primitive.at("indices").get<size_t>(), 1,
+                                     {kUnsignedByte, kUnsignedShort, kUnsignedInt}, object + " indices", &indices);
+      if (!read.ok()) return read;
+      if (indices.size() % 3 != 0) return Fail(LoadStatus::kBadData, object + ": indices are not whole triangles");
+      corners.assign(indices.begin(), indices.end());
     }
     const size_t base = mesh->vertices_.size();
     const size_t skin_joints = skeleton_of_skin_.size();
@@ -518,12 +596,9 @@ class CharacterLoader {
     }
     MeshPart part;
     part.first_index = static_cast<uint32_t>(mesh->indices_.size());
-    for (draco::FaceIndex f(0); f < draco_mesh->num_faces(); ++f) {
-      const draco::Mesh::Face& face = draco_mesh->face(f);
-      for (int k = 0; k < 3; ++k) {
-        if (face[k].value() >= points) return Fail(LoadStatus::kBadData, object + ": a face names a point out of range");
-        mesh->indices_.push_back(static_cast<uint32_t>(base + face[k].value()));
-      }
+    for (const uint32_t corner : corners) {
+      if (corner >= points) return Fail(LoadStatus::kBadData, object + ": a face names a point out of range");
+      mesh->indices_.push_back(static_cast<uint32_t>(base + corner));
     }
     part.index_count = static_cast<uint32_t>(mesh->indices_.size() - part.first_index);
     if (primitive.contains("material")) {

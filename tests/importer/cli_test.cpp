@@ -51,6 +51,22 @@ TEST(Cli, ConvertsAValidFileAndInspectsIt) {
   EXPECT_NE(inspect.standard_output.find("1 triangles"), std::string::npos) << inspect.standard_output;
 }
 
+TEST(Cli, ConvertsWithoutDracoOnRequest) {
+  const std::string input = WriteGltf("triangle.gltf", SingleTriangleGltf());
+  const std::string output = OutputPath("triangle_uncompressed.glb");
+  const CommandResult convert = RunCli("convert --compression none " + ShellQuote(input) + " " + ShellQuote(output));
+  ASSERT_EQ(convert.exit_code, 0) << convert.standard_error;
+  const CommandResult inspect = RunCli("inspect " + ShellQuote(output));
+  ASSERT_EQ(inspect.exit_code, 0) << inspect.standard_error;
+  EXPECT_NE(inspect.standard_output.find("not Draco-compressed"), std::string::npos) << inspect.standard_output;
+  EXPECT_NE(inspect.standard_output.find("1 triangles"), std::string::npos) << inspect.standard_output;
+  const std::string refused = ScratchPath("triangle_zip.glb");
+  const CommandResult bad = RunCli("convert --compression zip " + ShellQuote(input) + " " + ShellQuote(refused));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.standard_error.find("--compression"), std::string::npos) << bad.standard_error;
+  EXPECT_FALSE(FileExists(refused));
+}
+
 TEST(Cli, VersionHelpAndUsage) {
   EXPECT_NE(RunCli("--version").standard_output.find("rigcook "), std::string::npos);
   const CommandResult help = RunCli("--help");

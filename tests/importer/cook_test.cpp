@@ -191,6 +191,44 @@ TEST(CookManifest, TheClipErrorOptionReachesTheWriterInThreadsAndInProcesses) {
             testing::ReadFileBytes(threads + "/cooked/child.glb").size());
 }
 
+// options.compression "none" in the manifest, or --compression on the command
+// line (which wins, and is part of the key): no Draco in the output.
+TEST(CookManifest, CompressionNoneComesFromTheManifestOrTheCommandLine) {
+  auto draco = [](const std::string& glb_path) {
+    const std::string bytes = testing::ReadFileBytes(glb_path);
+    StatusOr<GlbChunks> chunks = ParseGlb(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), glb_path);
+    EXPECT_TRUE(chunks.ok()) << glb_path;
+    if (!chunks.ok()) return false;
+    const json gltf = json::parse(std::string(reinterpret_cast<const char*>(chunks->json), chunks->json_size));
+    return gltf.contains("extensionsRequired");
+  };
+  const std::string threads = Fresh(testing::OutputPath("uncompressed_threads"));
+  const std::string processes = Fresh(testing::OutputPath("uncompressed_processes"));
+  for (const std::string& folder : {threads, processes}) {
+    const std::string path = WriteManifest(folder, {"child"});
+    json manifest = json::parse(testing::ReadFileBytes(path));
+    manifest["options"]["compression"] = "none";
+    testing::WriteFileBytes(path, manifest.dump());
+  }
+  ASSERT_TRUE(Cook(threads + "/manifest.json").ok());
+  CookOptions isolated;
+  isolated.isolate_with = testing::CliPath();
+  ASSERT_TRUE(Cook(processes + "/manifest.json", isolated).ok());
+  EXPECT_FALSE(draco(threads + "/cooked/child.glb"));
+  EXPECT_EQ(testing::ReadFileBytes(threads + "/cooked/child.glb"), testing::ReadFileBytes(processes + "/cooked/child.glb"));
+  // The command line over the manifest: Draco again, cooked anew (a new key).
+  const std::string quoted = testing::ShellQuote(threads + "/manifest.json");
+  testing::CommandResult cli = testing::RunCli("-q cook --compression draco " + quoted);
+  ASSERT_EQ(cli.exit_code, 0) << cli.standard_error;
+  EXPECT_TRUE(draco(threads + "/cooked/child.glb"));
+  cli = testing::RunCli("-q cook " + quoted);
+  ASSERT_EQ(cli.exit_code, 0) << cli.standard_error;
+  EXPECT_FALSE(draco(threads + "/cooked/child.glb"));
+  cli = testing::RunCli("-q cook --compression zip " + quoted);
+  EXPECT_NE(cli.exit_code, 0);
+  EXPECT_NE(cli.standard_error.find("--compression"), std::string::npos) << cli.standard_error;
+}
+
 TEST(CookManifest, AFailingVariantDoesNotStopTheOthers) {
   const std::string folder = Fresh(testing::OutputPath("with_failure"));
   fs::create_directories(folder);
@@ -334,6 +372,11 @@ TEST(CookManifest, BadManifestsAreClearErrors) {
       {"a clip error that is text",
        {{"reference", reference}, {"variants", {variant}}, {"options", {{"clips", {{"max_error", "small"}}}}}},
        "options.clips.max_error"},
+      {"an unknown compression", {{"reference", reference}, {"variants", {variant}}, {"options", {{"compression", "zip"}}}},
+       "options.compression"},
+      {"a compression that is not text",
+       {{"reference", reference}, {"variants", {variant}}, {"options", {{"compression", false}}}},
+       "options.compression"},
       {"an asset that is a number", {{"reference", {{"asset", 7}}}, {"variants", {variant}}}, "reference.asset"},
   };
   for (const Case& c : cases) {

@@ -3,6 +3,8 @@
 // else exact, and byte-identical re-encodes.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "rigcook/pipeline.h"
 #include "rigcook/procedural/test_character.h"
 #include "rigcook/plugin_host.h"
@@ -11,6 +13,8 @@
 
 namespace rigcook::testing {
 namespace {
+
+namespace fs = std::filesystem;
 
 constexpr float kNormalToleranceDegrees = 0.5f;  // 10-bit octahedral normals
 
@@ -164,6 +168,45 @@ TEST_F(RoundTrip, ClipErrorZeroKeepsEveryKeyExactly) {
   Reporter quiet;
   EXPECT_FALSE(rigcook::Convert(registry_, input, OutputPath("bad.glb"), {}, {{"clips.max_error", "-1"}}, quiet).ok());
   EXPECT_FALSE(rigcook::Convert(registry_, input, OutputPath("bad.glb"), {}, {{"clips.max_error", "x"}}, quiet).ok());
+}
+
+// --compression none: the same scene from plain accessors, in the same order:
+// positions, texture coordinates and triangles exact, normals and weights
+// within 1e-6 (both normalized again on reading).
+TEST_F(RoundTrip, CompressionNoneKeepsEveryVertexExactly) {
+  for (const char* name : {"khronos/cesium_man.gltf", "pab/arnaud.glb", "khronos/rigged_simple.gltf"}) {
+    RIGCOOK_REQUIRE_SHARED_ASSET(input, name);
+    const std::string output = OutputPath(std::string("uncompressed_") + fs::path(name).stem().string() + ".glb");
+    Convert(input, output, {{"compression", "none"}});
+    const Scene before = Read(input);
+    const Scene after = Read(output);
+    EXPECT_FALSE(after.source.draco_compressed) << name;
+    EXPECT_EQ(CompareExactParts(before, after), "") << name;
+    EXPECT_LE(LargestClipError(before, after), 1e-4 * (1 + 1e-3)) << name;
+    ASSERT_EQ(before.meshes.size(), after.meshes.size());
+    for (size_t m = 0; m < before.meshes.size(); ++m) {
+      ASSERT_EQ(before.meshes[m].primitives.size(), after.meshes[m].primitives.size());
+      for (size_t p = 0; p < before.meshes[m].primitives.size(); ++p) {
+        const Primitive& a = before.meshes[m].primitives[p];
+        const Primitive& b = after.meshes[m].primitives[p];
+        EXPECT_EQ(a.positions, b.positions) << name;
+        // (the reader normalizes normals again: within a float's last bits)
+        ASSERT_EQ(a.normals.size(), b.normals.size()) << name;
+        for (size_t v = 0; v < a.normals.size(); ++v) {
+          for (int k = 0; k < 3; ++k) ASSERT_NEAR(a.normals[v][k], b.normals[v][k], 1e-6f) << name << " vertex " << v;
+        }
+        EXPECT_EQ(a.texcoords, b.texcoords) << name;
+        EXPECT_EQ(a.indices, b.indices) << name;
+        ASSERT_EQ(a.weights.size(), b.weights.size()) << name;
+        for (size_t v = 0; v < a.weights.size(); ++v) {
+          for (int k = 0; k < 4; ++k) {
+            ASSERT_NEAR(a.weights[v][k], b.weights[v][k], 1e-6f) << name << " vertex " << v;
+            if (a.weights[v][k] > 0) ASSERT_EQ(a.joints[v][k], b.joints[v][k]) << name << " vertex " << v;
+          }
+        }
+      }
+    }
+  }
 }
 
 TEST_F(RoundTrip, StaticObj) {

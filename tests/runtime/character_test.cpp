@@ -205,6 +205,35 @@ LoadResult LoadBytes(const std::vector<uint8_t>& bytes) {
   return result;
 }
 
+// --compression none: the same character from plain accessors. Its vertices
+// are the source's, exactly and in order (Draco would quantize and reorder).
+TEST(Character, UncompressedFilesPlayAsTheImporterEvaluatesThem) {
+  const std::string& path = testing::UncompressedHumanoid();
+  ASSERT_FALSE(path.empty());
+  ExpectMatchesImporter(path);
+  PluginRegistry registry = PluginRegistry::Discover({testing::PluginDirectory()});
+  Reporter reporter;
+  StatusOr<Scene> source = ReadScene(registry, testing::HumanoidSource(), {}, reporter);
+  ASSERT_TRUE(source.ok()) << source.status().message();
+  std::vector<Float3> positions;
+  for (const Mesh& mesh : source->meshes) {
+    for (const Primitive& primitive : mesh.primitives) {
+      for (const auto& p : primitive.positions) positions.push_back({p[0], p[1], p[2]});
+    }
+  }
+  const Character character = Load(path);
+  ASSERT_EQ(character.mesh.vertices().size(), positions.size());
+  for (size_t v = 0; v < positions.size(); ++v) {
+    const auto& loaded = character.mesh.vertices()[v].position;
+    ASSERT_TRUE(loaded[0] == positions[v].x && loaded[1] == positions[v].y && loaded[2] == positions[v].z) << v;
+  }
+  const Character draco = Load(testing::CookedHumanoid());
+  EXPECT_EQ(character.skeleton.joint_count(), draco.skeleton.joint_count());
+  EXPECT_EQ(character.animations.size(), draco.animations.size());
+  EXPECT_EQ(character.mesh.indices().size(), draco.mesh.indices().size());
+  if (const std::optional<std::string> cesium = testing::UncompressedCesiumMan()) ExpectMatchesImporter(*cesium);
+}
+
 TEST(Character, RefusesTruncatedFiles) {
   const std::vector<uint8_t> bytes = Bytes(testing::CookedHumanoid());
   ASSERT_TRUE(LoadBytes(bytes).ok());
@@ -255,8 +284,8 @@ TEST(Character, RefusesFilesOutsideTheContract) {
                 "a bufferView past the BIN chunk");
   ExpectRefused([](Glb& g) { g.gltf["buffers"][0]["uri"] = "../../etc/passwd"; }, LoadStatus::kOutsideContract,
                 "an external buffer");
-  ExpectRefused([](Glb& g) { g.gltf["meshes"][0]["primitives"][0].erase("extensions"); }, LoadStatus::kOutsideContract,
-                "a primitive without Draco");
+  ExpectRefused([](Glb& g) { g.gltf["meshes"][0]["primitives"][0].erase("extensions"); }, LoadStatus::kBadData,
+                "a primitive without Draco whose accessors hold no data");
   ExpectRefused([](Glb& g) { g.gltf["animations"][0]["samplers"][0]["interpolation"] = "BEZIER"; }, LoadStatus::kBadData,
                 "an unknown interpolation");
   ExpectRefused([](Glb& g) { g.gltf.erase("animations"); }, LoadStatus::kOutsideContract, "no clip");

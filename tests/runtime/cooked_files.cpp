@@ -9,7 +9,7 @@
 namespace rigcook::testing {
 namespace {
 
-std::string Cook(const std::string& source, const std::string& name) {
+std::string Cook(const std::string& source, const std::string& name, const Options& writer_options = {}) {
   PluginRegistry registry = PluginRegistry::Discover({PluginDirectory()});
   Reporter reporter;
   StatusOr<Scene> scene = ReadScene(registry, source, {}, reporter);
@@ -18,7 +18,7 @@ std::string Cook(const std::string& source, const std::string& name) {
     return {};
   }
   const std::string output = OutputPath(name);
-  const Status written = WriteSceneAtomically(registry, *scene, output, {}, reporter);
+  const Status written = WriteSceneAtomically(registry, *scene, output, writer_options, reporter);
   if (!written.ok()) {
     ADD_FAILURE() << output << ": " << written.message();
     return {};
@@ -28,7 +28,7 @@ std::string Cook(const std::string& source, const std::string& name) {
 
 }  // namespace
 
-const std::string& CookedHumanoid() {
+const std::string& HumanoidSource() {
   static const std::string path = [] {
     procedural::HumanoidFilesOptions files;
     files.reference_meshing.cell_size_m = 0.03;
@@ -39,8 +39,27 @@ const std::string& CookedHumanoid() {
       ADD_FAILURE() << error;
       return std::string();
     }
-    return Cook(folder + "/reference.gltf", "humanoid_reference.glb");
+    return folder + "/reference.gltf";
   }();
+  return path;
+}
+
+const std::string& CookedHumanoid() {
+  static const std::string path = HumanoidSource().empty() ? std::string() : Cook(HumanoidSource(), "humanoid_reference.glb");
+  return path;
+}
+
+const std::string& UncompressedHumanoid() {
+  static const std::string path = HumanoidSource().empty()
+                                      ? std::string()
+                                      : Cook(HumanoidSource(), "humanoid_uncompressed.glb", {{"compression", "none"}});
+  return path;
+}
+
+std::optional<std::string> UncompressedCesiumMan() {
+  const std::optional<std::string> source = SharedAsset("khronos/cesium_man.gltf");
+  if (!source) return std::nullopt;
+  static const std::string path = Cook(*source, "cesium_man_uncompressed.glb", {{"compression", "none"}});
   return path;
 }
 

@@ -13,5 +13,10 @@ namespace rigcook::testing {
 const std::string& CookedHumanoid();
 // Path of cooked CesiumMan, or nullopt when ../shared is absent.
 std::optional<std::string> CookedCesiumMan();
+// The procedural humanoid's source (.gltf), and the same two characters written
+// with --compression none (plain accessors).
+const std::string& HumanoidSource();
+const std::string& UncompressedHumanoid();
+std::optional<std::string> UncompressedCesiumMan();
 
 }  // namespace rigcook::testing

@@ -81,6 +81,9 @@ struct CookOptions {
   bool force = false;     // cook even unchanged variants
   std::string cache_dir;  // shared content-addressed cache; empty: none
   std::map<std::string, std::string> reader_options;  // e.g. max_input_bytes
+  // Writer options over the manifest's (e.g. {"compression", "none"}); part of
+  // every variant's key.
+  std::map<std::string, std::string> writer_options;
   // A rigcook executable: each variant is then cooked by running its hermetic
   // command (CookPlan) in a process of its own, so that even a crash stays
   // with its variant. Empty: in this process's threads, sharing one read of
@@ -102,6 +105,6 @@ StatusOr<CookSummary> CookManifest(PluginRegistry& registry, const std::string& 
 // declared inputs and outputs and its key, as JSON, for a distributed build
 // executor to schedule.
 StatusOr<std::string> CookPlan(PluginRegistry& registry, const std::string& manifest_path, const std::string& cli_path,
-                               Reporter& reporter);
+                               Reporter& reporter, const std::map<std::string, std::string>& writer_options = {});
 
 }  // namespace rigcook

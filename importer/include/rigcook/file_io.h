@@ -34,4 +34,8 @@ Status WriteFileAtomically(const std::string& path, const void* data, size_t siz
 std::string ParentFolder(const std::string& path);
 std::string LowercaseExtension(const std::string& path);
 
+// True when path, after resolving "." and symbolic links as far as they exist,
+// lies inside folder.
+bool IsInsideFolder(const std::string& path, const std::string& folder);
+
 }  // namespace rigcook

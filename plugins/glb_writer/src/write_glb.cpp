@@ -21,9 +21,12 @@ using Json = nlohmann::json;
 
 constexpr const char* kDracoExtension = "KHR_draco_mesh_compression";
 constexpr int kFloat = 5126;
+constexpr int kUnsignedByte = 5121;
 constexpr int kShort = 5122;
 constexpr int kUnsignedShort = 5123;
 constexpr int kUnsignedInt = 5125;
+constexpr int kArrayBuffer = 34962;
+constexpr int kElementArrayBuffer = 34963;
 
 // Each float as the double nearest its shortest decimal form, so that the JSON
 // spells "0.1" rather than the float's exact binary value (0.100000001490116):
@@ -59,9 +62,11 @@ void CollectExtensionNames(const Json& json, std::set<std::string>* names) {
 // The BIN chunk and the bufferViews into it, each 4-byte aligned.
 class BinaryBuilder {
  public:
-  int AddView(const void* data, size_t size) {
+  // target: 0, or the GPU buffer kind (vertex attributes or indices).
+  int AddView(const void* data, size_t size, int target = 0) {
     while (bin_.size() % 4 != 0) bin_.push_back(0);
     Json view = {{"buffer", 0}, {"byteOffset", bin_.size()}, {"byteLength", size}};
+    if (target != 0) view["target"] = target;
     const auto* bytes = static_cast<const uint8_t*>(data);
     bin_.insert(bin_.end(), bytes, bytes + size);
     views_.push_back(std::move(view));
@@ -78,9 +83,9 @@ class BinaryBuilder {
 
 class GlbBuilder {
  public:
-  GlbBuilder(const Scene& scene, const QuantizationBits& bits, const DracoSpeed& speed,
+  GlbBuilder(const Scene& scene, bool draco, const QuantizationBits& bits, const DracoSpeed& speed,
              const ClipOptions& clip_options, plugin::Host& host)
-      : scene_(scene), bits_(bits), speed_(speed), clip_options_(clip_options), host_(host) {}
+      : scene_(scene), draco_(draco), bits_(bits), speed_(speed), clip_options_(clip_options), host_(host) {}
 
   StatusOr<std::vector<uint8_t>> Build() {
     root_["asset"] = {{"version", "2.0"}, {"generator", std::string("rigcook ") + RIGCOOK_VERSION}};
@@ -91,9 +96,11 @@ class GlbBuilder {
     RIGCOOK_RETURN_IF_ERROR(WriteMaterials());
     WriteImages();
     std::set<std::string> used = extensions_used_;
-    used.insert(kDracoExtension);
-    root_["extensionsUsed"] = Json(std::vector<std::string>(used.begin(), used.end()));
-    root_["extensionsRequired"] = Json::array({kDracoExtension});
+    if (draco_ && !scene_.meshes.empty()) {
+      used.insert(kDracoExtension);
+      root_["extensionsRequired"] = Json::array({kDracoExtension});
+    }
+    if (!used.empty()) root_["extensionsUsed"] = Json(std::vector<std::string>(used.begin(), used.end()));
     if (!accessors_.empty()) root_["accessors"] = accessors_;
     if (!binary_.views().empty()) root_["bufferViews"] = binary_.views();
     if (!binary_.bin().empty()) root_["buffers"] = Json::array({{{"byteLength", binary_.bin().size()}}});
@@ -166,6 +173,10 @@ class GlbBuilder {
       Json primitives = Json::array();
       for (size_t p = 0; p < mesh.primitives.size(); ++p) {
         const std::string object = "mesh " + std::to_string(m) + " primitive " + std::to_string(p);
+        if (!draco_) {
+          primitives.push_back(PlainPrimitiveJson(mesh.primitives[p], joint_counts[m]));
+          continue;
+        }
         RIGCOOK_ASSIGN_OR_RETURN(
             EncodedPrimitive encoded,
             EncodePrimitive(mesh.primitives[p], joint_counts[m], bits_, speed_, object));
@@ -208,6 +219,71 @@ class GlbBuilder {
                  {{kDracoExtension,
                    {{"bufferView", binary_.AddView(encoded.bytes.data(), encoded.bytes.size())},
                     {"attributes", std::move(draco_attributes)}}}}}};
+    if (primitive.material >= 0) out["material"] = primitive.material;
+    return out;
+  }
+
+  // A vertex-attribute accessor over a view of its own.
+  template <typename T>
+  int AddVertexAccessor(const std::vector<T>& values, int component_type, const char* type, int target = kArrayBuffer,
+                        bool normalized = false) {
+    Json accessor = {{"bufferView", binary_.AddView(values.data(), values.size() * sizeof(values[0]), target)},
+                     {"componentType", component_type},
+                     {"count", values.size()},
+                     {"type", type}};
+    if (normalized) accessor["normalized"] = true;
+    return AddAccessor(std::move(accessor));
+  }
+
+  // The primitive as plain accessors (--compression none): floats for
+  // positions, normals, texture coordinates and weights (renormalized), the
+  // smallest unsigned type for joints and indices, a view per attribute.
+  Json PlainPrimitiveJson(const Primitive& primitive, size_t joint_count) {
+    Json attributes = Json::object();
+    Float3 low = primitive.positions.front(), high = low;
+    for (const Float3& p : primitive.positions) {
+      for (int k = 0; k < 3; ++k) {
+        low[k] = std::min(low[k], p[k]);
+        high[k] = std::max(high[k], p[k]);
+      }
+    }
+    attributes["POSITION"] = AddVertexAccessor(primitive.positions, kFloat, "VEC3");
+    accessors_.back()["min"] = FloatArray(low.data(), 3);
+    accessors_.back()["max"] = FloatArray(high.data(), 3);
+    if (!primitive.normals.empty()) attributes["NORMAL"] = AddVertexAccessor(primitive.normals, kFloat, "VEC3");
+    if (!primitive.texcoords.empty()) attributes["TEXCOORD_0"] = AddVertexAccessor(primitive.texcoords, kFloat, "VEC2");
+    if (primitive.skinned()) {
+      // Slots without weight name joint 0, as the validator expects.
+      std::vector<Float4> weights(primitive.vertex_count());
+      std::vector<Joints4> joints(primitive.vertex_count());
+      for (size_t v = 0; v < weights.size(); ++v) {
+        double total = 0;
+        for (int k = 0; k < 4; ++k) total += std::max(0.0f, primitive.weights[v][k]);
+        for (int k = 0; k < 4; ++k) {
+          const float w = std::max(0.0f, primitive.weights[v][k]);
+          weights[v][k] = total > 0 ? static_cast<float>(w / total) : (k == 0 ? 1.0f : 0.0f);
+          joints[v][k] = weights[v][k] > 0 ? primitive.joints[v][k] : 0;
+        }
+      }
+      if (joint_count <= 256) {
+        std::vector<std::array<uint8_t, 4>> bytes(joints.size());
+        for (size_t v = 0; v < joints.size(); ++v) {
+          for (int k = 0; k < 4; ++k) bytes[v][k] = static_cast<uint8_t>(joints[v][k]);
+        }
+        attributes["JOINTS_0"] = AddVertexAccessor(bytes, kUnsignedByte, "VEC4");
+      } else {
+        attributes["JOINTS_0"] = AddVertexAccessor(joints, kUnsignedShort, "VEC4");
+      }
+      attributes["WEIGHTS_0"] = AddVertexAccessor(weights, kFloat, "VEC4");
+    }
+    int indices = 0;
+    if (primitive.vertex_count() <= 65535) {
+      const std::vector<uint16_t> shorts(primitive.indices.begin(), primitive.indices.end());
+      indices = AddVertexAccessor(shorts, kUnsignedShort, "SCALAR", kElementArrayBuffer);
+    } else {
+      indices = AddVertexAccessor(primitive.indices, kUnsignedInt, "SCALAR", kElementArrayBuffer);
+    }
+    Json out = {{"attributes", std::move(attributes)}, {"indices", indices}, {"mode", 4}};
     if (primitive.material >= 0) out["material"] = primitive.material;
     return out;
   }
@@ -330,6 +406,7 @@ class GlbBuilder {
   }
 
   const Scene& scene_;
+  const bool draco_;
   const QuantizationBits bits_;
   const DracoSpeed speed_;
   const ClipOptions clip_options_;
@@ -360,7 +437,12 @@ StatusOr<std::vector<uint8_t>> EncodeGlb(const Scene& scene, const plugin::Optio
                            plugin::NumberOption(options, "clips.max_error", clip_options.max_error, 0.0, 0.1));
   DracoSpeed speed;
   RIGCOOK_ASSIGN_OR_RETURN(speed.decoding, plugin::IntegerOption(options, "draco.decode_speed", 0, 0, 10));
-  return GlbBuilder(scene, bits, speed, clip_options, host).Build();
+  const auto compression = options.find("compression");
+  const std::string method = compression == options.end() ? "draco" : compression->second;
+  if (method != "draco" && method != "none") {
+    return InvalidArgument("writer option compression: \"" + method + "\" is not draco or none");
+  }
+  return GlbBuilder(scene, method == "draco", bits, speed, clip_options, host).Build();
 }
 
 Status WriteGlb(const Scene& scene, const std::string& path, const plugin::Options& options,

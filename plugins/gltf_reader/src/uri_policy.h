@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "rigcook/file_io.h"  // IsInsideFolder
 #include "rigcook/status.h"
 
 namespace rigcook::gltf {
@@ -18,9 +19,5 @@ StatusOr<std::string> PercentDecode(const std::string& uri);
 // inside asset_folder. object names the referrer ("buffer 0") in messages.
 StatusOr<std::string> ResolveExternalUri(const std::string& uri, const std::string& asset_folder,
                                          const std::string& file, const std::string& object);
-
-// True when path, after resolving "." and symbolic links as far as they exist,
-// lies inside folder.
-bool IsInsideFolder(const std::string& path, const std::string& folder);
 
 }  // namespace rigcook::gltf

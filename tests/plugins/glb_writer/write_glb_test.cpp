@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include <draco/compression/decode.h>
@@ -179,6 +180,85 @@ TEST(EncodeGlb, DecodeSpeedIsAnOption) {
   plugin::Host host(nullptr);
   EXPECT_FALSE(EncodeGlb(scene, {{"draco.decode_speed", "11"}}, host).ok());
   EXPECT_FALSE(EncodeGlb(scene, {{"draco.decode_speed", "fast"}}, host).ok());
+}
+
+// Reads accessor `index` of a GLB's JSON and BIN as raw bytes, checking bounds.
+std::vector<uint8_t> AccessorBytes(const json& document, const GlbChunks& chunks, int index, size_t element_bytes) {
+  const json& accessor = document["accessors"][index];
+  const json& view = document["bufferViews"][accessor["bufferView"].get<int>()];
+  const size_t offset = view["byteOffset"].get<size_t>() + accessor.value("byteOffset", size_t{0});
+  const size_t size = accessor["count"].get<size_t>() * element_bytes;
+  EXPECT_LE(offset + size, chunks.bin_size);
+  EXPECT_LE(size, view["byteLength"].get<size_t>());
+  if (offset + size > chunks.bin_size) return {};
+  return std::vector<uint8_t>(chunks.bin + offset, chunks.bin + offset + size);
+}
+
+TEST(EncodeGlb, CompressionNoneWritesPlainAccessorsHoldingTheSceneExactly) {
+  const Scene scene = MakeSkinnedStrip(30);
+  const Primitive& source = scene.meshes[0].primitives[0];
+  const std::vector<uint8_t> glb = Encode(scene, {{"compression", "none"}});
+  StatusOr<GlbChunks> chunks = ParseGlb(glb.data(), glb.size(), "strip.glb");
+  ASSERT_TRUE(chunks.ok());
+  const json document = json::parse(chunks->json, chunks->json + chunks->json_size);
+  EXPECT_FALSE(document.contains("extensionsRequired"));
+  EXPECT_FALSE(document.contains("extensionsUsed"));
+  const json& primitive = document["meshes"][0]["primitives"][0];
+  EXPECT_FALSE(primitive.contains("extensions"));
+  const json& attributes = primitive["attributes"];
+  for (const char* semantic : {"POSITION", "NORMAL", "TEXCOORD_0", "JOINTS_0", "WEIGHTS_0"}) {
+    ASSERT_TRUE(attributes.contains(semantic)) << semantic;
+    const json& accessor = document["accessors"][attributes[semantic].get<int>()];
+    EXPECT_EQ(accessor["count"], source.vertex_count()) << semantic;
+    EXPECT_EQ(document["bufferViews"][accessor["bufferView"].get<int>()]["target"], 34962) << semantic;
+  }
+  // Positions and texture coordinates exactly as given.
+  const std::vector<uint8_t> positions = AccessorBytes(document, *chunks, attributes["POSITION"], 12);
+  ASSERT_EQ(positions.size(), source.vertex_count() * 12);
+  EXPECT_EQ(std::memcmp(positions.data(), source.positions.data(), positions.size()), 0);
+  const std::vector<uint8_t> texcoords = AccessorBytes(document, *chunks, attributes["TEXCOORD_0"], 8);
+  ASSERT_EQ(texcoords.size(), source.vertex_count() * 8);
+  EXPECT_EQ(std::memcmp(texcoords.data(), source.texcoords.data(), texcoords.size()), 0);
+  // Three joints: bytes; weights sum to 1; a slot without weight names joint 0.
+  EXPECT_EQ(document["accessors"][attributes["JOINTS_0"].get<int>()]["componentType"], 5121);
+  const std::vector<uint8_t> joints = AccessorBytes(document, *chunks, attributes["JOINTS_0"], 4);
+  const std::vector<uint8_t> weights = AccessorBytes(document, *chunks, attributes["WEIGHTS_0"], 16);
+  ASSERT_EQ(joints.size(), source.vertex_count() * 4);
+  ASSERT_EQ(weights.size(), source.vertex_count() * 16);
+  for (size_t v = 0; v < source.vertex_count(); ++v) {
+    float w[4];
+    std::memcpy(w, &weights[16 * v], 16);
+    float sum = 0;
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_NEAR(w[k], source.weights[v][k], 1e-6f) << v;
+      EXPECT_EQ(joints[4 * v + k], w[k] > 0 ? source.joints[v][k] : 0) << v;
+      sum += w[k];
+    }
+    EXPECT_NEAR(sum, 1.0f, 1e-6f) << v;
+  }
+  // Indices as given, as unsigned shorts in an index view.
+  const json& indices = document["accessors"][primitive["indices"].get<int>()];
+  EXPECT_EQ(indices["componentType"], 5123);
+  EXPECT_EQ(document["bufferViews"][indices["bufferView"].get<int>()]["target"], 34963);
+  const std::vector<uint8_t> index_bytes = AccessorBytes(document, *chunks, primitive["indices"], 2);
+  ASSERT_EQ(index_bytes.size(), source.indices.size() * 2);
+  for (size_t i = 0; i < source.indices.size(); ++i) {
+    uint16_t value;
+    std::memcpy(&value, &index_bytes[2 * i], 2);
+    EXPECT_EQ(value, source.indices[i]) << i;
+  }
+  // The same clip as the Draco file writes, and a file that validates.
+  EXPECT_EQ(document["animations"], [&] {
+    const std::vector<uint8_t> draco = Encode(scene);
+    StatusOr<GlbChunks> draco_chunks = ParseGlb(draco.data(), draco.size(), "strip.glb");
+    return json::parse(draco_chunks->json, draco_chunks->json + draco_chunks->json_size)["animations"];
+  }());
+  plugin::Host host(nullptr);
+  ASSERT_TRUE(WriteGlb(scene, testing::OutputPath("strip_uncompressed.glb"), {{"compression", "none"}}, host).ok());
+  EXPECT_EQ(Encode(scene, {{"compression", "none"}}), glb);
+  StatusOr<std::vector<uint8_t>> bad = EncodeGlb(scene, {{"compression", "zip"}}, host);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("compression"), std::string::npos);
 }
 
 TEST(EncodeGlb, RefusesAnInvalidScene) {
