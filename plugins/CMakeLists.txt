@@ -2,5 +2,6 @@
 # logic (tested directly by tests/plugins/<name>) and a module with the C entry.
 add_subdirectory(gltf_reader)
 add_subdirectory(obj_reader)
+add_subdirectory(assimp_reader)
 add_subdirectory(glb_writer)
 add_subdirectory(rig_clone)

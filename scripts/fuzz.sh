@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Fuzzes every parser of untrusted bytes with libFuzzer (clang, ASan + UBSan):
-# the glTF/GLB reader, the OBJ reader, landmarks files, cook manifests and the
-# runtime's cooked-file loader. Builds them in build-fuzz/, seeds each from
-# the files the tests and the sample build wrote (build/), runs each for
-# SECONDS (default 30), and prints executions and crashes per target.
+# the glTF/GLB reader, the OBJ reader, the Assimp reader, landmarks files, cook
+# manifests and the runtime's cooked-file loader. Builds them in build-fuzz/,
+# seeds each from the files the tests and the sample build wrote (build/; the
+# Assimp reader from Debian's assimp-testmodels), runs each for SECONDS
+# (default 30), and prints executions and crashes per target.
 #   scripts/fuzz.sh [SECONDS]
 # Exit status is non-zero when a target crashed, leaked, ran out of memory or
 # took longer than the timeout (20 s) on one input; its input is kept in
@@ -28,7 +29,7 @@ cmake --build build-fuzz -j"${jobs}" --target rigcook_fuzzers >/dev/null
 # few small hand-written documents.
 seed_dir="build-fuzz/seeds"
 rm -rf "${seed_dir}"
-mkdir -p "${seed_dir}"/{fuzz_gltf_reader,fuzz_obj_reader,fuzz_landmarks,fuzz_manifest,fuzz_runtime_loader}
+mkdir -p "${seed_dir}"/{fuzz_gltf_reader,fuzz_obj_reader,fuzz_assimp_reader,fuzz_landmarks,fuzz_manifest,fuzz_runtime_loader}
 copy_seeds() {  # target, then find arguments
   local target="$1" count=0 file
   shift
@@ -45,11 +46,24 @@ copy_seeds fuzz_obj_reader -type f -name '*.obj'
 copy_seeds fuzz_landmarks -type f -name '*.landmarks.json'
 copy_seeds fuzz_manifest -type f -name 'manifest.json'
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' >"${seed_dir}/fuzz_obj_reader/triangle.obj"
+# The Assimp reader: the collection's small model files, when it is installed.
+count=0
+while IFS= read -r -d '' file; do
+  case "${file,,}" in
+    *.fbx|*.dae|*.x|*.blend|*.3ds|*.b3d|*.ms3d|*.smd|*.md5mesh|*.ply|*.stl|*.off|*.ase|*.lwo|*.ac|*.ogex|*.obj) ;;
+    *) continue ;;
+  esac
+  [[ $(stat -c %s "${file}") -le 262144 ]] || continue
+  cp "${file}" "${seed_dir}/fuzz_assimp_reader/seed_${count}"
+  count=$((count + 1))
+  [[ ${count} -lt 200 ]] || break
+done < <(find /usr/share/assimp/models -type f -print0 2>/dev/null | sort -z)
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' >"${seed_dir}/fuzz_assimp_reader/triangle.off"
 printf '{"landmarks": [{"name": "a", "position": [0, 1, 2]}], "cuts": [["a", "a"]]}' >"${seed_dir}/fuzz_landmarks/small.json"
 printf '{"reference": {"asset": "r.glb"}, "variants": [{"name": "v", "asset": "v.obj"}], "output_dir": "out", "options": {"draco": {"position_bits": 12}}}' \
   >"${seed_dir}/fuzz_manifest/small.json"
 
-targets=(fuzz_gltf_reader fuzz_obj_reader fuzz_landmarks fuzz_manifest fuzz_runtime_loader)
+targets=(fuzz_gltf_reader fuzz_obj_reader fuzz_assimp_reader fuzz_landmarks fuzz_manifest fuzz_runtime_loader)
 crashed=0
 printf '%-22s %12s %10s %8s %6s\n' target executions "exec/s" crashes slow
 for target in "${targets[@]}"; do

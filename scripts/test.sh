@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Builds (scripts/build.sh), runs every test with ctest, then validates every
-# .glb and .gltf file the tests wrote under build/test-output with the Khronos
+# .glb and .gltf file the tests wrote under build/test-output (with the
+# outputs of converting every model of Debian's assimp-testmodels,
+# scripts/check_collection.sh) with the Khronos
 # glTF-Validator (scripts/validate_gltf.mjs) and loads and plays every skinned
 # .glb in three.js in headless Chromium (scripts/check_threejs.mjs). Folders
 # named "scratch" hold deliberately broken files and are not checked. Last, a
@@ -161,6 +163,20 @@ play_cooked_files_in_threejs() {
   fi
 }
 
+# Every model of Debian's assimp-testmodels through `rigcook convert`: each
+# converts or is refused with one error line, never a crash or a hang. The
+# outputs land in the test output, so the next steps validate and play them.
+convert_the_collection() {
+  local status=0
+  bash scripts/check_collection.sh "${test_output_dir}/assimp_collection" || status=$?
+  if [[ ${status} -eq 0 ]]; then
+    passed=$((passed + 1))
+  else
+    echo "test.sh: error: a file of the collection broke the convert contract (exit status ${status})" >&2
+    failed=$((failed + 1))
+  fi
+}
+
 run_fuzzers() {
   local seconds="${RIGCOOK_FUZZ_SECONDS:-15}"
   if [[ "${seconds}" == "0" ]]; then
@@ -172,7 +188,7 @@ run_fuzzers() {
   output="$(bash scripts/fuzz.sh "${seconds}" 2>&1)" || status=$?
   printf '%s\n' "${output}"
   local clean
-  clean="$(grep -cE '^fuzz_[a-z_]+ +[0-9]+ +[0-9]+ +0$' <<<"${output}" || true)"
+  clean="$(grep -cE '^fuzz_[a-z_]+ +[0-9]+ +[0-9]+ +0 +[0-9]+$' <<<"${output}" || true)"
   passed=$(( passed + clean ))
   if [[ ${status} -ne 0 ]]; then
     echo "test.sh: error: fuzzing found a crash or could not run (exit status ${status})" >&2
@@ -186,6 +202,7 @@ run_fuzzers() {
 }
 run_build
 run_ctest
+convert_the_collection
 validate_written_files
 play_cooked_files_in_threejs
 run_fuzzers

@@ -168,6 +168,19 @@ LoadedPlugin::~LoadedPlugin() {
   if (handle_ != nullptr) dlclose(handle_);
 }
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define RIGCOOK_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define RIGCOOK_SANITIZED 1
+#endif
+#endif
+#ifdef RIGCOOK_SANITIZED
+constexpr int kDeepBind = 0;
+#else
+constexpr int kDeepBind = RTLD_DEEPBIND;
+#endif
+
 StatusOr<std::unique_ptr<LoadedPlugin>> LoadPlugin(const PluginManifest& manifest) {
   const std::string& path = manifest.library_path;
   if (manifest.abi_version != RIGCOOK_PLUGIN_ABI_VERSION) {
@@ -178,7 +191,11 @@ StatusOr<std::unique_ptr<LoadedPlugin>> LoadPlugin(const PluginManifest& manifes
   }
   // RTLD_NODELETE: a plugin may start worker threads (Embree's TBB pool does)
   // that outlive the call; unmapping its code under them would crash at exit.
-  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+  // RTLD_DEEPBIND: a plugin calls the libraries it was linked with even when
+  // the host has loaded another library defining the same symbols (Debian's
+  // libdraco exports its own tinygltf, which the glTF reader must not call).
+  // The sanitizers' runtimes refuse it; their builds do without.
+  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE | kDeepBind);
   if (handle == nullptr) {
     const char* reason = dlerror();
     return IoError(path, std::string("cannot load plugin library: ") + (reason ? reason : "unknown"));

@@ -1,7 +1,9 @@
-# GLB writer: every primitive Draco-compressed (KHR_draco_mesh_compression).
+# GLB writer: every primitive Draco-compressed (KHR_draco_mesh_compression), or
+# plain accessors with the option compression=none.
 add_library(rigcook_glb_writer_core STATIC
   src/compact_clips.cpp
   src/draco_encode.cpp
+  src/sanitize_materials.cpp
   src/write_glb.cpp)
 target_include_directories(rigcook_glb_writer_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_compile_definitions(rigcook_glb_writer_core PRIVATE RIGCOOK_VERSION="${PROJECT_VERSION}")

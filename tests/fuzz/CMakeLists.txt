@@ -13,6 +13,8 @@ endfunction()
 add_custom_target(rigcook_fuzzers)
 rigcook_add_fuzzer(fuzz_gltf_reader SOURCES fuzz_gltf_reader.cpp LIBRARIES rigcook_gltf_reader_core)
 rigcook_add_fuzzer(fuzz_obj_reader SOURCES fuzz_obj_reader.cpp LIBRARIES rigcook_obj_reader_core)
+rigcook_add_fuzzer(fuzz_assimp_reader SOURCES fuzz_assimp_reader.cpp LIBRARIES rigcook_assimp_reader_core)
+add_dependencies(fuzz_assimp_reader rigcook_assimp_import)
 rigcook_add_fuzzer(fuzz_landmarks
   SOURCES fuzz_landmarks.cpp "${PROJECT_SOURCE_DIR}/plugins/rig_clone/src/landmarks.cpp"
   LIBRARIES rigcook_scene Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include <nlohmann/json.hpp>
@@ -65,6 +66,19 @@ TEST(Cli, ConvertsWithoutDracoOnRequest) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.standard_error.find("--compression"), std::string::npos) << bad.standard_error;
   EXPECT_FALSE(FileExists(refused));
+}
+
+// A host that has loaded Debian's libdraco globally (an engine linking Draco
+// or Assimp) exports that library's own tinygltf: the glTF reader plugin must
+// still call the tinygltf it was built with.
+TEST(Cli, ReadsGltfWhenTheHostHasLoadedAnotherTinygltf) {
+  const char* draco = "/usr/lib/x86_64-linux-gnu/libdraco.so.7";
+  if (!std::filesystem::exists(draco)) GTEST_SKIP() << draco << " is absent: skipping";
+  const std::string input = WriteGltf("preloaded.gltf", SingleTriangleGltf());
+  const CommandResult inspect = RunProgram(
+      "/usr/bin/env", ShellQuote("LD_PRELOAD=" + std::string(draco)) + " " + ShellQuote(CliPath()) + " inspect " + ShellQuote(input));
+  EXPECT_EQ(inspect.exit_code, 0) << inspect.standard_error;
+  EXPECT_NE(inspect.standard_output.find("1 triangles"), std::string::npos) << inspect.standard_output;
 }
 
 TEST(Cli, VersionHelpAndUsage) {

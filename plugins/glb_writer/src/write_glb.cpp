@@ -11,6 +11,7 @@
 
 #include "compact_clips.h"
 #include "draco_encode.h"
+#include "sanitize_materials.h"
 #include "rigcook/file_io.h"
 #include "rigcook/glb_container.h"
 
@@ -89,11 +90,13 @@ class GlbBuilder {
 
   StatusOr<std::vector<uint8_t>> Build() {
     root_["asset"] = {{"version", "2.0"}, {"generator", std::string("rigcook ") + RIGCOOK_VERSION}};
+    materials_ = SanitizeMaterials(scene_);
+    for (const auto& [object, what] : materials_.repairs) host_.Warn(scene_.source.path, object, what);
     WriteNodes();
     RIGCOOK_RETURN_IF_ERROR(WriteMeshes());
     WriteSkins();
     RIGCOOK_RETURN_IF_ERROR(WriteAnimations());
-    RIGCOOK_RETURN_IF_ERROR(WriteMaterials());
+    WriteMaterials();
     WriteImages();
     std::set<std::string> used = extensions_used_;
     if (draco_ && !scene_.meshes.empty()) {
@@ -143,14 +146,27 @@ class GlbBuilder {
       if (node.skin >= 0) out["skin"] = node.skin;
       nodes.push_back(std::move(out));
     }
-    if (!nodes.empty()) root_["nodes"] = std::move(nodes);
     Json roots = Json(scene_.roots);
     if (scene_.roots.empty()) {
       for (size_t i = 0; i < scene_.nodes.size(); ++i) {
         if (scene_.nodes[i].parent == -1) roots.push_back(i);
       }
     }
-    root_["scenes"] = Json::array({{{"nodes", roots}}});
+    // A mesh no node draws gets a root node of its own (glTF draws nothing else).
+    std::vector<bool> drawn(scene_.meshes.size(), false);
+    for (const Node& node : scene_.nodes) {
+      if (node.mesh >= 0) drawn[static_cast<size_t>(node.mesh)] = true;
+    }
+    for (size_t m = 0; m < scene_.meshes.size(); ++m) {
+      if (drawn[m]) continue;
+      host_.Warn(scene_.source.path, "mesh " + std::to_string(m), "is drawn by no node; given a root node");
+      roots.push_back(nodes.size());
+      nodes.push_back({{"mesh", m}});
+    }
+    if (!nodes.empty()) root_["nodes"] = std::move(nodes);
+    Json scene = Json::object();
+    if (!roots.empty()) scene["nodes"] = roots;
+    root_["scenes"] = Json::array({scene});
     root_["scene"] = 0;
   }
 
@@ -219,8 +235,15 @@ class GlbBuilder {
                  {{kDracoExtension,
                    {{"bufferView", binary_.AddView(encoded.bytes.data(), encoded.bytes.size())},
                     {"attributes", std::move(draco_attributes)}}}}}};
-    if (primitive.material >= 0) out["material"] = primitive.material;
+    if (primitive.material >= 0) out["material"] = MaterialOf(primitive);
     return out;
+  }
+
+  // The primitive's material, or its copy without textures when the primitive
+  // has no texture coordinates.
+  int MaterialOf(const Primitive& primitive) const {
+    const size_t material = static_cast<size_t>(primitive.material);
+    return primitive.texcoords.empty() ? materials_.untextured[material] : primitive.material;
   }
 
   // A vertex-attribute accessor over a view of its own.
@@ -284,7 +307,7 @@ class GlbBuilder {
       indices = AddVertexAccessor(primitive.indices, kUnsignedInt, "SCALAR", kElementArrayBuffer);
     }
     Json out = {{"attributes", std::move(attributes)}, {"indices", indices}, {"mode", 4}};
-    if (primitive.material >= 0) out["material"] = primitive.material;
+    if (primitive.material >= 0) out["material"] = MaterialOf(primitive);
     return out;
   }
 
@@ -374,24 +397,13 @@ class GlbBuilder {
     return Status::Ok();
   }
 
-  Status WriteMaterials() {
-    auto copy = [&](const char* key, const auto& items, auto&& json_of) -> Status {
-      Json array = Json::array();
-      for (size_t i = 0; i < items.size(); ++i) {
-        Json value = Json::parse(json_of(items[i]), nullptr, false);
-        if (value.is_discarded() || !value.is_object()) {
-          return InvalidInput(scene_.source.path, std::string(key) + " " + std::to_string(i),
-                              "JSON is not an object");
-        }
-        CollectExtensionNames(value, &extensions_used_);
-        array.push_back(std::move(value));
-      }
-      if (!array.empty()) root_[key] = std::move(array);
-      return Status::Ok();
-    };
-    RIGCOOK_RETURN_IF_ERROR(copy("materials", scene_.materials, [](const Material& m) { return m.json; }));
-    RIGCOOK_RETURN_IF_ERROR(copy("textures", scene_.textures, [](const Texture& t) { return t.json; }));
-    return copy("samplers", scene_.samplers, [](const Sampler& s) { return s.json; });
+  void WriteMaterials() {
+    for (const char* key : {"materials", "textures", "samplers"}) {
+      const Json& array = key[0] == 'm' ? materials_.materials : key[0] == 't' ? materials_.textures : materials_.samplers;
+      if (array.empty()) continue;
+      CollectExtensionNames(array, &extensions_used_);
+      root_[key] = array;
+    }
   }
 
   void WriteImages() {
@@ -415,6 +427,7 @@ class GlbBuilder {
   Json accessors_ = Json::array();
   BinaryBuilder binary_;
   std::set<std::string> extensions_used_;
+  SanitizedMaterials materials_;
 };
 
 StatusOr<QuantizationBits> ParseBits(const plugin::Options& options) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <algorithm>
 #include <random>
 
 #include <draco/compression/decode.h>
@@ -259,6 +260,78 @@ TEST(EncodeGlb, CompressionNoneWritesPlainAccessorsHoldingTheSceneExactly) {
   StatusOr<std::vector<uint8_t>> bad = EncodeGlb(scene, {{"compression", "zip"}}, host);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("compression"), std::string::npos);
+}
+
+// Materials as sources get them wrong: every output material is valid glTF,
+// with its textures only where the primitive has TEXCOORD_0.
+TEST(EncodeGlb, WritesValidMaterialsWhateverTheSourceSaid) {
+  Scene scene = MakeSkinnedStrip(4);
+  scene.images.push_back({"texture", "image/png", {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}});
+  scene.textures.push_back({"{\"source\": 0, \"sampler\": 7}"});
+  scene.samplers.push_back({"{\"magFilter\": 1234, \"wrapS\": 10497}"});
+  scene.materials.push_back({"good", R"({"name": "good", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0},
+      "baseColorFactor": [1, 0.5, 0.25, 1], "metallicFactor": 0.5}, "doubleSided": true,
+      "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 2}}})"});
+  scene.materials.push_back({"bad", R"({"name": 7, "pbrMetallicRoughness": {"baseColorFactor": [2, 0, 0],
+      "metallicRoughnessTexture": {"index": 0, "texCoord": 1}, "roughnessFactor": "rough"},
+      "normalTexture": {"scale": "big"}, "occlusionTexture": {"index": 5}, "alphaMode": "SOMETIMES",
+      "alphaCutoff": 0.5, "emissiveFactor": [1, 1], "extensions": {"KHR_materials_clearcoat":
+      {"clearcoatNormalTexture": {"index": 0}}, "broken": 3}, "unknown": true})"});
+  scene.materials.push_back({"not an object", "[1, 2]"});
+  Primitive second = scene.meshes[0].primitives[0];
+  second.texcoords.clear();
+  second.material = 0;  // textured material, no texture coordinates
+  scene.meshes[0].primitives[0].material = 1;
+  scene.meshes[0].primitives.push_back(second);
+  Primitive third = scene.meshes[0].primitives[0];
+  third.material = 2;
+  scene.meshes[0].primitives.push_back(third);
+  std::vector<std::string> warnings;
+  rc_host recorder = {RIGCOOK_PLUGIN_ABI_VERSION, &warnings,
+                      [](void* context, int32_t, const char*, const char* object, const char* message) {
+                        static_cast<std::vector<std::string>*>(context)->push_back(std::string(object) + ": " + message);
+                      }};
+  plugin::Host host(&recorder);
+  StatusOr<std::vector<uint8_t>> glb = EncodeGlb(scene, {}, host);
+  ASSERT_TRUE(glb.ok()) << glb.status().message();
+  StatusOr<GlbChunks> chunks = ParseGlb(glb->data(), glb->size(), "strip.glb");
+  ASSERT_TRUE(chunks.ok());
+  const json document = json::parse(chunks->json, chunks->json + chunks->json_size);
+  const json& materials = document["materials"];
+  ASSERT_EQ(materials.size(), 4u) << "three materials and the good one's copy without textures";
+  EXPECT_EQ(materials[0]["pbrMetallicRoughness"]["baseColorTexture"], json({{"index", 0}}));
+  EXPECT_EQ(materials[0]["extensions"], json::parse(R"({"KHR_materials_emissive_strength": {"emissiveStrength": 2}})"));
+  EXPECT_EQ(materials[1], json::parse(R"({"pbrMetallicRoughness": {}})")) << materials[1].dump();
+  EXPECT_EQ(materials[2], json::object());
+  EXPECT_FALSE(materials[3]["pbrMetallicRoughness"].contains("baseColorTexture"));
+  EXPECT_EQ(materials[3]["doubleSided"], true);
+  const json& primitives = document["meshes"][0]["primitives"];
+  EXPECT_EQ(primitives[0]["material"], 1);
+  EXPECT_EQ(primitives[1]["material"], 3);
+  EXPECT_EQ(primitives[2]["material"], 2);
+  EXPECT_EQ(document["textures"][0], json({{"source", 0}})) << "the sampler index was out of range";
+  EXPECT_EQ(document["samplers"][0], json({{"wrapS", 10497}}));
+  EXPECT_EQ(document["extensionsUsed"], json({"KHR_draco_mesh_compression", "KHR_materials_emissive_strength"}));
+  EXPECT_GE(warnings.size(), 10u);
+  EXPECT_NE(std::find(warnings.begin(), warnings.end(),
+                      "materials 1: metallicRoughnessTexture reads TEXCOORD_1, which is not written; dropped"),
+            warnings.end());
+  ASSERT_TRUE(WriteGlb(scene, testing::OutputPath("strip_repaired_materials.glb"), {}, host).ok());
+}
+
+TEST(EncodeGlb, GivesAMeshNoNodeDrawsARootNode) {
+  Scene scene = MakeSkinnedStrip(4);
+  scene.nodes[3].mesh = -1;
+  scene.nodes[3].skin = -1;
+  plugin::Host host(nullptr);
+  StatusOr<std::vector<uint8_t>> glb = EncodeGlb(scene, {}, host);
+  ASSERT_TRUE(glb.ok()) << glb.status().message();
+  StatusOr<GlbChunks> chunks = ParseGlb(glb->data(), glb->size(), "strip.glb");
+  ASSERT_TRUE(chunks.ok());
+  const json document = json::parse(chunks->json, chunks->json + chunks->json_size);
+  ASSERT_EQ(document["nodes"].size(), 5u);
+  EXPECT_EQ(document["nodes"][4], json({{"mesh", 0}}));
+  EXPECT_EQ(document["scenes"][0]["nodes"], json({0, 3, 4}));
 }
 
 TEST(EncodeGlb, RefusesAnInvalidScene) {

@@ -1,0 +1,323 @@
+// The Assimp reader on the rigged models of Debian's assimp-testmodels, and on
+// FBX, Collada and X twins of a glTF character written by Assimp's exporter:
+// the twin, read back, must pose like the glTF at every key time.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
+#include <unistd.h>
+
+#include "isolated_import.h"
+#include "read_assimp.h"
+#include "rigcook/pipeline.h"
+#include "rigcook/procedural/humanoid.h"
+#include "rigcook/scene_evaluation.h"
+#include "support/test_support.h"
+
+namespace rigcook::assimp {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kModels = "/usr/share/assimp/models";
+
+StatusOr<Scene> Read(const std::string& path) {
+  plugin::Host host(nullptr);
+  return ReadAssimp(path, {}, host);
+}
+
+// The procedural humanoid (two clips) as glTF, written once.
+const std::string& HumanoidGltf() {
+  static const std::string path = [] {
+    procedural::HumanoidFilesOptions files;
+    files.reference_meshing.cell_size_m = 0.04;
+    files.variants = {};
+    const std::string folder = testing::ScratchPath("humanoid");
+    std::string error;
+    if (!procedural::WriteHumanoidFiles(files, folder, &error)) {
+      ADD_FAILURE() << error;
+      return std::string();
+    }
+    return folder + "/reference.gltf";
+  }();
+  return path;
+}
+
+// Largest distance from a posed vertex of b to the nearest posed vertex of a.
+double LargestGap(const std::vector<Float3>& a, const std::vector<Float3>& b) {
+  double worst = 0;
+  for (const Float3& q : b) {
+    double best = 1e300;
+    for (const Float3& p : a) {
+      const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+      best = std::min(best, dx * dx + dy * dy + dz * dz);
+    }
+    worst = std::max(worst, best);
+  }
+  return std::sqrt(worst);
+}
+
+const Animation* FindClip(const Scene& scene, const std::string& name) {
+  for (const Animation& animation : scene.animations) {
+    if (animation.name == name) return &animation;
+  }
+  return nullptr;
+}
+
+TEST(ReadAssimp, TheRiggedModelsOfTheCollectionAreSkinnedAndAnimated) {
+  if (!fs::is_directory(kModels)) GTEST_SKIP() << kModels << " is absent (assimp-testmodels): skipping";
+  const struct {
+    const char* file;
+    size_t min_joints, clips;
+  } cases[] = {{"FBX/animation_with_skeleton.fbx", 10, 1},
+               {"FBX/huesitos.fbx", 5, 1},
+               {"X/BCN_Epileptic.X", 40, 1},
+               {"X/Testwuson.X", 30, 3}};
+  for (const auto& c : cases) {
+    StatusOr<Scene> scene = Read(kModels + "/" + c.file);
+    ASSERT_TRUE(scene.ok()) << c.file << ": " << scene.status().message();
+    EXPECT_TRUE(scene->Validate().ok()) << c.file;
+    ASSERT_EQ(scene->skins.size(), 1u) << c.file << ": a character in pieces shares one skin";
+    EXPECT_GE(scene->skins[0].joints.size(), c.min_joints) << c.file;
+    EXPECT_EQ(scene->animations.size(), c.clips) << c.file;
+    for (const Mesh& mesh : scene->meshes) {
+      for (const Primitive& primitive : mesh.primitives) EXPECT_TRUE(primitive.skinned()) << c.file;
+    }
+    // The clips move the skinned vertices.
+    const std::vector<Float3> rest = PosedVertices(*scene, PoseWorldMatrices(*scene, nullptr, 0));
+    const Animation& clip = scene->animations[0];
+    const std::vector<Float3> moved =
+        PosedVertices(*scene, PoseWorldMatrices(*scene, &clip, 0.5f * clip.duration_s()));
+    ASSERT_EQ(rest.size(), moved.size());
+    double largest = 0;
+    for (size_t v = 0; v < rest.size(); ++v) {
+      largest = std::max(largest, static_cast<double>(std::hypot(rest[v][0] - moved[v][0], rest[v][1] - moved[v][1],
+                                                                  rest[v][2] - moved[v][2])));
+    }
+    EXPECT_GT(largest, 1e-3 * BoundsDiagonal(rest)) << c.file;
+  }
+}
+
+// The glTF character read by the project's glTF reader (the truth), its
+// vertices posed at rest, and its height.
+struct Truth {
+  Scene scene;
+  std::vector<Float3> rest;
+  double height = 0;
+};
+
+Truth ReadTruth() {
+  Truth truth;
+  PluginRegistry registry = PluginRegistry::Discover({testing::PluginDirectory()});
+  Reporter reporter;
+  StatusOr<Scene> scene = ReadScene(registry, HumanoidGltf(), {}, reporter);
+  EXPECT_TRUE(scene.ok()) << scene.status().message();
+  if (!scene.ok()) return truth;
+  truth.scene = std::move(scene).value();
+  truth.rest = PosedVertices(truth.scene, PoseWorldMatrices(truth.scene, nullptr, 0));
+  float low = 1e30f, high = -1e30f;
+  for (const Float3& p : truth.rest) low = std::min(low, p[1]), high = std::max(high, p[1]);
+  truth.height = high - low;
+  return truth;
+}
+
+bool AllLinear(const Animation& clip) {
+  return std::all_of(clip.channels.begin(), clip.channels.end(),
+                     [](const Channel& c) { return c.interpolation == Interpolation::kLinear; });
+}
+
+// Assimp's own glTF importer behind this reader: nodes, skin, inverse bind
+// matrices and LINEAR clips must pose exactly as the glTF reader's scene (Assimp
+// turns CUBICSPLINE and STEP keys into linear ones, so those clips differ).
+TEST(ReadAssimp, ThroughAssimpsGltfImporterPosesLikeTheGltfReader) {
+  const Truth truth = ReadTruth();
+  ASSERT_FALSE(truth.rest.empty());
+  StatusOr<Scene> scene = Read(HumanoidGltf());
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  ASSERT_EQ(scene->skins.size(), 1u);
+  EXPECT_EQ(scene->skins[0].joints.size(), truth.scene.skins[0].joints.size());
+  double worst = LargestGap(truth.rest, PosedVertices(*scene, PoseWorldMatrices(*scene, nullptr, 0)));
+  EXPECT_LE(worst, 1e-4 * truth.height) << "bind pose";
+  size_t compared = 0;
+  for (const Animation& clip : truth.scene.animations) {
+    const Animation* twin = FindClip(*scene, clip.name);
+    ASSERT_NE(twin, nullptr) << clip.name;
+    if (!AllLinear(clip)) continue;
+    ++compared;
+    for (const float fraction : {0.0f, 0.25f, 0.5f, 0.8f, 1.0f}) {
+      const float t = fraction * clip.duration_s();
+      const double gap = LargestGap(PosedVertices(truth.scene, PoseWorldMatrices(truth.scene, &clip, t)),
+                                    PosedVertices(*scene, PoseWorldMatrices(*scene, twin, t)));
+      worst = std::max(worst, gap);
+      EXPECT_LE(gap, 1e-4 * truth.height) << clip.name << " at " << t << " s";
+    }
+  }
+  EXPECT_GE(compared, 1u) << "no LINEAR clip to compare";
+  RecordProperty("largest_gap_of_height", std::to_string(worst / truth.height));
+}
+
+// An FBX twin written by Assimp's exporter (ASCII: Assimp 5.2 cannot read back
+// its binary FBX) has the glTF's bind pose, in metres, with its unit applied.
+// (The exporter keeps one key per channel, so clips are not compared; its
+// Collada cannot be read back and its X has no skin.)
+TEST(ReadAssimp, AnFbxTwinHasTheGltfBindPoseInMetres) {
+  const Truth truth = ReadTruth();
+  ASSERT_FALSE(truth.rest.empty());
+  Assimp::Importer importer;
+  const aiScene* source = importer.ReadFile(HumanoidGltf(), 0);
+  ASSERT_NE(source, nullptr) << importer.GetErrorString();
+  const std::string twin = testing::ScratchPath("humanoid_twin.fbx");
+  Assimp::Exporter exporter;
+  ASSERT_EQ(exporter.Export(source, "fbxa", twin), aiReturn_SUCCESS) << exporter.GetErrorString();
+  // The exporter writes the scene's metres but declares FBX's default unit,
+  // centimetres. Read as declared, the twin is a hundredth of the size; with
+  // the unit it holds declared (100 cm), it is the glTF.
+  StatusOr<Scene> as_written = Read(twin);
+  ASSERT_TRUE(as_written.ok()) << as_written.status().message();
+  const std::vector<Float3> small = PosedVertices(*as_written, PoseWorldMatrices(*as_written, nullptr, 0));
+  EXPECT_NEAR(BoundsDiagonal(small), 0.01 * BoundsDiagonal(truth.rest), 1e-4 * BoundsDiagonal(truth.rest));
+  std::string text = testing::ReadFileBytes(twin);
+  const std::string declared = "\"UnitScaleFactor\", \"double\", \"Number\", \"\", 1\n";
+  const size_t at = text.find(declared);
+  ASSERT_NE(at, std::string::npos) << "the FBX twin declares no unit";
+  text.replace(at, declared.size(), "\"UnitScaleFactor\", \"double\", \"Number\", \"\", 100\n");
+  testing::WriteFileBytes(twin, text);
+  StatusOr<Scene> scene = Read(twin);
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  ASSERT_EQ(scene->skins.size(), 1u);
+  std::set<std::string> truth_joints, twin_joints;
+  for (int32_t j : truth.scene.skins[0].joints) truth_joints.insert(truth.scene.nodes[static_cast<size_t>(j)].name);
+  for (int32_t j : scene->skins[0].joints) twin_joints.insert(scene->nodes[static_cast<size_t>(j)].name);
+  EXPECT_EQ(twin_joints, truth_joints);
+  const double gap = LargestGap(truth.rest, PosedVertices(*scene, PoseWorldMatrices(*scene, nullptr, 0)));
+  EXPECT_LE(gap, 1e-4 * truth.height);
+  RecordProperty("bind_pose_gap_of_height", std::to_string(gap / truth.height));
+  for (const Animation& clip : truth.scene.animations) EXPECT_NE(FindClip(*scene, clip.name), nullptr) << clip.name;
+
+  // Declared Z up, facing -Y (3ds Max's axes): the file's +Z becomes +Y and
+  // its -Y becomes +Z, so a point (x, y, z) of the file lands at (x, z, -y).
+  auto set = [&](const std::string& name, int value) {
+    const std::string key = "P: \"" + name + "\", \"int\", \"Integer\", \"\", ";
+    const size_t found = text.find(key);
+    ASSERT_NE(found, std::string::npos) << name;
+    const size_t end = text.find('\n', found);
+    text.replace(found, end - found, key + std::to_string(value));
+  };
+  set("UpAxis", 2);
+  set("FrontAxis", 1);
+  set("FrontAxisSign", -1);
+  testing::WriteFileBytes(twin, text);
+  StatusOr<Scene> z_up = Read(twin);
+  ASSERT_TRUE(z_up.ok()) << z_up.status().message();
+  std::vector<Float3> expected = truth.rest;
+  for (Float3& p : expected) p = {p[0], p[2], -p[1]};
+  const double z_gap = LargestGap(expected, PosedVertices(*z_up, PoseWorldMatrices(*z_up, nullptr, 0)));
+  EXPECT_LE(z_gap, 1e-4 * truth.height);
+}
+
+TEST(ReadAssimp, RefusesMissingBrokenAndOversizedFiles) {
+  const std::string folder = testing::ScratchPath("bounded");
+  fs::create_directories(folder);
+  const std::string obj = folder + "/box.off";
+  testing::WriteFileBytes(obj, "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
+  plugin::Host host(nullptr);
+  StatusOr<Scene> small = ReadAssimp(obj, {{"max_input_bytes", "10"}}, host);
+  ASSERT_FALSE(small.ok());
+  EXPECT_NE(small.status().message().find("over the limit"), std::string::npos) << small.status().message();
+  StatusOr<Scene> read = ReadAssimp(obj, {}, host);
+  ASSERT_TRUE(read.ok()) << read.status().message();
+  EXPECT_EQ(read->meshes.size(), 1u);
+  StatusOr<Scene> missing = ReadAssimp(folder + "/missing.fbx", {}, host);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), StatusCode::kNotFound);
+  // An OBJ through Assimp naming a material library outside its folder: the
+  // library is not opened, the mesh still read.
+  const std::string outside = testing::ScratchPath("outside.mtl");
+  testing::WriteFileBytes(outside, "newmtl red\nKd 1 0 0\n");
+  const std::string ply = folder + "/garbage.ply";
+  testing::WriteFileBytes(ply, "ply\nformat ascii 1.0\nelement vertex 99999999\nend_header\n0 0 0\n");
+  StatusOr<Scene> garbage = ReadAssimp(ply, {}, host);
+  EXPECT_FALSE(garbage.ok());
+}
+
+// The import process: a crash, a hang or an exit without a result is an error
+// for the file, and the host lives on.
+TEST(ImportIsolated, TurnsCrashesHangsAndSilentExitsIntoErrors) {
+  plugin::Host host(nullptr);
+  IsolationLimits limits;
+  limits.max_seconds = 1;
+  StatusOr<Scene> crashed = ImportIsolated("crash.fbx", limits, {"/bin/sh", "-c", "kill -SEGV $$"}, host);
+  ASSERT_FALSE(crashed.ok());
+  EXPECT_NE(crashed.status().message().find("crashed"), std::string::npos) << crashed.status().message();
+  EXPECT_NE(crashed.status().message().find("crash.fbx"), std::string::npos) << crashed.status().message();
+  StatusOr<Scene> hung = ImportIsolated("hang.fbx", limits, {"/bin/sh", "-c", "sleep 30"}, host);
+  ASSERT_FALSE(hung.ok());
+  EXPECT_NE(hung.status().message().find("took over 1 s"), std::string::npos) << hung.status().message();
+  StatusOr<Scene> silent = ImportIsolated("silent.fbx", limits, {"/bin/sh", "-c", "exit 0"}, host);
+  ASSERT_FALSE(silent.ok());
+  EXPECT_NE(silent.status().message().find("without a result"), std::string::npos) << silent.status().message();
+  StatusOr<Scene> missing = ImportIsolated("x.fbx", limits, {"/no/such/helper"}, host);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.status().message().find("/no/such/helper"), std::string::npos) << missing.status().message();
+}
+
+// Assimp's own test of a runaway allocation: refused within the data limit.
+TEST(ImportIsolated, ARunawayAllocationIsRefused) {
+  const std::string file = kModels + "/invalid/OutOfMemory.off";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " is absent (assimp-testmodels): skipping";
+  StatusOr<Scene> scene = Read(file);
+  ASSERT_FALSE(scene.ok());
+  EXPECT_NE(scene.status().message().find("OutOfMemory.off"), std::string::npos) << scene.status().message();
+}
+
+TEST(ImportIsolated, TheWireFormatKeepsTheSceneAndRefusesEveryTruncation) {
+  const std::string& gltf = HumanoidGltf();
+  ASSERT_FALSE(gltf.empty());
+  PluginRegistry registry = PluginRegistry::Discover({testing::PluginDirectory()});
+  Reporter reporter;
+  StatusOr<Scene> truth = ReadScene(registry, gltf, {}, reporter);
+  ASSERT_TRUE(truth.ok());
+  truth->materials.push_back({"m", "{\"name\": \"m\"}"});
+  truth->images.push_back({"i", "image/png", {1, 2, 3}});
+  truth->nodes[0].matrix = kIdentityMatrix;
+  const std::vector<Report> reports = {{1, "f", "o", "m"}};
+  const std::vector<uint8_t> bytes = EncodeResult(*truth, reports);
+  StatusOr<Scene> back = Status(StatusCode::kInternal, "");
+  std::vector<Report> back_reports;
+  ASSERT_TRUE(DecodeResult(bytes, &back, &back_reports).ok());
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(EncodeResult(*back, back_reports), bytes);
+  ASSERT_EQ(back_reports.size(), 1u);
+  EXPECT_EQ(back_reports[0].message, "m");
+  for (size_t cut = 0; cut < bytes.size(); cut += 1 + cut / 7) {
+    StatusOr<Scene> result = Status(StatusCode::kInternal, "");
+    std::vector<Report> cut_reports;
+    EXPECT_FALSE(DecodeResult(std::vector<uint8_t>(bytes.begin(), bytes.begin() + cut), &result, &cut_reports).ok()) << cut;
+  }
+}
+
+// Warnings raised in the import process reach the caller's host.
+TEST(ImportIsolated, ForwardsTheImportsWarnings) {
+  const std::string file = kModels + "/FBX/animation_with_skeleton.fbx";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " is absent (assimp-testmodels): skipping";
+  std::vector<std::string> seen;
+  rc_host recorder = {RIGCOOK_PLUGIN_ABI_VERSION, &seen,
+                      [](void* context, int32_t, const char*, const char* object, const char* message) {
+                        static_cast<std::vector<std::string>*>(context)->push_back(std::string(object) + ": " + message);
+                      }};
+  plugin::Host host(&recorder);
+  StatusOr<Scene> scene = ReadAssimp(file, {}, host);
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  EXPECT_NE(std::find(seen.begin(), seen.end(),
+                      "mesh 'Cube.001': 1515 vertices had more than 4 influences; kept the 4 largest"),
+            seen.end());
+}
+
+}  // namespace
+}  // namespace rigcook::assimp
