@@ -14,7 +14,7 @@ function(rigcook_add_bench)
 endfunction()
 
 rigcook_add_bench(NAME rigcook_bench_convert SOURCES convert_benchmark.cpp
-  LIBRARIES rigcook_importer rigcook_procedural benchmark::benchmark)
+  LIBRARIES rigcook_importer rigcook_procedural benchmark::benchmark assimp::assimp)
 rigcook_add_bench(NAME rigcook_bench_clone SOURCES clone_benchmark.cpp real_body.cpp anatomical_landmarks.cpp
   LIBRARIES rigcook_importer rigcook_rig_clone_core benchmark::benchmark OpenMeshCore)
 rigcook_add_bench(NAME rigcook_bench_quality SOURCES quality_benchmark.cpp remesh_surface.cpp anatomical_landmarks.cpp

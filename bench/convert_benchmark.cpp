@@ -2,12 +2,18 @@
 //
 //   build/bin/rigcook_bench_convert [--benchmark_repetitions=5]
 //
-// Cases: CesiumMan from ../shared/assets (skipped when absent) and the
-// procedural test character at two resolutions.
+// Cases: CesiumMan from ../shared/assets (skipped when absent), the procedural
+// test character at two resolutions, and the larger one as FBX (Assimp's ASCII
+// FBX export of it) through the Assimp reader, whose import runs in a helper
+// process: its cost is in these figures.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 #include <unistd.h>
+
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
 
 #include "bench_support.h"
 #include "rigcook/pipeline.h"
@@ -30,6 +36,18 @@ std::string Character(int segments) {
   return path;
 }
 
+// The character as ASCII FBX (Assimp 5.2 cannot read back its binary FBX).
+std::string CharacterFbx(int segments) {
+  const std::string path = Scratch("character_" + std::to_string(segments) + ".fbx");
+  if (!std::filesystem::exists(path)) {
+    Assimp::Importer importer;
+    const aiScene* scene = importer.ReadFile(Character(segments), 0);
+    Assimp::Exporter exporter;
+    if (scene == nullptr || exporter.Export(scene, "fbxa", path) != aiReturn_SUCCESS) return "";
+  }
+  return path;
+}
+
 void Convert(benchmark::State& state, const std::string& input) {
   if (!std::filesystem::exists(input)) {
     state.SkipWithError(("missing input " + input).c_str());
@@ -46,6 +64,8 @@ void Convert(benchmark::State& state, const std::string& input) {
   }
   state.counters["input_bytes"] = static_cast<double>(std::filesystem::file_size(input));
   state.counters["output_bytes"] = static_cast<double>(std::filesystem::file_size(output));
+  auto scene = rigcook::ReadScene(Registry(), input, {}, reporter);
+  if (scene.ok()) state.counters["vertices"] = static_cast<double>(rigcook::ComputeStatistics(*scene).vertices);
 }
 
 void Read(benchmark::State& state, const std::string& input) {
@@ -64,6 +84,9 @@ BENCHMARK_CAPTURE(Convert, cesium_man, CesiumMan())->Unit(benchmark::kMillisecon
 BENCHMARK_CAPTURE(Read, cesium_man, CesiumMan())->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Convert, character_12_segments, Character(12))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Convert, character_96_segments, Character(96))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Read, character_96_segments, Character(96))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Convert, character_96_segments_fbx, CharacterFbx(96))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Read, character_96_segments_fbx, CharacterFbx(96))->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -23,6 +23,7 @@
 #include "isolated_import.h"
 #include "rigcook/file_io.h"
 #include "rigcook/mesh_repair.h"
+#include "rigcook/scene_evaluation.h"
 
 namespace rigcook::assimp {
 namespace {
@@ -673,6 +674,11 @@ class SceneBuilder {
         host_.Warn(file_, object, "moves no node; dropped");
         continue;
       }
+      if (animation.duration_s() == 0 && HoldsTheRestPose(animation)) {
+        // (SMD and MDL files store their reference pose as a one-frame clip)
+        host_.Warn(file_, object, "holds one instant, the rest pose; dropped");
+        continue;
+      }
       float start = 0;
       for (const Channel& channel : animation.channels) start = std::min(start, channel.times.front());
       if (start < 0) {
@@ -696,6 +702,19 @@ class SceneBuilder {
       host_.Warn(file_, "node '" + node.name + "'", "is animated but its rest transform has shear; the shear is dropped");
     }
     return Status::Ok();
+  }
+
+  // Whether the clip leaves every vertex where the rest pose puts it.
+  bool HoldsTheRestPose(const Animation& animation) const {
+    const std::vector<Float3> rest = PosedVertices(scene_, PoseWorldMatrices(scene_, nullptr, 0));
+    const std::vector<Float3> posed = PosedVertices(scene_, PoseWorldMatrices(scene_, &animation, 0));
+    const double tolerance = 1e-7 * BoundsDiagonal(rest);
+    for (size_t v = 0; v < rest.size(); ++v) {
+      for (int k = 0; k < 3; ++k) {
+        if (!(std::fabs(rest[v][k] - posed[v][k]) <= tolerance)) return false;
+      }
+    }
+    return true;
   }
 
   void ReportDropped() {

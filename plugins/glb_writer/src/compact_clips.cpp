@@ -112,14 +112,17 @@ CompactTrack ExactTrack(const Channel& channel) {
 // is worked out once, for every tolerance tried.
 class TrackCompactor {
  public:
-  TrackCompactor(const Channel& channel, const Node& node, double reach, double parent_scale)
+  TrackCompactor(const Channel& channel, const Node& node, double reach, double parent_scale, bool short_rotations)
       : channel_(channel), node_(node), reach_(std::max(reach, 1e-9)), parent_scale_(parent_scale),
         components_(ComponentCount(channel.path)) {
     segment_.path = channel.path;
     segment_.interpolation = Interpolation::kLinear;
     segment_.times.resize(2);
     segment_.values.resize(2 * static_cast<size_t>(components_));
-    if (channel.path != AnimationPath::kRotation || channel.interpolation == Interpolation::kCubicSpline) return;
+    if (!short_rotations || channel.path != AnimationPath::kRotation ||
+        channel.interpolation == Interpolation::kCubicSpline) {
+      return;
+    }
     quantization_error_ = QuantizationError();
     quantized_.resize(channel.values.size());
     dequantized_.resize(channel.values.size());
@@ -337,7 +340,8 @@ StatusOr<std::vector<CompactClip>> CompactClips(const Scene& scene, const ClipOp
       if (!channel.times.empty()) end = std::max(end, channel.times.back());
       const Node& node = scene.nodes[static_cast<size_t>(channel.node)];
       const double parent_scale = node.parent >= 0 ? LargestScale(rest[static_cast<size_t>(node.parent)]) : 1.0;
-      compactors.emplace_back(channel, node, reach[static_cast<size_t>(channel.node)], parent_scale);
+      compactors.emplace_back(channel, node, reach[static_cast<size_t>(channel.node)], parent_scale,
+                              options.short_rotations);
     }
     const std::vector<float> times = KeyTimes(animation);
 

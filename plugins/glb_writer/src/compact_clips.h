@@ -37,6 +37,10 @@ struct ClipOptions {
   // a fraction of the rest pose's bounding-box diagonal; 0 keeps every key of
   // every track, as floats (no compaction at all).
   double max_error = 1e-4;
+  // Rotations may be stored as normalized shorts where that stays within the
+  // bound; false keeps them as floats (for readers that lack normalized
+  // animation outputs, as --compression none's tools may).
+  bool short_rotations = true;
 };
 
 struct CompactTrack {

@@ -455,6 +455,8 @@ StatusOr<std::vector<uint8_t>> EncodeGlb(const Scene& scene, const plugin::Optio
   if (method != "draco" && method != "none") {
     return InvalidArgument("writer option compression: \"" + method + "\" is not draco or none");
   }
+  // Without Draco the file is meant for other tools: rotations stay floats.
+  clip_options.short_rotations = method == "draco";
   return GlbBuilder(scene, method == "draco", bits, speed, clip_options, host).Build();
 }
 

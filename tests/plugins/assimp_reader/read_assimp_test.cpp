@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/scene.h>
+#include <Eigen/Dense>
 #include <unistd.h>
 
 #include "isolated_import.h"
@@ -125,6 +127,36 @@ Truth ReadTruth() {
   for (const Float3& p : truth.rest) low = std::min(low, p[1]), high = std::max(high, p[1]);
   truth.height = high - low;
   return truth;
+}
+
+// Assimp's ASCII FBX export of a glTF, declaring the unit it holds (the
+// exporter writes the scene's metres but declares FBX's default, centimetres).
+std::string WriteFbxTwin(const std::string& gltf, const std::string& fbx) {
+  Assimp::Importer importer;
+  const aiScene* source = importer.ReadFile(gltf, 0);
+  if (source == nullptr) return importer.GetErrorString();
+  Assimp::Exporter exporter;
+  if (exporter.Export(source, "fbxa", fbx) != aiReturn_SUCCESS) return exporter.GetErrorString();
+  std::string text = testing::ReadFileBytes(fbx);
+  const std::string declared = "\"UnitScaleFactor\", \"double\", \"Number\", \"\", 1\n";
+  const size_t at = text.find(declared);
+  if (at == std::string::npos) return "the FBX twin declares no unit";
+  text.replace(at, declared.size(), "\"UnitScaleFactor\", \"double\", \"Number\", \"\", 100\n");
+  testing::WriteFileBytes(fbx, text);
+  return "";
+}
+
+// Joint positions of a scene's first skin in its bind pose, by joint name.
+std::map<std::string, Float3> BindJoints(const Scene& scene) {
+  std::map<std::string, Float3> joints;
+  const Skin& skin = scene.skins.at(0);
+  for (size_t j = 0; j < skin.joints.size(); ++j) {
+    const Matrix4& m = skin.inverse_bind_matrices[j];
+    // The joint's origin: the inverse of m applied to 0 (m is affine).
+    Eigen::Matrix4f inverse = Eigen::Map<const Eigen::Matrix4f>(m.data()).inverse();
+    joints[scene.nodes[static_cast<size_t>(skin.joints[j])].name] = {inverse(0, 3), inverse(1, 3), inverse(2, 3)};
+  }
+  return joints;
 }
 
 bool AllLinear(const Animation& clip) {
@@ -244,6 +276,91 @@ TEST(ReadAssimp, RefusesMissingBrokenAndOversizedFiles) {
   testing::WriteFileBytes(ply, "ply\nformat ascii 1.0\nelement vertex 99999999\nend_header\n0 0 0\n");
   StatusOr<Scene> garbage = ReadAssimp(ply, {}, host);
   EXPECT_FALSE(garbage.ok());
+}
+
+// SPEC's promise for references in other formats: an FBX reference clones
+// like its glTF twin. The twin has the glTF's bind pose (Assimp's exporter
+// keeps one key per channel, so the clips are not compared): the cloned
+// skeleton and the skinned rest pose must match within 1e-4 of the height.
+TEST(ReadAssimp, AnFbxReferenceClonesLikeItsGltfTwin) {
+  procedural::HumanoidFilesOptions files;
+  files.reference_meshing.cell_size_m = 0.04;
+  files.variants = {"child"};
+  const std::string folder = testing::ScratchPath("twin_clone");
+  std::string error;
+  ASSERT_TRUE(procedural::WriteHumanoidFiles(files, folder, &error)) << error;
+  const std::string fbx = folder + "/reference_fbx.fbx";
+  ASSERT_EQ(WriteFbxTwin(folder + "/reference.gltf", fbx), "");
+  testing::WriteFileBytes(folder + "/reference_fbx.landmarks.json",
+                          testing::ReadFileBytes(folder + "/reference.landmarks.json"));
+  std::map<std::string, Scene> clones;
+  for (const std::string reference : {"reference.gltf", "reference_fbx.fbx"}) {
+    const std::string out = testing::OutputPath("child_from_" + fs::path(reference).extension().string().substr(1) + ".glb");
+    const testing::CommandResult clone =
+        testing::RunCli("-q clone --reference " + testing::ShellQuote(folder + "/" + reference) + " --target " +
+                        testing::ShellQuote(folder + "/child.obj") + " --out " + testing::ShellQuote(out));
+    ASSERT_EQ(clone.exit_code, 0) << reference << ": " << clone.standard_error;
+    PluginRegistry registry = PluginRegistry::Discover({testing::PluginDirectory()});
+    Reporter reporter;
+    StatusOr<Scene> scene = ReadScene(registry, out, {}, reporter);
+    ASSERT_TRUE(scene.ok()) << scene.status().message();
+    clones.emplace(reference, std::move(scene).value());
+  }
+  const Scene& from_gltf = clones.at("reference.gltf");
+  const Scene& from_fbx = clones.at("reference_fbx.fbx");
+  const std::vector<Float3> rest = PosedVertices(from_gltf, PoseWorldMatrices(from_gltf, nullptr, 0));
+  float low = 1e30f, high = -1e30f;
+  for (const Float3& p : rest) low = std::min(low, p[1]), high = std::max(high, p[1]);
+  const double height = high - low;
+  const std::map<std::string, Float3> a = BindJoints(from_gltf), b = BindJoints(from_fbx);
+  ASSERT_EQ(a.size(), b.size());
+  double worst_joint = 0;
+  for (const auto& [name, p] : a) {
+    ASSERT_TRUE(b.count(name)) << name;
+    const Float3& q = b.at(name);
+    worst_joint = std::max(worst_joint, std::sqrt(double(p[0] - q[0]) * (p[0] - q[0]) + double(p[1] - q[1]) * (p[1] - q[1]) +
+                                                  double(p[2] - q[2]) * (p[2] - q[2])));
+  }
+  EXPECT_LE(worst_joint, 1e-4 * height);
+  const double gap = LargestGap(rest, PosedVertices(from_fbx, PoseWorldMatrices(from_fbx, nullptr, 0)));
+  EXPECT_LE(gap, 1e-4 * height);
+  RecordProperty("joint_gap_of_height", std::to_string(worst_joint / height));
+  RecordProperty("rest_gap_of_height", std::to_string(gap / height));
+}
+
+// An uncompressed output (--compression none) is for tools without Draco:
+// read back through Assimp, it has the same skeleton, weights and LINEAR clips.
+TEST(ReadAssimp, AnUncompressedOutputReadsBackThroughAssimp) {
+  PluginRegistry registry = PluginRegistry::Discover({testing::PluginDirectory()});
+  Reporter reporter;
+  const std::string out = testing::OutputPath("humanoid_uncompressed.glb");
+  ASSERT_TRUE(Convert(registry, HumanoidGltf(), out, {}, {{"compression", "none"}}, reporter).ok());
+  StatusOr<Scene> written = ReadScene(registry, out, {}, reporter);
+  ASSERT_TRUE(written.ok()) << written.status().message();
+  StatusOr<Scene> through_assimp = Read(out);
+  ASSERT_TRUE(through_assimp.ok()) << through_assimp.status().message();
+  std::set<std::string> a, b;
+  for (int32_t j : written->skins.at(0).joints) a.insert(written->nodes[static_cast<size_t>(j)].name);
+  for (int32_t j : through_assimp->skins.at(0).joints) b.insert(through_assimp->nodes[static_cast<size_t>(j)].name);
+  EXPECT_EQ(a, b);
+  const std::vector<Float3> rest = PosedVertices(*written, PoseWorldMatrices(*written, nullptr, 0));
+  const double height = std::sqrt(BoundsDiagonal(rest) * BoundsDiagonal(rest));  // an upper bound, for scale
+  double worst = LargestGap(rest, PosedVertices(*through_assimp, PoseWorldMatrices(*through_assimp, nullptr, 0)));
+  size_t compared = 0;
+  for (const Animation& clip : written->animations) {
+    const Animation* twin = FindClip(*through_assimp, clip.name);
+    ASSERT_NE(twin, nullptr) << clip.name;
+    if (!AllLinear(clip)) continue;
+    ++compared;
+    for (const float fraction : {0.1f, 0.5f, 0.9f}) {
+      const float t = fraction * clip.duration_s();
+      worst = std::max(worst, LargestGap(PosedVertices(*written, PoseWorldMatrices(*written, &clip, t)),
+                                         PosedVertices(*through_assimp, PoseWorldMatrices(*through_assimp, twin, t))));
+    }
+  }
+  EXPECT_GE(compared, 1u);
+  EXPECT_LE(worst, 1e-5 * height);
+  RecordProperty("largest_gap_of_diagonal", std::to_string(worst / height));
 }
 
 // The import process: a crash, a hang or an exit without a result is an error

@@ -248,12 +248,12 @@ TEST(EncodeGlb, CompressionNoneWritesPlainAccessorsHoldingTheSceneExactly) {
     std::memcpy(&value, &index_bytes[2 * i], 2);
     EXPECT_EQ(value, source.indices[i]) << i;
   }
-  // The same clip as the Draco file writes, and a file that validates.
-  EXPECT_EQ(document["animations"], [&] {
-    const std::vector<uint8_t> draco = Encode(scene);
-    StatusOr<GlbChunks> draco_chunks = ParseGlb(draco.data(), draco.size(), "strip.glb");
-    return json::parse(draco_chunks->json, draco_chunks->json + draco_chunks->json_size)["animations"];
-  }());
+  // The clip's three STEP keys, rotations as floats (for tools that lack
+  // normalized animation outputs), and a file that validates.
+  const json& sampler = document["animations"][0]["samplers"][0];
+  EXPECT_EQ(sampler["interpolation"], "STEP");
+  EXPECT_EQ(document["accessors"][sampler["output"].get<int>()]["componentType"], 5126);
+  EXPECT_EQ(document["accessors"][sampler["output"].get<int>()]["count"], 3);
   plugin::Host host(nullptr);
   ASSERT_TRUE(WriteGlb(scene, testing::OutputPath("strip_uncompressed.glb"), {{"compression", "none"}}, host).ok());
   EXPECT_EQ(Encode(scene, {{"compression", "none"}}), glb);
