@@ -78,6 +78,9 @@ StatusOr<std::vector<int>> Snap(const LandmarkSet& landmarks, const CharacterSur
 // A separate part needs this many landmarks of its own to be mapped through
 // the warped reference rather than take the nearest weighted vertex's weights.
 constexpr int kLandmarksForSeparatePart = 3;
+// A part with fewer landmarks is mapped the same way when the warped reference
+// lies within this fraction of the diagonal of its vertices, on average.
+constexpr double kPartOnWarpFraction = 0.005;
 
 // Per part of the target: how many of its landmarks lie closer to that part
 // than to any other (0 for the main body, which the correspondence covers).
@@ -700,17 +703,20 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
 
   start = Clock::now();
   // Separate parts with landmarks of their own are mapped through the
-  // reference warped onto the landmarks as given (not as snapped to the body).
+  // reference warped onto the landmarks as given (not as snapped to the body);
+  // so is a part with fewer landmarks that the warped reference lies on (its
+  // vertices within kPartOnWarpFraction of the diagonal of it, on average):
+  // an eye, a hand or a leg modelled apart where the warp already fits.
   SeparatePartMapping part_mapping;
   Eigen::MatrixXd part_warped_reference;
   const std::vector<int> landmarks_per_part = LandmarksPerSeparatePart(
       ordered_target, target_surface, options.max_landmark_distance * target_surface.diagonal);
   part_mapping.mapped_part.assign(landmarks_per_part.size(), 0);
-  int mapped_parts = 0;
+  int mapped_parts = 0, fitted_parts = 0;
   for (size_t part = 0; part < landmarks_per_part.size(); ++part) {
     if (landmarks_per_part[part] >= kLandmarksForSeparatePart) part_mapping.mapped_part[part] = 1, ++mapped_parts;
   }
-  if (mapped_parts > 0) {
+  if (target_surface.part_count > 1) {
     Eigen::MatrixXd from(static_cast<Eigen::Index>(landmarks.names.size()), 3), to(from.rows(), 3);
     for (size_t i = 0; i < landmarks.names.size(); ++i) {
       from.row(static_cast<Eigen::Index>(i)) = reference_landmarks.landmarks[i].position.transpose();
@@ -721,10 +727,37 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
     } else {
       part_warped_reference = Transformed(reference_surface.V, BestSimilarity(from, to));
     }
-    part_mapping.warped_reference_V = &part_warped_reference;
-    host.Info(target_landmarks.file, "mesh", std::to_string(mapped_parts) +
-                                                 " separate parts carry landmarks; their weights come from the "
-                                                 "reference warped onto the landmarks");
+    // The mean distance from each unmapped part's vertices to the warped reference.
+    std::vector<double> distance_sum(landmarks_per_part.size(), 0.0);
+    std::vector<int> vertex_count(landmarks_per_part.size(), 0);
+    const SurfaceClosestPoints on_warp(part_warped_reference.topRows(reference_surface.welded.V.rows()),
+                                       reference_surface.welded.F);
+    for (Eigen::Index v = 0; v < target_surface.welded.V.rows(); ++v) {
+      const int part = target_surface.part_of_vertex[static_cast<size_t>(v)];
+      if (part < 0 || part == target_surface.main_part || static_cast<size_t>(part) >= landmarks_per_part.size() ||
+          part_mapping.mapped_part[static_cast<size_t>(part)]) {
+        continue;
+      }
+      const Eigen::Vector3d p = target_surface.welded.V.row(v).transpose();
+      const SurfaceClosestPoint found = on_warp.Find(p);
+      distance_sum[static_cast<size_t>(part)] += found.face >= 0 ? (found.point - p).norm() : target_surface.diagonal;
+      ++vertex_count[static_cast<size_t>(part)];
+    }
+    for (size_t part = 0; part < landmarks_per_part.size(); ++part) {
+      if (vertex_count[part] == 0 ||
+          distance_sum[part] / vertex_count[part] > kPartOnWarpFraction * target_surface.diagonal) {
+        continue;
+      }
+      part_mapping.mapped_part[part] = 1;
+      ++fitted_parts;
+    }
+    if (mapped_parts + fitted_parts > 0) {
+      part_mapping.warped_reference_V = &part_warped_reference;
+      host.Info(target_landmarks.file, "mesh", std::to_string(mapped_parts) + " separate parts carry landmarks and " +
+                                                   std::to_string(fitted_parts) +
+                                                   " more lie on the reference warped onto the landmarks; their "
+                                                   "weights come from that warped reference");
+    }
   }
   WeightTransferReport weight_report;
   const std::vector<Influences> weights =

@@ -99,14 +99,19 @@ std::vector<Influences> TransferWeights(const std::vector<Influences>& reference
   }
   if (parts != nullptr && parts->warped_reference_V != nullptr &&
       std::find(parts->mapped_part.begin(), parts->mapped_part.end(), 1) != parts->mapped_part.end()) {
-    const SurfaceClosestPoints closest(*parts->warped_reference_V, reference.F, reference.fill_face_begin,
+    // Every part of the reference (its welded faces, not only the main body's),
+    // as warped: a separate part finds its counterpart there.
+    const Eigen::Index welded_reference = reference.welded.V.rows();
+    const SurfaceClosestPoints closest(parts->warped_reference_V->topRows(welded_reference), reference.welded.F, -1,
                                        kSeparatePartNeighbours);
     for (int v = 0; v < welded; ++v) {
       const int part = target.part_of_vertex[static_cast<size_t>(v)];
       if (done[v] || part < 0 || static_cast<size_t>(part) >= parts->mapped_part.size() || !parts->mapped_part[part]) continue;
       const SurfaceClosestPoint found = closest.Find(target.welded.V.row(v).transpose());
       if (found.face < 0) continue;
-      result[v] = blend_face(found.face, found.barycentric);
+      InfluenceBlend blend;
+      for (int k = 0; k < 3; ++k) blend.Add(reference_influences[reference.welded.F(found.face, k)], found.barycentric[k]);
+      result[v] = blend.Result();
       done[v] = 1;
       placed.push_back(v);
       ++report->warped_part_vertices;

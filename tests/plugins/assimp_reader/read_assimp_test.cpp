@@ -51,6 +51,11 @@ const std::string& HumanoidGltf() {
   return path;
 }
 
+double Distance(const Float3& a, const Float3& b) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
 // Largest distance from a posed vertex of b to the nearest posed vertex of a.
 double LargestGap(const std::vector<Float3>& a, const std::vector<Float3>& b) {
   double worst = 0;
@@ -361,6 +366,164 @@ TEST(ReadAssimp, AnUncompressedOutputReadsBackThroughAssimp) {
   EXPECT_GE(compared, 1u);
   EXPECT_LE(worst, 1e-5 * height);
   RecordProperty("largest_gap_of_diagonal", std::to_string(worst / height));
+}
+
+// A rigged X reference (the collection's humanoid in three pieces) cloned onto
+// a static copy of itself, with the same landmarks on both: the clone must
+// carry every joint and put each near the reference's own.
+TEST(ReadAssimp, AnXReferenceClonesOntoItsStaticCopy) {
+  const std::string file = kModels + "/X/BCN_Epileptic.X";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " is absent (assimp-testmodels): skipping";
+  StatusOr<Scene> reference = Read(file);
+  ASSERT_TRUE(reference.ok()) << reference.status().message();
+  const std::vector<Matrix4> world = PoseWorldMatrices(*reference, nullptr, 0);
+  // The static copy: every skinned vertex where the rest pose puts it.
+  std::string obj;
+  std::vector<Float3> bound, posed;  // bind-space and rest-posed positions, all primitives
+  uint32_t base = 1;
+  for (size_t n = 0; n < reference->nodes.size(); ++n) {
+    const Node& node = reference->nodes[n];
+    if (node.mesh < 0) continue;
+    const Mesh& mesh = reference->meshes[static_cast<size_t>(node.mesh)];
+    for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+      const std::vector<Float3> skinned = SkinPositions(*reference, static_cast<int>(n), static_cast<int>(p), world);
+      for (size_t v = 0; v < skinned.size(); ++v) {
+        obj += "v " + std::to_string(skinned[v][0]) + " " + std::to_string(skinned[v][1]) + " " +
+               std::to_string(skinned[v][2]) + "\n";
+        posed.push_back(skinned[v]);
+        bound.push_back(mesh.primitives[p].positions[v]);
+      }
+      const std::vector<uint32_t>& indices = mesh.primitives[p].indices;
+      for (size_t i = 0; i + 2 < indices.size(); i += 3) {
+        obj += "f " + std::to_string(base + indices[i]) + " " + std::to_string(base + indices[i + 1]) + " " +
+               std::to_string(base + indices[i + 2]) + "\n";
+      }
+      base += static_cast<uint32_t>(skinned.size());
+    }
+  }
+  const std::string folder = testing::ScratchPath("x_clone");
+  fs::create_directories(folder);
+  testing::WriteFileBytes(folder + "/copy.obj", obj);
+  // Landmarks: the default silhouette loop's six (extremes of the rest pose:
+  // the top of the head, the hand tips along X, the toes, and the crotch as the
+  // highest point between the feet), and 10 more by farthest-point sampling.
+  float low_y = 1e30f, high_y = -1e30f;
+  for (const Float3& p : posed) low_y = std::min(low_y, p[1]), high_y = std::max(high_y, p[1]);
+  auto best = [&](auto&& score) {
+    size_t chosen = 0;
+    for (size_t v = 1; v < posed.size(); ++v) {
+      if (score(posed[v]) > score(posed[chosen])) chosen = v;
+    }
+    return chosen;
+  };
+  const float ankle = low_y + 0.05f * (high_y - low_y);
+  const std::vector<std::pair<std::string, size_t>> named = {
+      {"head_top", best([](const Float3& p) { return p[1]; })},
+      {"l_hand_tip", best([](const Float3& p) { return p[0]; })},
+      {"r_hand_tip", best([](const Float3& p) { return -p[0]; })},
+      {"l_toe", best([&](const Float3& p) { return p[1] < ankle ? p[0] + p[2] : -1e30f; })},
+      {"r_toe", best([&](const Float3& p) { return p[1] < ankle ? -p[0] + p[2] : -1e30f; })},
+      {"crotch", best([&](const Float3& p) {
+         return std::fabs(p[0]) < 0.02f * (high_y - low_y) && p[1] < low_y + 0.6f * (high_y - low_y) ? p[1] : -1e30f;
+       })}};
+  std::vector<size_t> picked;
+  for (const auto& [name, v] : named) picked.push_back(v);
+  std::vector<double> distance(posed.size(), 1e300);
+  for (size_t seeded = 0; seeded < picked.size(); ++seeded) {
+    for (size_t v = 0; v < posed.size(); ++v) {
+      const Float3& q = posed[picked[seeded]];
+      distance[v] = std::min(distance[v], Distance(posed[v], q));
+    }
+  }
+  while (picked.size() < 16) {
+    const size_t far = static_cast<size_t>(std::max_element(distance.begin(), distance.end()) - distance.begin());
+    picked.push_back(far);
+    for (size_t v = 0; v < posed.size(); ++v) {
+      const Float3& q = posed[far];
+      distance[v] = std::min(distance[v], Distance(posed[v], q));
+    }
+  }
+  auto landmarks = [&](const std::vector<Float3>& points) {
+    std::string json = "{\"landmarks\": [";
+    for (size_t i = 0; i < picked.size(); ++i) {
+      const Float3& p = points[picked[i]];
+      const std::string name = i < named.size() ? named[i].first : "p" + std::to_string(i);
+      json += std::string(i ? ", " : "") + "{\"name\": \"" + name + "\", \"position\": [" + std::to_string(p[0]) + ", " +
+              std::to_string(p[1]) + ", " + std::to_string(p[2]) + "]}";
+    }
+    return json + "]}";
+  };
+  testing::WriteFileBytes(folder + "/reference.landmarks.json", landmarks(bound));
+  testing::WriteFileBytes(folder + "/copy.landmarks.json", landmarks(posed));
+  const std::string out = testing::OutputPath("bcn_epileptic_clone.glb");
+  const testing::CommandResult clone = testing::RunCli(
+      "-q clone --reference " + testing::ShellQuote(file) + " --reference-landmarks " +
+      testing::ShellQuote(folder + "/reference.landmarks.json") + " --target " + testing::ShellQuote(folder + "/copy.obj") +
+      " --target-landmarks " + testing::ShellQuote(folder + "/copy.landmarks.json") + " --out " + testing::ShellQuote(out));
+  ASSERT_EQ(clone.exit_code, 0) << clone.standard_error;
+  PluginRegistry registry = PluginRegistry::Discover({testing::PluginDirectory()});
+  Reporter reporter;
+  StatusOr<Scene> cloned = ReadScene(registry, out, {}, reporter);
+  ASSERT_TRUE(cloned.ok()) << cloned.status().message();
+  ASSERT_EQ(cloned->skins.size(), 1u);
+  EXPECT_EQ(cloned->skins[0].joints.size(), reference->skins[0].joints.size());
+  EXPECT_EQ(cloned->animations.size(), reference->animations.size());
+  float low = 1e30f, high = -1e30f;
+  for (const Float3& p : posed) low = std::min(low, p[1]), high = std::max(high, p[1]);
+  const double height = high - low;
+  // Each cloned joint's rest position against the reference's own.
+  const std::vector<Matrix4> cloned_world = PoseWorldMatrices(*cloned, nullptr, 0);
+  std::map<std::string, Float3> truth;
+  for (int32_t j : reference->skins[0].joints) {
+    const Matrix4& m = world[static_cast<size_t>(j)];
+    truth[reference->nodes[static_cast<size_t>(j)].name] = {m[12], m[13], m[14]};
+  }
+  double worst = 0, total = 0;
+  for (int32_t j : cloned->skins[0].joints) {
+    const std::string& name = cloned->nodes[static_cast<size_t>(j)].name;
+    ASSERT_TRUE(truth.count(name)) << name;
+    const Matrix4& m = cloned_world[static_cast<size_t>(j)];
+    const Float3& t = truth.at(name);
+    const double d = std::hypot(std::hypot(m[12] - t[0], m[13] - t[1]), m[14] - t[2]);
+    worst = std::max(worst, d);
+    total += d;
+  }
+  // The animated vertex error (SPEC's metric): each output vertex matched to
+  // the reference vertex at its rest position, both posed along every clip.
+  const std::vector<Float3> out_rest = PosedVertices(*cloned, PoseWorldMatrices(*cloned, nullptr, 0));
+  std::vector<size_t> match(out_rest.size(), 0);
+  double match_gap = 0;
+  for (size_t v = 0; v < out_rest.size(); ++v) {
+    double nearest = 1e300;
+    for (size_t r = 0; r < posed.size(); ++r) {
+      const double d = Distance(out_rest[v], posed[r]);
+      if (d < nearest) nearest = d, match[v] = r;
+    }
+    match_gap = std::max(match_gap, nearest);
+  }
+  std::vector<double> errors;
+  for (size_t a = 0; a < reference->animations.size(); ++a) {
+    const Animation& clip = reference->animations[a];
+    for (const float fraction : {0.2f, 0.4f, 0.6f, 0.8f}) {
+      const float t = fraction * clip.duration_s();
+      const std::vector<Float3> want = PosedVertices(*reference, PoseWorldMatrices(*reference, &clip, t));
+      const std::vector<Float3> got = PosedVertices(*cloned, PoseWorldMatrices(*cloned, &cloned->animations[a], t));
+      for (size_t v = 0; v < got.size(); ++v) errors.push_back(Distance(got[v], want[match[v]]) / height);
+    }
+  }
+  std::sort(errors.begin(), errors.end());
+  RecordProperty("match_gap_of_height", std::to_string(match_gap / height));
+  RecordProperty("animated_error_p95_of_height", std::to_string(errors[errors.size() * 95 / 100]));
+  RecordProperty("animated_error_max_of_height", std::to_string(errors.back()));
+  RecordProperty("joint_error_mean_of_height", std::to_string(total / cloned->skins[0].joints.size() / height));
+  RecordProperty("joint_error_max_of_height", std::to_string(worst / height));
+  EXPECT_LE(worst, 0.05 * height);
+  // Every piece plays as the reference does (the legs and the head are pieces
+  // apart from the body, mapped through the warped reference): 95 % of the
+  // posed vertices within 0.1 % of the height, none beyond 5 % (vertices at
+  // the seams between pieces).
+  EXPECT_LE(errors[errors.size() * 95 / 100], 1e-3);
+  EXPECT_LE(errors.back(), 0.05);
 }
 
 // The import process: a crash, a hang or an exit without a result is an error
