@@ -526,6 +526,50 @@ TEST(ReadAssimp, AnXReferenceClonesOntoItsStaticCopy) {
   EXPECT_LE(errors.back(), 0.05);
 }
 
+// Textures are read from inside the asset's folder only, and must be PNG or
+// JPEG; a texture outside it is not opened, with a warning.
+TEST(ReadAssimp, OpensTexturesInsideTheAssetsFolderOnly) {
+  const std::string root = testing::ScratchPath("textures");
+  fs::create_directories(root + "/asset");
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "not really an image";
+  testing::WriteFileBytes(root + "/outside.png", png);
+  testing::WriteFileBytes(root + "/asset/inside.png", png);
+  testing::WriteFileBytes(root + "/asset/text.png", "plain text");
+  auto x_file = [](const std::string& texture) {
+    return "xof 0303txt 0032\nMesh {\n 3;\n 0.0;0.0;0.0;,\n 1.0;0.0;0.0;,\n 0.0;1.0;0.0;;\n 1;\n 3;0,1,2;;\n"
+           " MeshMaterialList {\n  1;\n  1;\n  0;;\n  Material {\n   1.0;1.0;1.0;1.0;;\n   0.0;\n   0.0;0.0;0.0;;\n"
+           "   0.0;0.0;0.0;;\n   TextureFilename { \"" + texture + "\"; }\n  }\n }\n"
+           " MeshTextureCoords {\n  3;\n  0.0;0.0;,\n  1.0;0.0;,\n  0.0;1.0;;\n }\n}\n";
+  };
+  const struct {
+    const char* texture;
+    size_t images;
+    const char* warning;  // nullptr: none about the texture
+  } cases[] = {{"inside.png", 1, nullptr},
+               {"../outside.png", 0, "lies outside the asset's folder"},
+               {"/etc/passwd", 0, "lies outside the asset's folder"},
+               {"text.png", 0, "is neither PNG nor JPEG"},
+               {"missing.png", 0, "is not there"}};
+  for (const auto& c : cases) {
+    const std::string path = root + "/asset/mesh.x";
+    testing::WriteFileBytes(path, x_file(c.texture));
+    std::vector<std::string> seen;
+    rc_host recorder = {RIGCOOK_PLUGIN_ABI_VERSION, &seen,
+                        [](void* context, int32_t, const char*, const char* object, const char* message) {
+                          static_cast<std::vector<std::string>*>(context)->push_back(std::string(object) + ": " + message);
+                        }};
+    plugin::Host host(&recorder);
+    StatusOr<Scene> scene = ReadAssimp(path, {}, host);
+    ASSERT_TRUE(scene.ok()) << c.texture << ": " << scene.status().message();
+    EXPECT_EQ(scene->images.size(), c.images) << c.texture;
+    const bool warned = std::any_of(seen.begin(), seen.end(), [&](const std::string& line) {
+      return c.warning != nullptr && line.find(c.warning) != std::string::npos;
+    });
+    EXPECT_EQ(warned, c.warning != nullptr) << c.texture;
+    if (c.images == 1) EXPECT_EQ(scene->images[0].bytes, std::vector<uint8_t>(png.begin(), png.end()));
+  }
+}
+
 // The import process: a crash, a hang or an exit without a result is an error
 // for the file, and the host lives on.
 TEST(ImportIsolated, TurnsCrashesHangsAndSilentExitsIntoErrors) {
