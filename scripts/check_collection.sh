@@ -8,7 +8,8 @@
 # build/test-output/assimp_collection) for test.sh to validate and play.
 # Prints a table by folder (files, converted, refused) and the refusals'
 # reasons by count.
-#   scripts/check_collection.sh [OUT_DIR]
+#   scripts/check_collection.sh [OUT_DIR]   (RIGCOOK_CLI: another build's rigcook, e.g. an
+#   AddressSanitizer build's build-asan/bin/rigcook)
 # Exit status 1 when any file broke the contract; 0 (with a note) when the
 # collection is not installed. The last line is
 #   check_collection.sh: N files: C converted, R refused, F broke the contract
@@ -18,7 +19,7 @@ repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "${repo_root}"
 models="${RIGCOOK_COLLECTION:-/usr/share/assimp/models}"
 out_dir="${1:-build/test-output/assimp_collection}"
-cli="build/bin/rigcook"
+cli="${RIGCOOK_CLI:-build/bin/rigcook}"  # another build's, e.g. build-asan/bin/rigcook
 jobs="${RIGCOOK_JOBS:-2}"
 
 if [[ ! -d "${models}" ]]; then
