@@ -3,19 +3,24 @@
 # The logic lives in a static library that tests/plugins/assimp_reader links
 # directly; the plugin module only adds the C entry point.
 
+# The plugin's side (no Assimp): options, limits and the helper process.
 add_library(rigcook_assimp_reader_core STATIC src/isolated_import.cpp src/read_assimp.cpp)
 target_include_directories(rigcook_assimp_reader_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")
-target_link_libraries(rigcook_assimp_reader_core
-  PUBLIC rigcook_plugin_sdk
-  PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
+target_link_libraries(rigcook_assimp_reader_core PUBLIC rigcook_plugin_sdk)
 set_target_properties(rigcook_assimp_reader_core PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
 rigcook_set_warnings(rigcook_assimp_reader_core)
 
-# The helper that runs each import in a process of its own, beside the plugin.
+# The helper that runs each import with Assimp in a process of its own,
+# beside the plugin.
+add_library(rigcook_assimp_import_core STATIC src/import_assimp.cpp)
+target_link_libraries(rigcook_assimp_import_core
+  PUBLIC rigcook_assimp_reader_core
+  PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
+rigcook_set_warnings(rigcook_assimp_import_core)
 add_executable(rigcook_assimp_import src/import_main.cpp)
-target_link_libraries(rigcook_assimp_import PRIVATE rigcook_assimp_reader_core)
+target_link_libraries(rigcook_assimp_import PRIVATE rigcook_assimp_import_core)
 set_target_properties(rigcook_assimp_import PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY "${RIGCOOK_PLUGIN_OUTPUT_DIR}/assimp_reader")
 rigcook_set_warnings(rigcook_assimp_import)

@@ -1,6 +1,6 @@
 // rigcook_assimp_import FILE MAX_INPUT_BYTES: the Assimp reader's import, run
 // in a process of its own by the plugin (see isolated_import.h).
-#include "read_assimp.h"
+#include "import_assimp.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define RIGCOOK_ASAN 1

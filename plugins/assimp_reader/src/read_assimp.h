@@ -45,7 +45,5 @@ namespace rigcook::assimp {
 // helper's path; by default rigcook_assimp_import beside the plugin).
 StatusOr<Scene> ReadAssimp(const std::string& path, const plugin::Options& options, plugin::Host& host);
 
-// The import helper's main: FILE MAX_INPUT_BYTES; writes the result to stdout.
-int ImportHelperMain(int argc, char** argv);
 
 }  // namespace rigcook::assimp

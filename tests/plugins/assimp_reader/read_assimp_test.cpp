@@ -566,7 +566,9 @@ TEST(ReadAssimp, OpensTexturesInsideTheAssetsFolderOnly) {
       return c.warning != nullptr && line.find(c.warning) != std::string::npos;
     });
     EXPECT_EQ(warned, c.warning != nullptr) << c.texture;
-    if (c.images == 1) EXPECT_EQ(scene->images[0].bytes, std::vector<uint8_t>(png.begin(), png.end()));
+    if (c.images == 1) {
+      EXPECT_EQ(scene->images[0].bytes, std::vector<uint8_t>(png.begin(), png.end()));
+    }
   }
 }
 
