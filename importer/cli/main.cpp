@@ -94,10 +94,7 @@ struct QuantizationOptions {
                         "Largest displacement of a skinned vertex that compacting the clips may cause, as a fraction "
                         "of the bounding-box diagonal (0: every key kept, as floats)")
         ->check(CLI::Range(0.0, 0.1))->capture_default_str();
-    AddCompression(command, &compression);
-  }
-  static void AddCompression(CLI::App* command, std::string* compression) {
-    command->add_option("--compression", *compression,
+    command->add_option("--compression", compression,
                         "draco: Draco-compressed meshes; none: plain accessors, for tools without a Draco decoder")
         ->check(CLI::IsMember({"draco", "none"}))->capture_default_str();
   }

@@ -82,4 +82,42 @@ InfluenceRepair ReduceInfluences(const uint32_t* joints, const float* weights, s
   return InfluenceRepair::kNone;
 }
 
+std::string RepairNormals(Primitive* primitive) {
+  if (primitive->normals.empty()) {
+    primitive->normals = ComputeVertexNormals(primitive->positions, primitive->indices);
+    return "has no normals; computed area-weighted vertex normals";
+  }
+  std::vector<Float3> computed;
+  size_t repaired = 0;
+  for (size_t v = 0; v < primitive->normals.size(); ++v) {
+    Float3& n = primitive->normals[v];
+    const float length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (length > 1e-12f && std::isfinite(length)) {
+      for (float& c : n) c /= length;
+      continue;
+    }
+    if (computed.empty()) computed = ComputeVertexNormals(primitive->positions, primitive->indices);
+    n = computed[v];
+    ++repaired;
+  }
+  return repaired > 0 ? std::to_string(repaired) + " zero or non-finite normals replaced by computed ones" : "";
+}
+
+void InfluenceRepairTally::Add(InfluenceRepair repair) {
+  switch (repair) {
+    case InfluenceRepair::kNone: break;
+    case InfluenceRepair::kRenormalized: ++renormalized; break;
+    case InfluenceRepair::kTruncated: ++truncated; break;
+    case InfluenceRepair::kEmpty: ++empty; break;
+  }
+}
+
+std::vector<std::string> InfluenceRepairTally::Messages(const std::string& empty_binding) const {
+  std::vector<std::string> lines;
+  if (renormalized > 0) lines.push_back(std::to_string(renormalized) + " vertices had weights that did not sum to 1; normalized");
+  if (truncated > 0) lines.push_back(std::to_string(truncated) + " vertices had more than 4 influences; kept the 4 largest");
+  if (empty > 0) lines.push_back(std::to_string(empty) + " vertices had no positive weight; bound to " + empty_binding);
+  return lines;
+}
+
 }  // namespace rigcook

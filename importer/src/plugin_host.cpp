@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rigcook/file_io.h"
+#include "rigcook/sanitizers.h"
 #include "rigcook/scene_abi.h"
 
 namespace rigcook {
@@ -168,13 +169,6 @@ LoadedPlugin::~LoadedPlugin() {
   if (handle_ != nullptr) dlclose(handle_);
 }
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define RIGCOOK_SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
-#define RIGCOOK_SANITIZED 1
-#endif
-#endif
 #ifdef RIGCOOK_SANITIZED
 constexpr int kDeepBind = 0;
 #else

@@ -179,67 +179,37 @@ LoadResult ViewAccessor(const Json& gltf, const Glb& glb, size_t index, const st
   return {};
 }
 
-// The accessor's floats, `components` per element, checked finite; with
-// allow_normalized also normalized signed bytes or shorts (as glTF allows for
-// rotation outputs), as floats.
-LoadResult ReadFloats(const Json& gltf, const Glb& glb, size_t index, int components, const std::string& object,
-                      std::vector<float>* values, bool allow_normalized = false) {
-  AccessorView view;
-  LoadResult result = ViewAccessor(gltf, glb, index, object, &view);
-  if (!result.ok()) return result;
-  const bool normalized = allow_normalized && (view.component_type == kShort || view.component_type == kByte) &&
-                          gltf.at("accessors")[index].value("normalized", false);
-  if ((view.component_type != kFloat && !normalized) || view.components != components) {
-    return Fail(LoadStatus::kOutsideContract, object + ": accessor " + std::to_string(index) + " is not " +
-                                                  std::to_string(components) +
-                                                  (allow_normalized ? " floats or normalized signed integers per element"
-                                                                    : " floats per element"));
-  }
-  const size_t n = static_cast<size_t>(components);
+// The viewed elements as floats, checked finite: floats as they are, integers
+// as their values or, when normalized, scaled to 0..1 (unsigned) or -1..1
+// (signed). name is the accessor's, for messages.
+LoadResult ConvertElements(const AccessorView& view, bool normalized, const std::string& name,
+                           std::vector<float>* values) {
+  const size_t n = static_cast<size_t>(view.components);
   values->resize(view.count * n);
-  for (size_t i = 0; i < view.count; ++i) {
-    const uint8_t* element = view.data + i * view.stride;
-    float* out = values->data() + i * n;
-    if (view.component_type == kFloat) {
-      std::memcpy(out, element, sizeof(float) * n);
-    } else if (view.component_type == kShort) {
-      for (size_t c = 0; c < n; ++c) {
-        int16_t v;
-        std::memcpy(&v, element + 2 * c, sizeof(v));
-        out[c] = std::max(static_cast<float>(v) / 32767.0f, -1.0f);
-      }
-    } else {
-      for (size_t c = 0; c < n; ++c) out[c] = std::max(static_cast<float>(static_cast<int8_t>(element[c])) / 127.0f, -1.0f);
+  if (view.component_type == kFloat) {  // the common case, an element at a time
+    for (size_t i = 0; i < view.count; ++i) std::memcpy(values->data() + i * n, view.data + i * view.stride, 4 * n);
+    for (float v : *values) {
+      if (!std::isfinite(v)) return Fail(LoadStatus::kBadData, name + " holds a non-finite value");
     }
+    return {};
   }
-  for (float v : *values) {
-    if (!std::isfinite(v)) return Fail(LoadStatus::kBadData, object + ": accessor " + std::to_string(index) + " holds a non-finite value");
-  }
-  return {};
-}
-
-// A vertex attribute or index accessor's values as floats, `components` per
-// element: floats, unsigned integers (as their values, or with `normalized`
-// scaled to 0..1), exactly the types in `allowed`.
-LoadResult ReadElements(const Json& gltf, const Glb& glb, size_t index, int components, std::initializer_list<int> allowed,
-                        const std::string& object, std::vector<float>* values) {
-  AccessorView view;
-  LoadResult result = ViewAccessor(gltf, glb, index, object, &view);
-  if (!result.ok()) return result;
-  const std::string name = object + ": accessor " + std::to_string(index);
-  if (view.components != components || std::find(allowed.begin(), allowed.end(), view.component_type) == allowed.end()) {
-    return Fail(LoadStatus::kOutsideContract, name + " has a type or component type outside the contract");
-  }
-  const bool normalized = gltf.at("accessors")[index].value("normalized", false);
-  const size_t n = static_cast<size_t>(components);
-  values->resize(view.count * n);
   for (size_t i = 0; i < view.count; ++i) {
     const uint8_t* element = view.data + i * view.stride;
     float* out = values->data() + i * n;
     for (size_t c = 0; c < n; ++c) {
       switch (view.component_type) {
-        case kFloat: std::memcpy(&out[c], element + 4 * c, 4); break;
+        case kByte: {
+          const float v = static_cast<int8_t>(element[c]);
+          out[c] = normalized ? std::max(v / 127.0f, -1.0f) : v;
+          break;
+        }
         case kUnsignedByte: out[c] = normalized ? element[c] / 255.0f : element[c]; break;
+        case kShort: {
+          int16_t v;
+          std::memcpy(&v, element + 2 * c, 2);
+          out[c] = normalized ? std::max(static_cast<float>(v) / 32767.0f, -1.0f) : v;
+          break;
+        }
         case kUnsignedShort: {
           uint16_t v;
           std::memcpy(&v, element + 2 * c, 2);
@@ -257,6 +227,40 @@ LoadResult ReadElements(const Json& gltf, const Glb& glb, size_t index, int comp
     }
   }
   return {};
+}
+
+// The accessor's floats, `components` per element, checked finite; with
+// allow_normalized also normalized signed bytes or shorts (as glTF allows for
+// rotation outputs), as floats.
+LoadResult ReadFloats(const Json& gltf, const Glb& glb, size_t index, int components, const std::string& object,
+                      std::vector<float>* values, bool allow_normalized = false) {
+  AccessorView view;
+  LoadResult result = ViewAccessor(gltf, glb, index, object, &view);
+  if (!result.ok()) return result;
+  const bool normalized = allow_normalized && (view.component_type == kShort || view.component_type == kByte) &&
+                          gltf.at("accessors")[index].value("normalized", false);
+  if ((view.component_type != kFloat && !normalized) || view.components != components) {
+    return Fail(LoadStatus::kOutsideContract, object + ": accessor " + std::to_string(index) + " is not " +
+                                                  std::to_string(components) +
+                                                  (allow_normalized ? " floats or normalized signed integers per element"
+                                                                    : " floats per element"));
+  }
+  return ConvertElements(view, normalized, object + ": accessor " + std::to_string(index), values);
+}
+
+// A vertex attribute or index accessor's values as floats, `components` per
+// element: floats, unsigned integers (as their values, or with `normalized`
+// scaled to 0..1), exactly the types in `allowed`.
+LoadResult ReadElements(const Json& gltf, const Glb& glb, size_t index, int components, std::initializer_list<int> allowed,
+                        const std::string& object, std::vector<float>* values) {
+  AccessorView view;
+  LoadResult result = ViewAccessor(gltf, glb, index, object, &view);
+  if (!result.ok()) return result;
+  const std::string name = object + ": accessor " + std::to_string(index);
+  if (view.components != components || std::find(allowed.begin(), allowed.end(), view.component_type) == allowed.end()) {
+    return Fail(LoadStatus::kOutsideContract, name + " has a type or component type outside the contract");
+  }
+  return ConvertElements(view, gltf.at("accessors")[index].value("normalized", false), name, values);
 }
 
 // A node's local transform; a matrix is decomposed (no shear expected).

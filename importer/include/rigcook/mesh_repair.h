@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "rigcook/scene.h"
@@ -12,6 +13,11 @@ namespace rigcook {
 // normalized. A vertex on no triangle of positive area gets (0, 1, 0).
 std::vector<Float3> ComputeVertexNormals(const std::vector<Float3>& positions,
                                          const std::vector<uint32_t>& indices);
+
+// Normalizes a primitive's normals. When it has none, computes area-weighted
+// ones; zero or non-finite ones are replaced by computed ones. Returns what
+// was repaired as one line for a warning, or "" when nothing was.
+std::string RepairNormals(Primitive* primitive);
 
 // What ReduceInfluences did to one vertex.
 enum class InfluenceRepair { kNone, kRenormalized, kTruncated, kEmpty };
@@ -24,5 +30,16 @@ enum class InfluenceRepair { kNone, kRenormalized, kTruncated, kEmpty };
 InfluenceRepair ReduceInfluences(const uint32_t* joints, const float* weights, size_t count,
                                  uint16_t fallback_joint, Joints4* out_joints,
                                  Float4* out_weights);
+
+// ReduceInfluences' repairs over a primitive's vertices, counted, and worded
+// as warnings: one line per kind of repair that happened (renormalized,
+// truncated, empty); empty_binding says where empty vertices went ("the skin's
+// first joint").
+struct InfluenceRepairTally {
+  size_t renormalized = 0, truncated = 0, empty = 0;
+
+  void Add(InfluenceRepair repair);
+  std::vector<std::string> Messages(const std::string& empty_binding) const;
+};
 
 }  // namespace rigcook

@@ -117,13 +117,14 @@ bool Finite(const aiMatrix4x4& m) {
   return std::all_of(values, values + 16, [](float v) { return std::isfinite(v); });
 }
 
-// The node's transform as TRS when it reproduces the matrix; also whether it
-// does (a matrix with shear does not).
+// Sets the node's transform to m as TRS (and no matrix); returns whether the
+// TRS reproduces m (a matrix with shear does not).
 bool ToTrs(const aiMatrix4x4& m, Node* node) {
   aiVector3D scaling, position;
   aiQuaternion rotation;
   m.Decompose(scaling, rotation, position);
   rotation.Normalize();
+  node->matrix.reset();
   node->translation = {position.x, position.y, position.z};
   node->rotation = {rotation.x, rotation.y, rotation.z, rotation.w};
   node->scale = {scaling.x, scaling.y, scaling.z};
@@ -139,6 +140,24 @@ bool ToTrs(const aiMatrix4x4& m, Node* node) {
     worst = std::max(worst, std::fabs(original[i] - recomposed[i]));
   }
   return worst <= 1e-5f * largest;
+}
+
+aiMatrix4x4 FromMatrix4(const Matrix4& m) {
+  aiMatrix4x4 out;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) out[r][c] = m[c * 4 + r];
+  }
+  return out;
+}
+
+// The node's local transform m: as TRS when that reproduces it, else as the
+// matrix (and an identity TRS).
+void SetTransform(const aiMatrix4x4& m, Node* node) {
+  if (ToTrs(m, node)) return;
+  node->translation = {0, 0, 0};
+  node->rotation = {0, 0, 0, 1};
+  node->scale = {1, 1, 1};
+  node->matrix = ToMatrix4(m);
 }
 
 const char* SniffImage(const uint8_t* bytes, size_t size) {
@@ -192,12 +211,7 @@ class SceneBuilder {
     Node out;
     out.name = node.mName.C_Str();
     out.parent = parent;
-    if (!ToTrs(node.mTransformation, &out)) {
-      out.translation = {0, 0, 0};
-      out.rotation = {0, 0, 0, 1};
-      out.scale = {1, 1, 1};
-      out.matrix = ToMatrix4(node.mTransformation);
-    }
+    SetTransform(node.mTransformation, &out);
     scene_.nodes.push_back(out);
     ai_nodes_.push_back(&node);
     if (!out.name.empty()) node_by_name_.emplace(out.name, index);
@@ -252,18 +266,7 @@ class SceneBuilder {
       for (int c = 0; c < 3; ++c) conversion[c * 4 + r] = static_cast<float>(rows[r][c] * scale);
     }
     Node& root = scene_.nodes[0];
-    const Matrix4 converted = Multiply(conversion, LocalMatrix(root));
-    Node trs = root;
-    aiMatrix4x4 m;
-    for (int r = 0; r < 4; ++r) {
-      for (int c = 0; c < 4; ++c) m[r][c] = converted[c * 4 + r];
-    }
-    if (ToTrs(m, &trs)) {
-      trs.matrix.reset();
-      root = trs;
-    } else {
-      root.matrix = converted;
-    }
+    SetTransform(FromMatrix4(Multiply(conversion, LocalMatrix(root))), &root);
   }
 
   // The skin of node n's skinned meshes: their bones, and the nodes between.
@@ -423,24 +426,9 @@ class SceneBuilder {
     if (primitive.indices.empty()) return Primitive();
     if (mesh.mNormals != nullptr) {
       primitive.normals.resize(count);
-      std::vector<Float3> computed;
-      size_t repaired = 0;
-      for (size_t v = 0; v < count; ++v) {
-        const aiVector3D& a = mesh.mNormals[v];
-        const float length = std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
-        if (std::isfinite(length) && length > 1e-12f) {
-          primitive.normals[v] = {a.x / length, a.y / length, a.z / length};
-          continue;
-        }
-        if (computed.empty()) computed = ComputeVertexNormals(primitive.positions, primitive.indices);
-        primitive.normals[v] = computed[v];
-        ++repaired;
-      }
-      if (repaired > 0) host_.Warn(file_, object, std::to_string(repaired) + " zero or non-finite normals replaced by computed ones");
-    } else {
-      primitive.normals = ComputeVertexNormals(primitive.positions, primitive.indices);
-      host_.Warn(file_, object, "has no normals; computed area-weighted vertex normals");
+      for (size_t v = 0; v < count; ++v) primitive.normals[v] = {mesh.mNormals[v].x, mesh.mNormals[v].y, mesh.mNormals[v].z};
     }
+    if (const std::string repaired = RepairNormals(&primitive); !repaired.empty()) host_.Warn(file_, object, repaired);
     if (mesh.mTextureCoords[0] != nullptr) {
       primitive.texcoords.resize(count);
       bool finite = true;
@@ -464,53 +452,46 @@ class SceneBuilder {
 
   Status AddWeights(const aiMesh& mesh, size_t skin, const std::string& object, Primitive* primitive) {
     const size_t count = primitive->vertex_count();
-    std::vector<std::vector<std::pair<uint32_t, float>>> influences(count);
-    for (unsigned b = 0; b < mesh.mNumBones; ++b) {
-      const aiBone* bone = mesh.mBones[b];
-      if (bone == nullptr) continue;
-      const auto node = node_by_name_.find(bone->mName.C_Str());
-      if (node == node_by_name_.end()) continue;
-      const uint32_t joint = static_cast<uint32_t>(skin_joint_.at({skin, node->second}));
-      for (unsigned w = 0; w < bone->mNumWeights; ++w) {
-        const aiVertexWeight& weight = bone->mWeights[w];
-        if (weight.mVertexId >= count) {
-          return InvalidInput(file_, "bone '" + std::string(bone->mName.C_Str()) + "'",
-                              "weights vertex " + std::to_string(weight.mVertexId) + " of a " + std::to_string(count) +
-                                  "-vertex mesh");
+    // Every vertex's (joint, weight) influences, contiguous: first counted per
+    // vertex, then placed.
+    std::vector<size_t> start(count + 1, 0);
+    auto each_weight = [&](auto&& visit) -> Status {
+      for (unsigned b = 0; b < mesh.mNumBones; ++b) {
+        const aiBone* bone = mesh.mBones[b];
+        if (bone == nullptr) continue;
+        const auto node = node_by_name_.find(bone->mName.C_Str());
+        if (node == node_by_name_.end()) continue;
+        const uint32_t joint = static_cast<uint32_t>(skin_joint_.at({skin, node->second}));
+        for (unsigned w = 0; w < bone->mNumWeights; ++w) {
+          const aiVertexWeight& weight = bone->mWeights[w];
+          if (weight.mVertexId >= count) {
+            return InvalidInput(file_, "bone '" + std::string(bone->mName.C_Str()) + "'",
+                                "weights vertex " + std::to_string(weight.mVertexId) + " of a " +
+                                    std::to_string(count) + "-vertex mesh");
+          }
+          visit(weight.mVertexId, joint, weight.mWeight);
         }
-        influences[weight.mVertexId].emplace_back(joint, weight.mWeight);
       }
-    }
+      return Status::Ok();
+    };
+    RIGCOOK_RETURN_IF_ERROR(each_weight([&](unsigned v, uint32_t, float) { ++start[v + 1]; }));
+    for (size_t v = 0; v < count; ++v) start[v + 1] += start[v];
+    std::vector<uint32_t> joints(start[count]);
+    std::vector<float> weights(start[count]);
+    std::vector<size_t> next(start.begin(), start.end() - 1);
+    RIGCOOK_RETURN_IF_ERROR(each_weight([&](unsigned v, uint32_t joint, float weight) {
+      joints[next[v]] = joint;
+      weights[next[v]++] = weight;
+    }));
     primitive->joints.resize(count);
     primitive->weights.resize(count);
-    size_t renormalized = 0, truncated = 0, empty = 0;
-    std::vector<uint32_t> joints;
-    std::vector<float> weights;
+    InfluenceRepairTally repairs;
     for (size_t v = 0; v < count; ++v) {
-      joints.clear();
-      weights.clear();
-      for (const auto& [joint, weight] : influences[v]) {
-        joints.push_back(joint);
-        weights.push_back(weight);
-      }
-      switch (ReduceInfluences(joints.data(), weights.data(), joints.size(), 0, &primitive->joints[v],
-                               &primitive->weights[v])) {
-        case InfluenceRepair::kNone: break;
-        case InfluenceRepair::kRenormalized: ++renormalized; break;
-        case InfluenceRepair::kTruncated: ++truncated; break;
-        case InfluenceRepair::kEmpty: ++empty; break;
-      }
+      repairs.Add(ReduceInfluences(joints.data() + start[v], weights.data() + start[v], start[v + 1] - start[v], 0,
+                                   &primitive->joints[v], &primitive->weights[v]));
     }
-    if (truncated > 0) {
-      host_.Warn(file_, object, std::to_string(truncated) + " vertices had more than 4 influences; kept the 4 largest");
-    }
-    if (renormalized > 0) {
-      host_.Warn(file_, object, std::to_string(renormalized) + " vertices had weights that did not sum to 1; normalized");
-    }
-    if (empty > 0) {
-      host_.Warn(file_, object, std::to_string(empty) + " vertices had no weight; bound to joint 0 ('" +
-                                    scene_.nodes[static_cast<size_t>(scene_.skins[skin].joints[0])].name + "')");
-    }
+    const std::string first = scene_.nodes[static_cast<size_t>(scene_.skins[skin].joints[0])].name;
+    for (const std::string& line : repairs.Messages("joint 0 ('" + first + "')")) host_.Warn(file_, object, line);
     return Status::Ok();
   }
 
@@ -691,21 +672,16 @@ class SceneBuilder {
     for (const int32_t n : animated) {
       Node& node = scene_.nodes[static_cast<size_t>(n)];
       if (!node.matrix) continue;
-      aiMatrix4x4 m;
-      const Matrix4 matrix = *node.matrix;
-      for (int r = 0; r < 4; ++r) {
-        for (int c = 0; c < 4; ++c) m[r][c] = matrix[c * 4 + r];
-      }
-      ToTrs(m, &node);
-      node.matrix.reset();
+      ToTrs(FromMatrix4(*node.matrix), &node);
       host_.Warn(file_, "node '" + node.name + "'", "is animated but its rest transform has shear; the shear is dropped");
     }
     return Status::Ok();
   }
 
   // Whether the clip leaves every vertex where the rest pose puts it.
-  bool HoldsTheRestPose(const Animation& animation) const {
-    const std::vector<Float3> rest = PosedVertices(scene_, PoseWorldMatrices(scene_, nullptr, 0));
+  bool HoldsTheRestPose(const Animation& animation) {
+    if (rest_vertices_.empty()) rest_vertices_ = PosedVertices(scene_, PoseWorldMatrices(scene_, nullptr, 0));
+    const std::vector<Float3>& rest = rest_vertices_;
     const std::vector<Float3> posed = PosedVertices(scene_, PoseWorldMatrices(scene_, &animation, 0));
     const double tolerance = 1e-7 * BoundsDiagonal(rest);
     for (size_t v = 0; v < rest.size(); ++v) {
@@ -737,6 +713,7 @@ class SceneBuilder {
   std::set<std::string> dropped_attributes_;
   size_t dropped_meshes_ = 0;
   int32_t shared_skin_ = -1;
+  std::vector<Float3> rest_vertices_;  // the rest pose, once a clip needs comparing with it
 };
 
 }  // namespace

@@ -1,14 +1,7 @@
 // rigcook_assimp_import FILE MAX_INPUT_BYTES: the Assimp reader's import, run
 // in a process of its own by the plugin (see isolated_import.h).
 #include "import_assimp.h"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define RIGCOOK_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define RIGCOOK_ASAN 1
-#endif
-#endif
+#include "rigcook/sanitizers.h"
 
 #ifdef RIGCOOK_ASAN
 // Assimp leaks on many of the files it refuses; in sanitizer builds (the

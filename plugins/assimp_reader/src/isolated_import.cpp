@@ -10,44 +10,66 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <optional>
 #include <type_traits>
+
+#include "rigcook/sanitizers.h"
 
 namespace rigcook::assimp {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#ifdef RIGCOOK_SANITIZED
 constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
 #else
 constexpr bool kSanitized = false;
 #endif
 
 constexpr uint32_t kMagic = 0x52434153;  // "SACR"
 
+// Writer and Reader share one interface, so that one walk over the fields
+// (TransferScene, TransferReports) both writes a result and reads it back:
+// Pod and Vector of trivially copyable values, String, Optional, Enum, Flag and
+// List (a count, then each item). Reader's return false on any truncated or
+// oversized input; a list's count must fit in what is left (every item is at
+// least a byte), so a corrupted count cannot ask for memory the data does not
+// hold.
 class Writer {
  public:
   template <typename T>
-  void Pod(const T& value) {
+  bool Pod(const T& value) {
     static_assert(std::is_trivially_copyable_v<T>);
     const auto* bytes = reinterpret_cast<const uint8_t*>(&value);
     out_.insert(out_.end(), bytes, bytes + sizeof(T));
+    return true;
   }
-  void String(const std::string& text) {
+  bool String(const std::string& text) {
     Pod(static_cast<uint64_t>(text.size()));
     out_.insert(out_.end(), text.begin(), text.end());
+    return true;
   }
   template <typename T>
-  void Vector(const std::vector<T>& values) {
+  bool Vector(const std::vector<T>& values) {
     static_assert(std::is_trivially_copyable_v<T>);
     Pod(static_cast<uint64_t>(values.size()));
-    if (values.empty()) return;
+    if (values.empty()) return true;
     const auto* bytes = reinterpret_cast<const uint8_t*>(values.data());
     out_.insert(out_.end(), bytes, bytes + values.size() * sizeof(T));
+    return true;
+  }
+  template <typename T>
+  bool Optional(const std::optional<T>& value) {
+    return Pod(static_cast<uint8_t>(value.has_value())) && Pod(value.value_or(T{}));
+  }
+  template <typename E>
+  bool Enum(const E& value, uint8_t) {
+    return Pod(static_cast<uint8_t>(value));
+  }
+  bool Flag(const bool& value) { return Pod(static_cast<uint8_t>(value)); }
+  template <typename T, typename Each>
+  bool List(const std::vector<T>& items, Each&& each) {
+    Pod(static_cast<uint64_t>(items.size()));
+    for (const T& item : items) each(item);
+    return true;
   }
   std::vector<uint8_t>& bytes() { return out_; }
 
@@ -59,187 +81,120 @@ class Reader {
  public:
   explicit Reader(const std::vector<uint8_t>& bytes) : bytes_(bytes) {}
   template <typename T>
-  bool Pod(T* value) {
+  bool Pod(T& value) {
     if (bytes_.size() - at_ < sizeof(T)) return false;
-    std::memcpy(value, bytes_.data() + at_, sizeof(T));
+    std::memcpy(&value, bytes_.data() + at_, sizeof(T));
     at_ += sizeof(T);
     return true;
   }
-  bool Count(uint64_t* count, size_t element) {
-    return Pod(count) && (element == 0 ? *count <= bytes_.size() : *count <= (bytes_.size() - at_) / element);
-  }
-  bool String(std::string* text) {
+  bool String(std::string& text) {
     uint64_t size = 0;
     if (!Count(&size, 1)) return false;
-    text->assign(reinterpret_cast<const char*>(bytes_.data() + at_), size);
+    text.assign(reinterpret_cast<const char*>(bytes_.data() + at_), size);
     at_ += size;
     return true;
   }
   template <typename T>
-  bool Vector(std::vector<T>* values) {
+  bool Vector(std::vector<T>& values) {
     uint64_t count = 0;
     if (!Count(&count, sizeof(T))) return false;
-    values->resize(count);
-    if (count > 0) std::memcpy(values->data(), bytes_.data() + at_, count * sizeof(T));
+    values.resize(count);
+    if (count > 0) std::memcpy(values.data(), bytes_.data() + at_, count * sizeof(T));
     at_ += count * sizeof(T);
+    return true;
+  }
+  template <typename T>
+  bool Optional(std::optional<T>& value) {
+    uint8_t has = 0;
+    T stored{};
+    if (!Pod(has) || !Pod(stored)) return false;
+    if (has) value = stored;
+    return true;
+  }
+  template <typename E>
+  bool Enum(E& value, uint8_t largest) {
+    uint8_t stored = 0;
+    if (!Pod(stored) || stored > largest) return false;
+    value = static_cast<E>(stored);
+    return true;
+  }
+  bool Flag(bool& value) {
+    uint8_t stored = 0;
+    if (!Pod(stored)) return false;
+    value = stored != 0;
+    return true;
+  }
+  template <typename T, typename Each>
+  bool List(std::vector<T>& items, Each&& each) {
+    uint64_t count = 0;
+    if (!Count(&count, 1)) return false;
+    items.resize(count);
+    for (T& item : items) {
+      if (!each(item)) return false;
+    }
     return true;
   }
   bool done() const { return at_ == bytes_.size(); }
 
  private:
+  bool Count(uint64_t* count, size_t element) { return Pod(*count) && *count <= (bytes_.size() - at_) / element; }
+
   const std::vector<uint8_t>& bytes_;
   size_t at_ = 0;
 };
 
-void EncodeScene(const Scene& scene, Writer* w) {
-  w->Pod(static_cast<uint64_t>(scene.nodes.size()));
-  for (const Node& n : scene.nodes) {
-    w->String(n.name);
-    w->Pod(n.parent);
-    w->Pod(n.translation);
-    w->Pod(n.rotation);
-    w->Pod(n.scale);
-    w->Pod(static_cast<uint8_t>(n.matrix.has_value()));
-    w->Pod(n.matrix.value_or(kIdentityMatrix));
-    w->Pod(n.mesh);
-    w->Pod(n.skin);
-  }
-  w->Vector(scene.roots);
-  w->Pod(static_cast<uint64_t>(scene.meshes.size()));
-  for (const Mesh& m : scene.meshes) {
-    w->String(m.name);
-    w->Pod(static_cast<uint64_t>(m.primitives.size()));
-    for (const Primitive& p : m.primitives) {
-      w->Vector(p.positions);
-      w->Vector(p.normals);
-      w->Vector(p.texcoords);
-      w->Vector(p.joints);
-      w->Vector(p.weights);
-      w->Vector(p.indices);
-      w->Pod(p.material);
-    }
-  }
-  w->Pod(static_cast<uint64_t>(scene.skins.size()));
-  for (const Skin& s : scene.skins) {
-    w->String(s.name);
-    w->Vector(s.joints);
-    w->Vector(s.inverse_bind_matrices);
-    w->Pod(s.skeleton);
-  }
-  w->Pod(static_cast<uint64_t>(scene.animations.size()));
-  for (const Animation& a : scene.animations) {
-    w->String(a.name);
-    w->Pod(static_cast<uint64_t>(a.channels.size()));
-    for (const Channel& c : a.channels) {
-      w->Pod(c.node);
-      w->Pod(static_cast<uint8_t>(c.path));
-      w->Pod(static_cast<uint8_t>(c.interpolation));
-      w->Vector(c.times);
-      w->Vector(c.values);
-    }
-  }
-  w->Pod(static_cast<uint64_t>(scene.materials.size()));
-  for (const Material& m : scene.materials) {
-    w->String(m.name);
-    w->String(m.json);
-  }
-  w->Pod(static_cast<uint64_t>(scene.textures.size()));
-  for (const Texture& t : scene.textures) w->String(t.json);
-  w->Pod(static_cast<uint64_t>(scene.samplers.size()));
-  for (const Sampler& s : scene.samplers) w->String(s.json);
-  w->Pod(static_cast<uint64_t>(scene.images.size()));
-  for (const Image& i : scene.images) {
-    w->String(i.name);
-    w->String(i.mime_type);
-    w->Vector(i.bytes);
-  }
-  w->String(scene.source.path);
-  w->String(scene.source.format);
-  w->Pod(scene.source.file_bytes);
-  w->Pod(static_cast<uint8_t>(scene.source.draco_compressed));
+// Every field of the scene, for Writer (SceneT = const Scene) and Reader.
+template <typename Archive, typename SceneT>
+bool TransferScene(Archive& a, SceneT& scene) {
+  return a.List(scene.nodes,
+                [&](auto& n) {
+                  return a.String(n.name) && a.Pod(n.parent) && a.Pod(n.translation) && a.Pod(n.rotation) &&
+                         a.Pod(n.scale) && a.Optional(n.matrix) && a.Pod(n.mesh) && a.Pod(n.skin);
+                }) &&
+         a.Vector(scene.roots) &&
+         a.List(scene.meshes,
+                [&](auto& m) {
+                  return a.String(m.name) && a.List(m.primitives, [&](auto& p) {
+                           return a.Vector(p.positions) && a.Vector(p.normals) && a.Vector(p.texcoords) &&
+                                  a.Vector(p.joints) && a.Vector(p.weights) && a.Vector(p.indices) && a.Pod(p.material);
+                         });
+                }) &&
+         a.List(scene.skins,
+                [&](auto& s) {
+                  return a.String(s.name) && a.Vector(s.joints) && a.Vector(s.inverse_bind_matrices) && a.Pod(s.skeleton);
+                }) &&
+         a.List(scene.animations,
+                [&](auto& animation) {
+                  return a.String(animation.name) && a.List(animation.channels, [&](auto& c) {
+                           return a.Pod(c.node) && a.Enum(c.path, 2) && a.Enum(c.interpolation, 2) && a.Vector(c.times) &&
+                                  a.Vector(c.values);
+                         });
+                }) &&
+         a.List(scene.materials, [&](auto& m) { return a.String(m.name) && a.String(m.json); }) &&
+         a.List(scene.textures, [&](auto& t) { return a.String(t.json); }) &&
+         a.List(scene.samplers, [&](auto& s) { return a.String(s.json); }) &&
+         a.List(scene.images,
+                [&](auto& i) { return a.String(i.name) && a.String(i.mime_type) && a.Vector(i.bytes); }) &&
+         a.String(scene.source.path) && a.String(scene.source.format) && a.Pod(scene.source.file_bytes) &&
+         a.Flag(scene.source.draco_compressed);
 }
 
-// Each list's count must fit in what is left (every element is at least a
-// byte), so a corrupted count cannot ask for memory the data does not hold.
-bool DecodeScene(Reader* r, Scene* scene) {
-  uint64_t count = 0;
-  if (!r->Count(&count, 1)) return false;
-  scene->nodes.resize(count);
-  for (Node& n : scene->nodes) {
-    uint8_t has_matrix = 0;
-    Matrix4 matrix;
-    if (!r->String(&n.name) || !r->Pod(&n.parent) || !r->Pod(&n.translation) || !r->Pod(&n.rotation) ||
-        !r->Pod(&n.scale) || !r->Pod(&has_matrix) || !r->Pod(&matrix) || !r->Pod(&n.mesh) || !r->Pod(&n.skin)) {
-      return false;
-    }
-    if (has_matrix) n.matrix = matrix;
-  }
-  if (!r->Vector(&scene->roots) || !r->Count(&count, 1)) return false;
-  scene->meshes.resize(count);
-  for (Mesh& m : scene->meshes) {
-    if (!r->String(&m.name) || !r->Count(&count, 1)) return false;
-    m.primitives.resize(count);
-    for (Primitive& p : m.primitives) {
-      if (!r->Vector(&p.positions) || !r->Vector(&p.normals) || !r->Vector(&p.texcoords) || !r->Vector(&p.joints) ||
-          !r->Vector(&p.weights) || !r->Vector(&p.indices) || !r->Pod(&p.material)) {
-        return false;
-      }
-    }
-  }
-  if (!r->Count(&count, 1)) return false;
-  scene->skins.resize(count);
-  for (Skin& s : scene->skins) {
-    if (!r->String(&s.name) || !r->Vector(&s.joints) || !r->Vector(&s.inverse_bind_matrices) || !r->Pod(&s.skeleton)) {
-      return false;
-    }
-  }
-  if (!r->Count(&count, 1)) return false;
-  scene->animations.resize(count);
-  for (Animation& a : scene->animations) {
-    if (!r->String(&a.name) || !r->Count(&count, 1)) return false;
-    a.channels.resize(count);
-    for (Channel& c : a.channels) {
-      uint8_t path = 0, interpolation = 0;
-      if (!r->Pod(&c.node) || !r->Pod(&path) || !r->Pod(&interpolation) || path > 2 || interpolation > 2 ||
-          !r->Vector(&c.times) || !r->Vector(&c.values)) {
-        return false;
-      }
-      c.path = static_cast<AnimationPath>(path);
-      c.interpolation = static_cast<Interpolation>(interpolation);
-    }
-  }
-  if (!r->Count(&count, 1)) return false;
-  scene->materials.resize(count);
-  for (Material& m : scene->materials) {
-    if (!r->String(&m.name) || !r->String(&m.json)) return false;
-  }
-  if (!r->Count(&count, 1)) return false;
-  scene->textures.resize(count);
-  for (Texture& t : scene->textures) {
-    if (!r->String(&t.json)) return false;
-  }
-  if (!r->Count(&count, 1)) return false;
-  scene->samplers.resize(count);
-  for (Sampler& s : scene->samplers) {
-    if (!r->String(&s.json)) return false;
-  }
-  if (!r->Count(&count, 1)) return false;
-  scene->images.resize(count);
-  for (Image& i : scene->images) {
-    if (!r->String(&i.name) || !r->String(&i.mime_type) || !r->Vector(&i.bytes)) return false;
-  }
-  uint8_t draco = 0;
-  if (!r->String(&scene->source.path) || !r->String(&scene->source.format) || !r->Pod(&scene->source.file_bytes) ||
-      !r->Pod(&draco)) {
-    return false;
-  }
-  scene->source.draco_compressed = draco != 0;
-  return true;
+template <typename Archive, typename ReportsT>
+bool TransferReports(Archive& a, ReportsT& reports) {
+  return a.List(reports, [&](auto& r) {
+    return a.Pod(r.severity) && a.String(r.file) && a.String(r.object) && a.String(r.message);
+  });
 }
 
 void Record(void* context, int32_t severity, const char* file, const char* object, const char* message) {
   static_cast<std::vector<Report>*>(context)->push_back(
       {severity, file ? file : "", object ? object : "", message ? message : ""});
+}
+
+// Whether the child has exited, without reaping it.
+bool HasExited(pid_t child) {
+  siginfo_t info = {};
+  return ::waitid(P_PID, static_cast<id_t>(child), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == child;
 }
 
 bool WriteAll(int fd, const uint8_t* data, size_t size) {
@@ -258,16 +213,10 @@ bool WriteAll(int fd, const uint8_t* data, size_t size) {
 std::vector<uint8_t> EncodeResult(const StatusOr<Scene>& result, const std::vector<Report>& reports) {
   Writer w;
   w.Pod(kMagic);
-  w.Pod(static_cast<uint64_t>(reports.size()));
-  for (const Report& report : reports) {
-    w.Pod(report.severity);
-    w.String(report.file);
-    w.String(report.object);
-    w.String(report.message);
-  }
+  TransferReports(w, reports);
   w.Pod(static_cast<uint8_t>(result.ok()));
   if (result.ok()) {
-    EncodeScene(*result, &w);
+    TransferScene(w, *result);
   } else {
     w.Pod(static_cast<int32_t>(result.status().code()));
     w.String(result.status().message());
@@ -278,24 +227,17 @@ std::vector<uint8_t> EncodeResult(const StatusOr<Scene>& result, const std::vect
 Status DecodeResult(const std::vector<uint8_t>& bytes, StatusOr<Scene>* result, std::vector<Report>* reports) {
   Reader r(bytes);
   uint32_t magic = 0;
-  uint64_t count = 0;
-  if (!r.Pod(&magic) || magic != kMagic || !r.Count(&count, 1)) return Status(StatusCode::kInternal, "bad import result");
-  reports->resize(count);
-  for (Report& report : *reports) {
-    if (!r.Pod(&report.severity) || !r.String(&report.file) || !r.String(&report.object) || !r.String(&report.message)) {
-      return Status(StatusCode::kInternal, "truncated import result");
-    }
-  }
+  if (!r.Pod(magic) || magic != kMagic) return Status(StatusCode::kInternal, "bad import result");
   uint8_t ok = 0;
-  if (!r.Pod(&ok)) return Status(StatusCode::kInternal, "truncated import result");
+  if (!TransferReports(r, *reports) || !r.Pod(ok)) return Status(StatusCode::kInternal, "truncated import result");
   if (ok) {
     Scene scene;
-    if (!DecodeScene(&r, &scene) || !r.done()) return Status(StatusCode::kInternal, "truncated import result");
+    if (!TransferScene(r, scene) || !r.done()) return Status(StatusCode::kInternal, "truncated import result");
     *result = std::move(scene);
   } else {
     int32_t code = 0;
     std::string message;
-    if (!r.Pod(&code) || !r.String(&message) || !r.done() || code <= 0 ||
+    if (!r.Pod(code) || !r.String(message) || !r.done() || code <= 0 ||
         code > static_cast<int32_t>(StatusCode::kInternal)) {
       return Status(StatusCode::kInternal, "truncated import result");
     }
@@ -369,9 +311,7 @@ StatusOr<Scene> ImportIsolated(const std::string& file, const IsolationLimits& l
       continue;
     }
     if (polled < 0 && errno != EINTR) break;
-    siginfo_t info = {};
-    if (!ended && ::waitid(P_PID, static_cast<id_t>(child), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
-        info.si_pid == child) {
+    if (!ended && HasExited(child)) {
       ended = true;  // not reaped yet: its group id stays ours to signal
       ::kill(-child, SIGKILL);
     }
@@ -383,15 +323,9 @@ StatusOr<Scene> ImportIsolated(const std::string& file, const IsolationLimits& l
   ::close(fds[0]);
   // Its output is closed: it is exiting, or it closed its output and runs on
   // (then it is stopped at the deadline).
-  while (!ended) {
-    siginfo_t info = {};
-    if (::waitid(P_PID, static_cast<id_t>(child), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == child) {
-      ended = true;
-    } else if (std::chrono::steady_clock::now() > deadline) {
-      break;
-    } else {
-      ::usleep(2000);
-    }
+  while (!ended && std::chrono::steady_clock::now() <= deadline) {
+    ended = HasExited(child);
+    if (!ended) ::usleep(2000);
   }
   ::kill(-child, SIGKILL);  // the group's stragglers (the helper itself, past the deadline)
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {

@@ -44,10 +44,9 @@ class MaterialCleaner {
  public:
   MaterialCleaner(size_t textures, std::vector<std::pair<std::string, std::string>>* repairs) : textures_(textures), repairs_(repairs) {}
 
-  // The material's valid part; with_textures false drops every texture.
-  Json Clean(const Json& in, const std::string& object, bool with_textures) {
+  // The material's valid part.
+  Json Clean(const Json& in, const std::string& object) {
     object_ = object;
-    report_ = with_textures;  // the copy without textures reports nothing new
     Json out = Json::object();
     if (!in.is_object()) {
       Repair("is not an object; replaced by the default material");
@@ -69,7 +68,7 @@ class MaterialCleaner {
           } else if (pkey == "metallicFactor" || pkey == "roughnessFactor") {
             Keep(&pbr, pkey, pvalue, IsNumberIn(pvalue, 0, 1), "is not a number from 0 to 1");
           } else if (pkey == "baseColorTexture" || pkey == "metallicRoughnessTexture") {
-            if (with_textures) KeepTexture(&pbr, pkey, pvalue, nullptr);
+            KeepTexture(&pbr, pkey, pvalue, nullptr);
           } else if (pkey == "extensions" || pkey == "extras") {
             KeepExtensions(&pbr, pkey, pvalue);
           } else {
@@ -78,11 +77,11 @@ class MaterialCleaner {
         }
         out[key] = std::move(pbr);
       } else if (key == "normalTexture") {
-        if (with_textures) KeepTexture(&out, key, value, "scale");
+        KeepTexture(&out, key, value, "scale");
       } else if (key == "occlusionTexture") {
-        if (with_textures) KeepTexture(&out, key, value, "strength");
+        KeepTexture(&out, key, value, "strength");
       } else if (key == "emissiveTexture") {
-        if (with_textures) KeepTexture(&out, key, value, nullptr);
+        KeepTexture(&out, key, value, nullptr);
       } else if (key == "emissiveFactor") {
         Keep(&out, key, value, IsNumbersIn(value, 3, 0, 1), "is not 3 numbers from 0 to 1");
       } else if (key == "alphaMode") {
@@ -103,7 +102,7 @@ class MaterialCleaner {
 
  private:
   void Repair(const std::string& what) {
-    if (report_) repairs_->emplace_back(object_, what);
+    repairs_->emplace_back(object_, what);
   }
 
   void Keep(Json* out, const std::string& key, const Json& value, bool valid, const std::string& problem) {
@@ -161,15 +160,22 @@ class MaterialCleaner {
   const size_t textures_;
   std::vector<std::pair<std::string, std::string>>* repairs_;
   std::string object_;
-  bool report_ = true;
 };
 
-bool HasTextures(const Json& material) {
-  for (const char* key : {"normalTexture", "occlusionTexture", "emissiveTexture"}) {
-    if (material.contains(key)) return true;
+// The texture references a material may hold, top level and in
+// pbrMetallicRoughness (extensions that name textures are not kept).
+constexpr const char* kTextures[] = {"normalTexture", "occlusionTexture", "emissiveTexture"};
+constexpr const char* kPbrTextures[] = {"baseColorTexture", "metallicRoughnessTexture"};
+
+// The cleaned material without its textures; false when it had none.
+bool WithoutTextures(const Json& material, Json* stripped) {
+  *stripped = material;
+  size_t removed = 0;
+  for (const char* key : kTextures) removed += stripped->erase(key);
+  if (stripped->contains("pbrMetallicRoughness")) {
+    for (const char* key : kPbrTextures) removed += (*stripped)["pbrMetallicRoughness"].erase(key);
   }
-  const Json& pbr = material.value("pbrMetallicRoughness", Json::object());
-  return pbr.contains("baseColorTexture") || pbr.contains("metallicRoughnessTexture");
+  return removed > 0;
 }
 
 }  // namespace
@@ -227,7 +233,7 @@ SanitizedMaterials SanitizeMaterials(const Scene& scene) {
   MaterialCleaner cleaner(scene.textures.size(), &out.repairs);
   for (size_t i = 0; i < scene.materials.size(); ++i) {
     const Json in = Json::parse(scene.materials[i].json, nullptr, false);
-    out.materials.push_back(cleaner.Clean(in, "materials " + std::to_string(i), true));
+    out.materials.push_back(cleaner.Clean(in, "materials " + std::to_string(i)));
   }
   // Copies without textures for the primitives that lack TEXCOORD_0.
   out.untextured.resize(scene.materials.size());
@@ -239,10 +245,10 @@ SanitizedMaterials SanitizeMaterials(const Scene& scene) {
     }
   }
   for (size_t i = 0; i < scene.materials.size(); ++i) {
-    if (!needed[i] || !HasTextures(out.materials[i])) continue;
-    const Json in = Json::parse(scene.materials[i].json, nullptr, false);
+    Json stripped;
+    if (!needed[i] || !WithoutTextures(out.materials[i], &stripped)) continue;
     out.untextured[i] = static_cast<int>(out.materials.size());
-    out.materials.push_back(cleaner.Clean(in, "materials " + std::to_string(i), false));
+    out.materials.push_back(std::move(stripped));
     out.repairs.emplace_back("materials " + std::to_string(i),
                              "used by a primitive without texture coordinates; that primitive gets a copy without textures");
   }

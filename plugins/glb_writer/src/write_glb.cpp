@@ -248,14 +248,11 @@ class GlbBuilder {
 
   // A vertex-attribute accessor over a view of its own.
   template <typename T>
-  int AddVertexAccessor(const std::vector<T>& values, int component_type, const char* type, int target = kArrayBuffer,
-                        bool normalized = false) {
-    Json accessor = {{"bufferView", binary_.AddView(values.data(), values.size() * sizeof(values[0]), target)},
-                     {"componentType", component_type},
-                     {"count", values.size()},
-                     {"type", type}};
-    if (normalized) accessor["normalized"] = true;
-    return AddAccessor(std::move(accessor));
+  int AddVertexAccessor(const std::vector<T>& values, int component_type, const char* type, int target = kArrayBuffer) {
+    return AddAccessor({{"bufferView", binary_.AddView(values.data(), values.size() * sizeof(values[0]), target)},
+                        {"componentType", component_type},
+                        {"count", values.size()},
+                        {"type", type}});
   }
 
   // The primitive as plain accessors (--compression none): floats for
@@ -398,11 +395,12 @@ class GlbBuilder {
   }
 
   void WriteMaterials() {
-    for (const char* key : {"materials", "textures", "samplers"}) {
-      const Json& array = key[0] == 'm' ? materials_.materials : key[0] == 't' ? materials_.textures : materials_.samplers;
-      if (array.empty()) continue;
-      CollectExtensionNames(array, &extensions_used_);
-      root_[key] = array;
+    const std::pair<const char*, const Json*> arrays[] = {
+        {"materials", &materials_.materials}, {"textures", &materials_.textures}, {"samplers", &materials_.samplers}};
+    for (const auto& [key, array] : arrays) {
+      if (array->empty()) continue;
+      CollectExtensionNames(*array, &extensions_used_);
+      root_[key] = *array;
     }
   }
 

@@ -467,7 +467,7 @@ class Converter {
         }
       }
     }
-    RepairNormals(object, &primitive);
+    if (const std::string repaired = RepairNormals(&primitive); !repaired.empty()) host_.Warn(file_, object, repaired);
     RIGCOOK_RETURN_IF_ERROR(ConvertInfluences(mesh_index, object, &data, &primitive));
     if (!data.values.empty()) {
       std::string dropped;
@@ -476,31 +476,6 @@ class Converter {
     }
     out->push_back(std::move(primitive));
     return Status::Ok();
-  }
-
-  void RepairNormals(const std::string& object, Primitive* primitive) {
-    if (primitive->normals.empty()) {
-      primitive->normals = ComputeVertexNormals(primitive->positions, primitive->indices);
-      host_.Warn(file_, object, "has no normals; computed area-weighted vertex normals");
-      return;
-    }
-    std::vector<Float3> computed;
-    size_t repaired = 0;
-    for (size_t v = 0; v < primitive->normals.size(); ++v) {
-      Float3& n = primitive->normals[v];
-      const float length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      if (length > 1e-12f && std::isfinite(length)) {
-        for (float& c : n) c /= length;
-        continue;
-      }
-      if (computed.empty()) computed = ComputeVertexNormals(primitive->positions, primitive->indices);
-      n = computed[v];
-      ++repaired;
-    }
-    if (repaired > 0) {
-      host_.Warn(file_, object, std::to_string(repaired) +
-                                    " zero or non-finite normals replaced by computed ones");
-    }
   }
 
   Status ConvertInfluences(size_t mesh_index, const std::string& object, AttributeData* data,
@@ -533,7 +508,7 @@ class Converter {
     primitive->weights.resize(vertices);
     std::vector<uint32_t> joints(sets * 4);
     std::vector<float> weights(sets * 4);
-    size_t renormalized = 0, truncated = 0, empty = 0;
+    InfluenceRepairTally repairs;
     for (size_t v = 0; v < vertices; ++v) {
       for (size_t s = 0; s < sets; ++s) {
         for (int k = 0; k < 4; ++k) {
@@ -549,26 +524,10 @@ class Converter {
           weights[s * 4 + k] = weight;
         }
       }
-      switch (ReduceInfluences(joints.data(), weights.data(), sets * 4, 0, &primitive->joints[v],
-                               &primitive->weights[v])) {
-        case InfluenceRepair::kNone: break;
-        case InfluenceRepair::kRenormalized: ++renormalized; break;
-        case InfluenceRepair::kTruncated: ++truncated; break;
-        case InfluenceRepair::kEmpty: ++empty; break;
-      }
+      repairs.Add(ReduceInfluences(joints.data(), weights.data(), sets * 4, 0, &primitive->joints[v],
+                                   &primitive->weights[v]));
     }
-    if (renormalized > 0) {
-      host_.Warn(file_, object, std::to_string(renormalized) +
-                                    " vertices had weights that did not sum to 1; normalized");
-    }
-    if (truncated > 0) {
-      host_.Warn(file_, object, std::to_string(truncated) +
-                                    " vertices had more than 4 influences; kept the 4 largest");
-    }
-    if (empty > 0) {
-      host_.Warn(file_, object, std::to_string(empty) +
-                                    " vertices had no positive weight; bound to the skin's first joint");
-    }
+    for (const std::string& line : repairs.Messages("the skin's first joint")) host_.Warn(file_, object, line);
     return Status::Ok();
   }
 

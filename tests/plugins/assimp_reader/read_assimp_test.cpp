@@ -20,6 +20,7 @@
 #include "rigcook/pipeline.h"
 #include "rigcook/procedural/humanoid.h"
 #include "rigcook/scene_evaluation.h"
+#include "support/recording_host.h"
 #include "support/test_support.h"
 
 namespace rigcook::assimp {
@@ -553,13 +554,9 @@ TEST(ReadAssimp, OpensTexturesInsideTheAssetsFolderOnly) {
   for (const auto& c : cases) {
     const std::string path = root + "/asset/mesh.x";
     testing::WriteFileBytes(path, x_file(c.texture));
-    std::vector<std::string> seen;
-    rc_host recorder = {RIGCOOK_PLUGIN_ABI_VERSION, &seen,
-                        [](void* context, int32_t, const char*, const char* object, const char* message) {
-                          static_cast<std::vector<std::string>*>(context)->push_back(std::string(object) + ": " + message);
-                        }};
-    plugin::Host host(&recorder);
-    StatusOr<Scene> scene = ReadAssimp(path, {}, host);
+    testing::RecordingHost recording;
+    StatusOr<Scene> scene = ReadAssimp(path, {}, recording.host());
+    const std::vector<std::string>& seen = recording.lines();
     ASSERT_TRUE(scene.ok()) << c.texture << ": " << scene.status().message();
     EXPECT_EQ(scene->images.size(), c.images) << c.texture;
     const bool warned = std::any_of(seen.begin(), seen.end(), [&](const std::string& line) {
@@ -632,13 +629,9 @@ TEST(ImportIsolated, TheWireFormatKeepsTheSceneAndRefusesEveryTruncation) {
 TEST(ImportIsolated, ForwardsTheImportsWarnings) {
   const std::string file = kModels + "/FBX/animation_with_skeleton.fbx";
   if (!fs::exists(file)) GTEST_SKIP() << file << " is absent (assimp-testmodels): skipping";
-  std::vector<std::string> seen;
-  rc_host recorder = {RIGCOOK_PLUGIN_ABI_VERSION, &seen,
-                      [](void* context, int32_t, const char*, const char* object, const char* message) {
-                        static_cast<std::vector<std::string>*>(context)->push_back(std::string(object) + ": " + message);
-                      }};
-  plugin::Host host(&recorder);
-  StatusOr<Scene> scene = ReadAssimp(file, {}, host);
+  testing::RecordingHost recording;
+  StatusOr<Scene> scene = ReadAssimp(file, {}, recording.host());
+  const std::vector<std::string>& seen = recording.lines();
   ASSERT_TRUE(scene.ok()) << scene.status().message();
   EXPECT_NE(std::find(seen.begin(), seen.end(),
                       "mesh 'Cube.001': 1515 vertices had more than 4 influences; kept the 4 largest"),

@@ -10,6 +10,7 @@
 
 #include "draco_encode.h"
 #include "rigcook/glb_container.h"
+#include "support/recording_host.h"
 #include "support/test_support.h"
 #include "write_glb.h"
 
@@ -286,12 +287,9 @@ TEST(EncodeGlb, WritesValidMaterialsWhateverTheSourceSaid) {
   Primitive third = scene.meshes[0].primitives[0];
   third.material = 2;
   scene.meshes[0].primitives.push_back(third);
-  std::vector<std::string> warnings;
-  rc_host recorder = {RIGCOOK_PLUGIN_ABI_VERSION, &warnings,
-                      [](void* context, int32_t, const char*, const char* object, const char* message) {
-                        static_cast<std::vector<std::string>*>(context)->push_back(std::string(object) + ": " + message);
-                      }};
-  plugin::Host host(&recorder);
+  testing::RecordingHost recording;
+  plugin::Host& host = recording.host();
+  const std::vector<std::string>& warnings = recording.lines();
   StatusOr<std::vector<uint8_t>> glb = EncodeGlb(scene, {}, host);
   ASSERT_TRUE(glb.ok()) << glb.status().message();
   StatusOr<GlbChunks> chunks = ParseGlb(glb->data(), glb->size(), "strip.glb");
