@@ -40,3 +40,7 @@ rigcook_add_bench(NAME rigcook_bench_size SOURCES size_benchmark.cpp
 target_compile_definitions(rigcook_bench_size PRIVATE
   RIGCOOK_BENCH_CLI="$<TARGET_FILE:rigcook>" RIGCOOK_BENCH_REPO_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(rigcook_bench_size rigcook)
+
+# Automatic landmarks against those placed from each character's true joints.
+rigcook_add_bench(NAME rigcook_bench_landmarks SOURCES landmarks_benchmark.cpp anatomical_landmarks.cpp
+  LIBRARIES rigcook_importer rigcook_rig_clone_core)

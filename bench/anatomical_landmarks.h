@@ -18,17 +18,14 @@
 
 #include <Eigen/Core>
 
+#include "humanoid_landmarks.h"
 #include "landmarks.h"
 #include "rigcook/scene.h"
 
 namespace rigcook::bench {
 
 // A body's joints by anatomical role, in the mesh's space (metres).
-struct AnatomicalJoints {
-  Eigen::Vector3d hips, spine, chest, neck, head;
-  Eigen::Vector3d shoulder[2], elbow[2], wrist[2];  // [0] left, [1] right
-  Eigen::Vector3d upper_leg[2], knee[2], ankle[2];
-};
+using AnatomicalJoints = clone::HumanoidJoints;
 
 // A skeleton's joints by anatomical role: skin indices ([0] left, [1] right).
 struct JointRoles {
@@ -60,11 +57,7 @@ const RoleNames& ArnaudRoleNames();
 std::optional<JointRoles> RolesByName(const Scene& scene, const RoleNames& names, std::string* missing = nullptr);
 
 // The body's axes in the mesh's space: unit vectors, up, its left, its front.
-struct AnatomicalFrame {
-  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
-  Eigen::Vector3d left = Eigen::Vector3d::UnitX();
-  Eigen::Vector3d forward = Eigen::Vector3d::UnitZ();
-};
+using AnatomicalFrame = clone::BodyFrame;
 
 // The 27 landmarks on the closed surface V (V by 3), F (F by 3, counter-
 // clockwise seen from outside), in the order above; cuts gets SPEC.md's

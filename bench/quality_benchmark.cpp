@@ -7,7 +7,7 @@
 //                                   [--cesium-cell-size M] [--no-real-assets] [--plane-weight W]
 //                                   [--refine-ratio R] [--refine-floor F] [--cesium-silhouette-only] [--landmark-fit-sigma S] [--landmark-fit-count K] [--exact-landmarks 0|1]
 //                                   [--warp-reference 0|1] [--warp-stiffness S] [--guide-cut 0|1] [--project-boundary 0|1]
-//                                   [--layouts given,sparse,nocuts] [--cesium-cases remesh,tall_thin,...]
+//                                   [--layouts given,sparse,nocuts,auto] [--cesium-cases remesh,tall_thin,...]
 //                                   [--resolve-loops 0|1] [--refine-closest 0|1] [--refine-radius R] [--fit-reference 0|1] [--base-fit-max-edge F] [--fit-follow 0|1] [--fit-rounds N] [--fit-initial-stiffness S] [--fit-final-stiffness S]
 //                                   [--posed-cases tpose,apose,...|all] [--estimate-pose 0|1] [--pose-surface-weight W] [--pose-prior P] [--pose-samples N] [--pose-sweeps N]
 //
@@ -30,6 +30,7 @@
 // are compared with the artist's.
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -64,6 +65,8 @@
 #include "geometry/closest_point.h"
 #include "geometry/ray_caster.h"
 #include "anatomical_landmarks.h"
+#include "clone_rig.h"
+#include "humanoid_landmarks.h"
 #include "bench_scene.h"
 #include "remesh_surface.h"
 
@@ -138,9 +141,11 @@ struct CaseInput {
 // (exact images under the map, a silhouette loop through every side
 // landmark); "sparse", a new user's 27 landmarks placed by anatomical rules on
 // each body, with SPEC.md's 6-anchor example loop; "nocuts", the same
-// landmarks with no cuts at all (rigcook chooses them).
+// landmarks with no cuts at all (rigcook chooses them); "auto", no landmarks
+// given: rigcook places them (humanoid_landmarks.h), on the reference from
+// its skeleton, on the target from its shape.
 const std::vector<std::string>& LayoutNames() {
-  static const std::vector<std::string> names = {"given", "sparse", "nocuts"};
+  static const std::vector<std::string> names = {"given", "sparse", "nocuts", "auto"};
   return names;
 }
 
@@ -585,12 +590,109 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
 }
 
 
+// Automatic landmarks against the anatomical ones (placed by the same rules
+// from the true joints) and against the true images of the reference's
+// automatic ones, % of height.
+struct PlacementRow {
+  std::string name;
+  double median = 0, max = 0;
+  std::string worst;
+  double image_median = -1, image_max = -1;
+  std::string image_worst;
+  double milliseconds = 0;
+  std::string refused;
+};
+std::vector<PlacementRow> g_placement;
+
+std::optional<std::pair<rigcook::clone::LandmarkSet, rigcook::clone::LandmarkSet>> LayoutLandmarks(
+    const std::string& layout, const CaseInput& input);
+
+std::optional<std::pair<rigcook::clone::LandmarkSet, rigcook::clone::LandmarkSet>> AutoLandmarks(const CaseInput& input) {
+  namespace clone = rigcook::clone;
+  PlacementRow row;
+  row.name = input.name;
+  const rigcook::StatusOr<int> skin = clone::ChooseSkin(input.reference->scene);
+  rigcook::StatusOr<clone::PlacedLandmarks> reference = clone::PlaceLandmarks(input.reference->scene, skin.ok() ? *skin : 0, nullptr);
+  if (!reference.ok()) {
+    std::fprintf(stderr, "quality: %s: auto: %s\n", input.name.c_str(), reference.status().message().c_str());
+    return std::nullopt;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  rigcook::StatusOr<clone::PlacedLandmarks> target = clone::PlaceLandmarks(input.target, -1, &reference->proportions);
+  row.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (const char* dump = std::getenv("RIGCOOK_QUALITY_DUMP_TARGETS")) {
+    // The target as an OBJ, to try the placement on by hand.
+    const rigcook::Primitive& primitive = input.target.meshes[0].primitives[0];
+    std::ofstream obj(std::string(dump) + "/" + input.name + ".obj");
+    for (const auto& p : primitive.positions) obj << "v " << p[0] << " " << p[1] << " " << p[2] << "\n";
+    for (size_t t = 0; t < primitive.triangle_count(); ++t) {
+      obj << "f " << primitive.indices[3 * t] + 1 << " " << primitive.indices[3 * t + 1] + 1 << " " << primitive.indices[3 * t + 2] + 1 << "\n";
+    }
+  }
+  if (!target.ok()) {
+    row.refused = target.status().message();
+    g_placement.push_back(row);
+    std::fprintf(stderr, "quality: %s: auto: %s\n", input.name.c_str(), row.refused.c_str());
+    return std::nullopt;
+  }
+  auto compare = [&](const std::function<std::optional<Eigen::Vector3d>(const std::string&)>& truth, double* median,
+                     double* max, std::string* worst) {
+    std::vector<double> distances;
+    for (const clone::Landmark& landmark : target->landmarks.landmarks) {
+      const std::optional<Eigen::Vector3d> t = truth(landmark.name);
+      if (!t) continue;
+      const double d = 100 * (landmark.position - *t).norm() / input.truth.height;
+      distances.push_back(d);
+      if (d > *max) *max = d, *worst = landmark.name;
+    }
+    std::sort(distances.begin(), distances.end());
+    *median = distances.empty() ? 0 : distances[distances.size() / 2];
+  };
+  if (const auto sparse = LayoutLandmarks("sparse", input)) {
+    compare([&](const std::string& name) -> std::optional<Eigen::Vector3d> {
+      const int i = sparse->second.IndexOf(name);
+      if (i < 0) return std::nullopt;
+      return sparse->second.landmarks[static_cast<size_t>(i)].position;
+    }, &row.median, &row.max, &row.worst);
+  }
+  if (input.map) {
+    row.image_max = 0;
+    compare([&](const std::string& name) -> std::optional<Eigen::Vector3d> {
+      const int i = reference->landmarks.IndexOf(name);
+      if (i < 0) return std::nullopt;
+      return input.map(reference->landmarks.landmarks[static_cast<size_t>(i)].position);
+    }, &row.image_median, &row.image_max, &row.image_worst);
+  }
+  g_placement.push_back(row);
+  return std::make_pair(std::move(reference->landmarks), std::move(target->landmarks));
+}
+
+void PrintPlacement() {
+  std::printf("\nautomatic landmarks (%% of height): against the anatomical rules on the true joints | against the "
+              "true images of the reference's automatic ones\n");
+  std::printf("%-27s | %7s %7s %-16s | %7s %7s %-16s | %7s\n", "case", "median", "max", "worst", "median", "max", "worst", "ms");
+  for (const PlacementRow& row : g_placement) {
+    if (!row.refused.empty()) {
+      std::printf("%-27s | refused: %s\n", row.name.c_str(), row.refused.c_str());
+      continue;
+    }
+    std::printf("%-27s | %7.2f %7.2f %-16s | ", row.name.c_str(), row.median, row.max, row.worst.c_str());
+    if (row.image_max >= 0) {
+      std::printf("%7.2f %7.2f %-16s", row.image_median, row.image_max, row.image_worst.c_str());
+    } else {
+      std::printf("%7s %7s %-16s", "-", "-", "");
+    }
+    std::printf(" | %7.1f\n", row.milliseconds);
+  }
+}
+
 // The reference's and the target's landmarks in a layout (LayoutNames());
 // nullopt, after printing why, when a landmark cannot be placed.
 std::optional<std::pair<rigcook::clone::LandmarkSet, rigcook::clone::LandmarkSet>> LayoutLandmarks(
     const std::string& layout, const CaseInput& input) {
   const ReferenceCharacter& reference = *input.reference;
   if (layout == "given") return std::make_pair(reference.landmarks, input.landmarks);
+  if (layout == "auto") return AutoLandmarks(input);
   const rigcook::Primitive& shape = input.target.meshes[0].primitives[0];
   std::string error;
   // A posed target's landmarks are placed on its body before posing, then posed with it.
@@ -1366,10 +1468,10 @@ int main(int argc, char** argv) {
   std::string cases = Argument(argc, argv, "--cases", "");
   std::vector<std::string> layouts;
   {
-    std::stringstream list(Argument(argc, argv, "--layouts", "given,sparse,nocuts"));
+    std::stringstream list(Argument(argc, argv, "--layouts", "given,sparse,nocuts,auto"));
     for (std::string name; std::getline(list, name, ',');) {
       if (std::find(LayoutNames().begin(), LayoutNames().end(), name) == LayoutNames().end()) {
-        std::fprintf(stderr, "quality: unknown layout '%s' (given, sparse, nocuts)\n", name.c_str());
+        std::fprintf(stderr, "quality: unknown layout '%s' (given, sparse, nocuts, auto)\n", name.c_str());
         return 2;
       }
       layouts.push_back(name);
@@ -1583,6 +1685,7 @@ int main(int argc, char** argv) {
     }
   }
   PrintTables(results, static_cast<int>(reference_positions.rows()));
+  if (!g_placement.empty()) PrintPlacement();
   for (const ArnaudResult& arnaud : arnaud_results) PrintArnaud(arnaud);
   std::printf("\ncooked files written and read back: %d, failed: %d\n", g_cooked.written, g_cooked.failed);
   std::printf("files in %s\n", out.c_str());

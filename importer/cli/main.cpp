@@ -178,6 +178,17 @@ int RunClone(const GlobalOptions& global, const CloneOptions& options) {
   return EXIT_SUCCESS;
 }
 
+int RunLandmarks(const GlobalOptions& global, const rigcook::LandmarksRequest& options) {
+  rigcook::PluginRegistry registry = Discover(global);
+  rigcook::Reporter reporter = MakeReporter(global);
+  rigcook::LandmarksRequest request = options;
+  request.reader_options = global.ReaderOptions();
+  const rigcook::Status status = rigcook::PlaceLandmarks(registry, request, reporter);
+  if (!status.ok()) return Fail(status);
+  if (!global.quiet) std::printf("landmarks: wrote %s\n", request.output.c_str());
+  return EXIT_SUCCESS;
+}
+
 struct CookCommandOptions {
   std::string manifest;
   int jobs = 0;
@@ -362,6 +373,14 @@ int main(int argc, char** argv) {
                            "draco or none (plain accessors); overrides the manifest's options.compression")
       ->check(CLI::IsMember({"draco", "none"}));
 
+  rigcook::LandmarksRequest landmarks;
+  CLI::App* landmarks_command = app.add_subcommand(
+      "landmarks", "Place rigcook's standard humanoid landmarks on a mesh, for a person to check or edit");
+  landmarks_command->add_option("MESH", landmarks.mesh, "Character mesh (rigged or static)")->required();
+  landmarks_command->add_option("--out", landmarks.output, "Output .landmarks.json")->required();
+  landmarks_command->add_option("--like", landmarks.like,
+                                "A landmarks file (the names to place) or a rigged asset (its proportions)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -373,6 +392,7 @@ int main(int argc, char** argv) {
   if (*plugins_command) return RunPlugins(global);
   if (*clone_command) return RunClone(global, clone);
   if (*cook_command) return RunCook(global, cook);
+  if (*landmarks_command) return RunLandmarks(global, landmarks);
   if (*preview_command) return RunPreview(preview_input, preview_png, preview);
   return kExitUsage;
 }

@@ -201,6 +201,21 @@ Status WriteTextAtomically(const std::string& path, const std::string& text) {
   return WriteFileAtomically(path, text.data(), text.size());
 }
 
+// The landmarks file beside an asset when there is one; empty (placed
+// automatically) when not.
+std::string LandmarksBeside(const std::string& asset) {
+  const std::string path = DefaultLandmarksPath(asset);
+  std::error_code error;
+  return fs::exists(path, error) ? path : std::string();
+}
+
+// A landmarks file's part of a key; landmarks placed automatically are keyed
+// by the assets and the cooker alone.
+StatusOr<std::string> HashLandmarks(const std::string& path) {
+  if (path.empty()) return std::string("landmarks placed automatically");
+  return HashFile(path);
+}
+
 // The hermetic command that cooks one variant: `rigcook clone` with every
 // input, output and option spelled out.
 std::vector<std::string> CloneCommand(const Manifest& manifest, const ManifestVariant& variant, const std::string& cli_path,
@@ -210,9 +225,11 @@ std::vector<std::string> CloneCommand(const Manifest& manifest, const ManifestVa
   std::vector<std::string> command = {cli_path, "-q"};
   const auto limit = reader_options.find("max_input_bytes");
   if (limit != reader_options.end()) command.insert(command.end(), {"--max-input-bytes", limit->second});
-  command.insert(command.end(), {"clone", "--reference", manifest.reference, "--reference-landmarks",
-                                 manifest.reference_landmarks, "--target", variant.asset, "--target-landmarks",
-                                 variant.landmarks, "--out", output, "--report", report});
+  command.insert(command.end(), {"clone", "--reference", manifest.reference});
+  if (!manifest.reference_landmarks.empty()) command.insert(command.end(), {"--reference-landmarks", manifest.reference_landmarks});
+  command.insert(command.end(), {"--target", variant.asset});
+  if (!variant.landmarks.empty()) command.insert(command.end(), {"--target-landmarks", variant.landmarks});
+  command.insert(command.end(), {"--out", output, "--report", report});
   if (!variant.reference_pose.empty()) command.insert(command.end(), {"--reference-pose", variant.reference_pose});
   // Each writer option the manifest sets, as the clone command's flag.
   static const std::map<std::string, std::string> kFlags = {
@@ -395,7 +412,7 @@ StatusOr<Prepared> Prepare(PluginRegistry& registry, const std::string& manifest
   RIGCOOK_ASSIGN_OR_RETURN(prepared.cooker_hash, HashCooker(registry));
   Sha256 reference;
   RIGCOOK_ASSIGN_OR_RETURN(const std::string reference_asset, HashAsset(manifest.reference));
-  RIGCOOK_ASSIGN_OR_RETURN(const std::string reference_landmarks, HashFile(manifest.reference_landmarks));
+  RIGCOOK_ASSIGN_OR_RETURN(const std::string reference_landmarks, HashLandmarks(manifest.reference_landmarks));
   reference.AddField(reference_asset);
   reference.AddField(reference_landmarks);
   prepared.reference_hash = reference.Hex();
@@ -404,7 +421,7 @@ StatusOr<Prepared> Prepare(PluginRegistry& registry, const std::string& manifest
     KeyedVariant keyed;
     keyed.variant = &variant;
     StatusOr<std::string> asset = HashAsset(variant.asset);
-    StatusOr<std::string> landmarks = asset.ok() ? HashFile(variant.landmarks) : StatusOr<std::string>(asset.status());
+    StatusOr<std::string> landmarks = asset.ok() ? HashLandmarks(variant.landmarks) : StatusOr<std::string>(asset.status());
     if (!landmarks.ok()) {
       keyed.error = landmarks.status().message();
     } else {
@@ -442,7 +459,7 @@ StatusOr<Manifest> ReadManifest(const std::string& path, Reporter& reporter) {
   RIGCOOK_ASSIGN_OR_RETURN(const std::string reference_landmarks, StringMember(path, "reference", reference, "landmarks", false));
   manifest.reference = Resolve(folder, reference_asset);
   manifest.reference_landmarks =
-      reference_landmarks.empty() ? DefaultLandmarksPath(manifest.reference) : Resolve(folder, reference_landmarks);
+      reference_landmarks.empty() ? LandmarksBeside(manifest.reference) : Resolve(folder, reference_landmarks);
   if (!json.contains("variants") || !json["variants"].is_array()) {
     return InvalidInput(path, "variants", "must be an array of {\"name\", \"asset\", \"landmarks\"}");
   }
@@ -463,7 +480,7 @@ StatusOr<Manifest> ReadManifest(const std::string& path, Reporter& reporter) {
     RIGCOOK_ASSIGN_OR_RETURN(const std::string asset, StringMember(path, object, item, "asset", true));
     RIGCOOK_ASSIGN_OR_RETURN(const std::string landmarks, StringMember(path, object, item, "landmarks", false));
     variant.asset = Resolve(folder, asset);
-    variant.landmarks = landmarks.empty() ? DefaultLandmarksPath(variant.asset) : Resolve(folder, landmarks);
+    variant.landmarks = landmarks.empty() ? LandmarksBeside(variant.asset) : Resolve(folder, landmarks);
     RIGCOOK_ASSIGN_OR_RETURN(variant.reference_pose, StringMember(path, object, item, "reference_pose", false));
     if (!variant.reference_pose.empty() && variant.reference_pose.find(':') == std::string::npos) {
       return InvalidInput(path, object + ".reference_pose", "\"" + variant.reference_pose + "\" is not CLIP:SECONDS");
@@ -612,7 +629,10 @@ StatusOr<std::string> CookPlan(PluginRegistry& registry, const std::string& mani
     const std::string output = (fs::path(manifest.output_dir) / (variant.name + ".glb")).string();
     const std::string report = (fs::path(manifest.output_dir) / (variant.name + ".report.json")).string();
     const Json command = CloneCommand(manifest, variant, cli_path, {});
-    Json inputs = {manifest.reference, manifest.reference_landmarks, variant.asset, variant.landmarks};
+    Json inputs = {manifest.reference};
+    if (!manifest.reference_landmarks.empty()) inputs.push_back(manifest.reference_landmarks);
+    inputs.push_back(variant.asset);
+    if (!variant.landmarks.empty()) inputs.push_back(variant.landmarks);
     for (const std::string& file : ReferencedFiles(manifest.reference)) inputs.push_back(file);
     for (const std::string& file : ReferencedFiles(variant.asset)) inputs.push_back(file);
     steps.push_back({{"name", variant.name}, {"key", keyed.key}, {"command", command}, {"inputs", inputs},

@@ -67,26 +67,29 @@ std::string DefaultLandmarksPath(const std::string& asset) {
 
 namespace {
 
-// Fills in the default landmarks files; fails when one is missing.
+// Fills in the default landmarks files beside the assets; where there is
+// none, the landmark stays empty and the clone places them automatically.
 StatusOr<CloneRequest> ResolveLandmarks(const CloneRequest& request) {
   CloneRequest resolved = request;
-  for (auto [landmarks, asset, flag] :
-       {std::tuple{&resolved.reference_landmarks, &request.reference, "--reference-landmarks"},
-        std::tuple{&resolved.target_landmarks, &request.target, "--target-landmarks"}}) {
-    if (!landmarks->empty()) continue;
-    *landmarks = DefaultLandmarksPath(*asset);
-    std::error_code error;
-    if (!std::filesystem::exists(*landmarks, error)) {
-      return NotFound(*asset, std::string("no landmarks: pass ") + flag + " or put " + *landmarks +
-                                  " beside the asset");
+  for (auto [landmarks, asset] : {std::pair{&resolved.reference_landmarks, &request.reference},
+                                  std::pair{&resolved.target_landmarks, &request.target}}) {
+    if (!landmarks->empty()) {
+      std::error_code error;
+      if (!std::filesystem::exists(*landmarks, error)) return NotFound(*landmarks, "no such landmarks file");
+      continue;
     }
+    const std::string beside = DefaultLandmarksPath(*asset);
+    std::error_code error;
+    if (std::filesystem::exists(beside, error)) *landmarks = beside;
   }
   return resolved;
 }
 
 Status CheckCloneOutputs(PluginRegistry& registry, const CloneRequest& resolved) {
-  const std::vector<std::string> inputs = {resolved.reference, resolved.target, resolved.reference_landmarks,
-                                           resolved.target_landmarks};
+  std::vector<std::string> inputs = {resolved.reference, resolved.target};
+  for (const std::string* landmarks : {&resolved.reference_landmarks, &resolved.target_landmarks}) {
+    if (!landmarks->empty()) inputs.push_back(*landmarks);
+  }
   RIGCOOK_RETURN_IF_ERROR(CheckOutputPath(resolved.output, inputs));
   if (!resolved.report.empty()) RIGCOOK_RETURN_IF_ERROR(CheckOutputPath(resolved.report, inputs));
   RIGCOOK_RETURN_IF_ERROR(registry.WriterFor(resolved.output).status());
@@ -109,8 +112,9 @@ Status CloneWithReference(PluginRegistry& registry, const Scene& reference, cons
   RIGCOOK_ASSIGN_OR_RETURN(LoadedPlugin * processor, registry.Processor("rig_clone"));
   RIGCOOK_ASSIGN_OR_RETURN(Scene target, ReadScene(registry, resolved.target, resolved.reader_options, reporter));
 
-  Options options = {{"reference_landmarks", resolved.reference_landmarks},
-                     {"target_landmarks", resolved.target_landmarks}};
+  Options options;
+  if (!resolved.reference_landmarks.empty()) options["reference_landmarks"] = resolved.reference_landmarks;
+  if (!resolved.target_landmarks.empty()) options["target_landmarks"] = resolved.target_landmarks;
   const std::string report_draft = resolved.report.empty() ? std::string() : TemporaryPathBeside(resolved.report);
   if (!report_draft.empty()) options["report"] = report_draft;
   if (!resolved.reference_pose.empty()) options["reference_pose"] = resolved.reference_pose;
@@ -132,6 +136,71 @@ Status CloneWithReference(PluginRegistry& registry, const Scene& reference, cons
     }
   }
   if (!report_draft.empty()) std::remove(report_draft.c_str());
+  return status;
+}
+
+namespace {
+
+// The asset a landmarks file goes with (hero.landmarks.json -> hero.glb, or
+// any extension a reader takes); empty when there is none.
+std::string AssetBeside(PluginRegistry& registry, const std::string& landmarks) {
+  const std::string suffix = ".landmarks.json";
+  if (landmarks.size() <= suffix.size() || landmarks.compare(landmarks.size() - suffix.size(), suffix.size(), suffix) != 0) {
+    return std::string();
+  }
+  const std::string stem = landmarks.substr(0, landmarks.size() - suffix.size());
+  for (const char* extension : {".glb", ".gltf", ".obj", ".fbx", ".dae", ".x", ".blend"}) {
+    std::error_code error;
+    if (std::filesystem::exists(stem + extension, error) && registry.ReaderFor(stem + extension).ok()) {
+      return stem + extension;
+    }
+  }
+  return std::string();
+}
+
+bool EndsWith(const std::string& text, const std::string& suffix) {
+  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+Status PlaceLandmarks(PluginRegistry& registry, const LandmarksRequest& request, Reporter& reporter) {
+  std::vector<std::string> inputs = {request.mesh};
+  if (!request.like.empty()) inputs.push_back(request.like);
+  RIGCOOK_RETURN_IF_ERROR(CheckOutputPath(request.output, inputs));
+  RIGCOOK_ASSIGN_OR_RETURN(LoadedPlugin * processor, registry.Processor("rig_clone"));
+  Options options;
+  std::string like_asset;
+  if (!request.like.empty()) {
+    std::error_code error;
+    if (!std::filesystem::exists(request.like, error)) return NotFound(request.like, "--like: no such file");
+    if (EndsWith(request.like, ".json")) {
+      options["like_landmarks"] = request.like;
+      like_asset = AssetBeside(registry, request.like);
+      if (like_asset.empty()) options["like_names_only"] = "1";
+    } else {
+      like_asset = request.like;
+      const std::string beside = DefaultLandmarksPath(request.like);
+      if (std::filesystem::exists(beside, error)) options["like_landmarks"] = beside;
+    }
+  }
+  RIGCOOK_ASSIGN_OR_RETURN(Scene scene, ReadScene(registry, request.mesh, request.reader_options, reporter));
+  std::vector<Scene> scenes;
+  scenes.push_back(std::move(scene));
+  if (!like_asset.empty()) {
+    RIGCOOK_ASSIGN_OR_RETURN(Scene like, ReadScene(registry, like_asset, request.reader_options, reporter));
+    scenes.push_back(std::move(like));
+  }
+  const std::string draft = TemporaryPathBeside(request.output);
+  options["operation"] = "place_landmarks";
+  options["landmarks_out"] = draft;
+  std::vector<const Scene*> pointers;
+  for (const Scene& s : scenes) pointers.push_back(&s);
+  Status status = CallProcess(*processor, pointers, options, reporter).status();
+  if (status.ok() && std::rename(draft.c_str(), request.output.c_str()) != 0) {
+    status = IoError(request.output, "cannot rename the finished landmarks into place");
+  }
+  std::remove(draft.c_str());
   return status;
 }
 

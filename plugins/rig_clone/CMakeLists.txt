@@ -4,6 +4,7 @@ add_library(rigcook_rig_clone_core STATIC
   src/character_surface.cpp
   src/clone_rig.cpp
   src/correspondence.cpp
+  src/humanoid_landmarks.cpp
   src/landmarks.cpp
   src/pose_reference.cpp
   src/retarget_animation.cpp

@@ -22,6 +22,9 @@ rigcook_add_test(NAME cli_test SOURCES cli_test.cpp LIBRARIES nlohmann_json::nlo
 target_compile_definitions(cli_test PRIVATE RIGCOOK_TEST_PLUGIN_DIR="${RIGCOOK_TEST_PLUGIN_DIR}")
 add_dependencies(cli_test rigcook_test_wrong_abi_plugin)
 
+rigcook_add_test(NAME landmarks_cli_test SOURCES landmarks_cli_test.cpp
+  LIBRARIES rigcook_procedural nlohmann_json::nlohmann_json)
+
 rigcook_add_test(NAME cook_test SOURCES cook_test.cpp
   LIBRARIES rigcook_importer rigcook_procedural nlohmann_json::nlohmann_json)
 

@@ -93,11 +93,19 @@ TEST(Cli, VersionHelpAndUsage) {
 TEST(Cli, CloneRefusesMissingInputsAndLandmarks) {
   const std::string output = ScratchPath("clone.glb");
   const std::string reference = WriteGltf("ref.gltf", SingleTriangleGltf());
+  // No landmarks files: rigcook would place them, but this reference has no rig.
   const CommandResult no_landmarks =
       RunCli("clone --reference " + ShellQuote(reference) + " --target " + ShellQuote(reference) + " --out " + ShellQuote(output));
   EXPECT_EQ(no_landmarks.exit_code, 1);
-  EXPECT_NE(no_landmarks.standard_error.find("no landmarks"), std::string::npos) << no_landmarks.standard_error;
-  EXPECT_NE(no_landmarks.standard_error.find("ref.landmarks.json"), std::string::npos) << no_landmarks.standard_error;
+  EXPECT_NE(no_landmarks.standard_error.find("ref.gltf"), std::string::npos) << no_landmarks.standard_error;
+  EXPECT_NE(no_landmarks.standard_error.find("no skinned mesh"), std::string::npos) << no_landmarks.standard_error;
+  EXPECT_FALSE(FileExists(output));
+  // A landmarks file named but absent is an error, not a reason to place them.
+  const CommandResult absent = RunCli("clone --reference " + ShellQuote(reference) + " --target " + ShellQuote(reference) +
+                                      " --reference-landmarks " + ShellQuote(ScratchPath("absent.landmarks.json")) +
+                                      " --out " + ShellQuote(output));
+  EXPECT_EQ(absent.exit_code, 1);
+  EXPECT_NE(absent.standard_error.find("absent.landmarks.json"), std::string::npos) << absent.standard_error;
   EXPECT_FALSE(FileExists(output));
   const CommandResult missing = RunCli("clone --reference absent.glb --target absent.obj --reference-landmarks a.json "
                                        "--target-landmarks b.json --out " + ShellQuote(output));

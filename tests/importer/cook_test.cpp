@@ -350,6 +350,56 @@ TEST(CookManifest, ThePlanNamesOneHermeticCommandPerVariant) {
   EXPECT_EQ(by_hand, testing::ReadFileBytes(folder + "/cooked/heavy.glb"));
 }
 
+// A manifest that names no landmarks, over assets with none beside them: the
+// cook places them (the report lists them), in threads and in the hermetic
+// command alike; a landmarks file put beside a variant later is used and
+// cooks it again.
+TEST(CookManifest, LandmarksArePlacedWhereNoFileGivesThem) {
+  const std::string folder = Fresh(testing::OutputPath("automatic_landmarks"));
+  for (const char* file : {"reference.gltf", "heavy.obj", "child.obj"}) fs::copy_file(Assets() + "/" + file, folder + "/" + file);
+  json manifest = {{"reference", {{"asset", "reference.gltf"}}},
+                   {"variants", {{{"name", "heavy"}, {"asset", "heavy.obj"}}, {{"name", "child"}, {"asset", "child.obj"}}}},
+                   {"output_dir", "cooked"}};
+  testing::WriteFileBytes(folder + "/manifest.json", manifest.dump());
+  StatusOr<CookSummary> summary = Cook(folder + "/manifest.json");
+  ASSERT_TRUE(summary.ok()) << summary.status().message();
+  ASSERT_EQ(summary->cooked.size(), 2u) << (summary->failed.empty() ? "" : summary->variants[0].error);
+  const json report = json::parse(testing::ReadFileBytes(folder + "/cooked/heavy.report.json"));
+  EXPECT_TRUE(report["landmarks"]["reference"]["placed_automatically"].get<bool>());
+  EXPECT_TRUE(report["landmarks"]["target"]["placed_automatically"].get<bool>());
+  const std::string threaded = testing::ReadFileBytes(folder + "/cooked/heavy.glb");
+  // The hermetic command names no landmarks file and gives the same bytes.
+  const testing::CommandResult planned = testing::RunCli("cook " + testing::ShellQuote(folder + "/manifest.json") +
+                                                         " --plan " + testing::ShellQuote(folder + "/plan.json"));
+  ASSERT_EQ(planned.exit_code, 0) << planned.standard_error;
+  const json step = json::parse(testing::ReadFileBytes(folder + "/plan.json"))["steps"][0];
+  std::string arguments;
+  for (size_t i = 1; i < step["command"].size(); ++i) {
+    const std::string argument = step["command"][i].get<std::string>();
+    EXPECT_TRUE(argument != "--reference-landmarks" && argument != "--target-landmarks") << argument;
+    arguments += " " + testing::ShellQuote(argument);
+  }
+  fs::remove(folder + "/cooked/heavy.glb");
+  const testing::CommandResult ran = testing::RunCli(arguments);
+  ASSERT_EQ(ran.exit_code, 0) << ran.standard_error;
+  EXPECT_EQ(threaded, testing::ReadFileBytes(folder + "/cooked/heavy.glb"));
+  // Unchanged: skipped. A landmarks file beside heavy: heavy is cooked again.
+  summary = Cook(folder + "/manifest.json");
+  ASSERT_TRUE(summary.ok());
+  EXPECT_EQ(summary->skipped.size(), 2u);
+  // Its layout (the generator's own names) is carried over to the reference.
+  fs::copy_file(Assets() + "/heavy.landmarks.json", folder + "/heavy.landmarks.json");
+  summary = Cook(folder + "/manifest.json");
+  ASSERT_TRUE(summary.ok());
+  EXPECT_EQ(summary->cooked, (std::vector<std::string>{"heavy"}));
+  EXPECT_EQ(summary->skipped, (std::vector<std::string>{"child"}));
+  const json again = json::parse(testing::ReadFileBytes(folder + "/cooked/heavy.report.json"));
+  EXPECT_TRUE(again["landmarks"]["reference"]["placed_automatically"].get<bool>());
+  EXPECT_FALSE(again["landmarks"]["target"]["placed_automatically"].get<bool>());
+  const json given = json::parse(testing::ReadFileBytes(folder + "/heavy.landmarks.json"));
+  EXPECT_EQ(again["landmarks"]["reference"]["landmarks"].size(), given["landmarks"].size());
+}
+
 TEST(CookManifest, BadManifestsAreClearErrors) {
   struct Case {
     const char* what;

@@ -35,7 +35,7 @@ namespace rigcook {
 struct ManifestVariant {
   std::string name;       // a file name: letters, digits, '_', '-', '.'; unique
   std::string asset;      // resolved against the manifest's folder
-  std::string landmarks;  // resolved; default beside the asset
+  std::string landmarks;  // resolved; default beside the asset; empty: placed automatically
   // Optional CLIP:SECONDS: clone from the reference posed at that time of
   // that clip (as clone --reference-pose), for a variant modelled in that pose.
   std::string reference_pose;
@@ -43,7 +43,7 @@ struct ManifestVariant {
 
 struct Manifest {
   std::string path;  // the manifest file
-  std::string reference, reference_landmarks;
+  std::string reference, reference_landmarks;  // reference_landmarks empty: placed automatically
   std::vector<ManifestVariant> variants;
   std::string output_dir;                          // resolved; default "cooked"
   std::map<std::string, std::string> writer_options;  // draco.position_bits...

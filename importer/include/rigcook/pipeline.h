@@ -32,7 +32,8 @@ Status Convert(PluginRegistry& registry, const std::string& input, const std::st
 // clone: rig the target with the reference's skeleton, weights and clips.
 struct CloneRequest {
   std::string reference, target;
-  // Default: the asset's path with its extension replaced by .landmarks.json.
+  // Default: the asset's path with its extension replaced by .landmarks.json
+  // when that file exists; else the clone places them itself.
   std::string reference_landmarks, target_landmarks;
   std::string output;
   std::string report;  // optional JSON report
@@ -52,5 +53,16 @@ Status Clone(PluginRegistry& registry, const CloneRequest& request, Reporter& re
 // variants); request.reference still names its file, for messages and checks.
 Status CloneWithReference(PluginRegistry& registry, const Scene& reference, const CloneRequest& request,
                           Reporter& reporter);
+
+// `rigcook landmarks MESH --out FILE [--like OTHER]`: the landmarks rigcook
+// places on MESH, written atomically. OTHER is a landmarks file (its names are
+// placed; carried over from the asset beside it when they are not all
+// standard ones) or a rigged asset (it lends its proportions, and the names of
+// the landmarks file beside it when there is one).
+struct LandmarksRequest {
+  std::string mesh, like, output;
+  Options reader_options;
+};
+Status PlaceLandmarks(PluginRegistry& registry, const LandmarksRequest& request, Reporter& reporter);
 
 }  // namespace rigcook

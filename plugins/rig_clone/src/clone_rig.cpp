@@ -32,17 +32,6 @@ double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// The skin the reference's skinned mesh uses.
-StatusOr<int> ChooseSkin(const Scene& scene) {
-  for (const Node& node : scene.nodes) {
-    if (node.mesh < 0 || node.skin < 0) continue;
-    for (const Primitive& primitive : scene.meshes[node.mesh].primitives) {
-      if (primitive.skinned()) return node.skin;
-    }
-  }
-  return InvalidInput(scene.source.path, "reference", "has no skinned mesh to take the rig from");
-}
-
 // Nearest main-body vertex of a surface for each landmark. A landmark must lie
 // within max_distance of the surface (any part of it); one that lies on a
 // separate part is snapped to the body's nearest vertex all the same, with a
@@ -331,6 +320,17 @@ Scene EnvelopeScene(const Envelope& envelope) {
 }
 
 }  // namespace
+
+StatusOr<int> ChooseSkin(const Scene& scene) {
+  for (const Node& node : scene.nodes) {
+    if (node.mesh < 0 || node.skin < 0) continue;
+    for (const Primitive& primitive : scene.meshes[node.mesh].primitives) {
+      if (primitive.skinned()) return node.skin;
+    }
+  }
+  return InvalidInput(scene.source.path, "reference", "has no skinned mesh to take the rig from");
+}
+
 
 // The reference in the target's pose, and its landmarks carried along.
 struct PosedReference {

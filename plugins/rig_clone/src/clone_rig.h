@@ -102,6 +102,9 @@ struct CloneDiagnostics {
   Eigen::MatrixXd target_vertex_closest_on_shaped_reference;
 };
 
+// The skin the reference's skinned mesh uses; an error when it has none.
+StatusOr<int> ChooseSkin(const Scene& scene);
+
 // report gets the JSON report: per-stage timings, patches, fold-over counts,
 // landmark residuals, joints found outside the target, warnings are added by
 // the caller.

@@ -2,19 +2,34 @@
 //
 // process() takes two scenes, the rigged reference and the static target, and
 // these options:
-//   reference_landmarks, target_landmarks  paths of the landmarks files (required)
+//   reference_landmarks, target_landmarks  paths of the landmarks files; either
+//                                          or both may be left out, and those
+//                                          are placed automatically
+//                                          (humanoid_landmarks.h)
 //   report                                 where to write the JSON report (optional;
 //                                          the host adds the warnings it saw)
 //   reference_pose                         CLIP:SECONDS (optional): clone from the
 //                                          reference posed at that time of that clip
 //                                          (a clip name, or its index)
+//
+// With operation=place_landmarks it takes one scene (a rigged or a static
+// character), or two (the character, then a character `like` it), and writes
+// the landmarks it places to the file named by landmarks_out:
+//   like_landmarks   a landmarks file on the second scene: its names (a user's
+//                    own layout) are placed, carried over by the standard ones
+//   like_names_only  "1": like_landmarks names only standard landmarks; place
+//                    those (no second scene is needed)
+// The second scene, when rigged, also lends its proportions to a static one.
+// It returns the first scene unchanged.
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <utility>
 
 #include <nlohmann/json.hpp>
 
 #include "clone_rig.h"
+#include "humanoid_landmarks.h"
 #include "landmarks.h"
 #include "rigcook/file_io.h"
 
@@ -48,8 +63,125 @@ StatusOr<std::pair<int, float>> ParseReferencePose(const Scene& reference, const
                                                              std::to_string(reference.animations.size()) + " clips)");
 }
 
+// The skin of a rigged character (-1 for a static one).
+int SkinOf(const Scene& scene) {
+  const StatusOr<int> skin = rigcook::clone::ChooseSkin(scene);
+  return skin.ok() ? *skin : -1;
+}
+
+// The landmarks of both characters: the files', or placed automatically.
+// A character placed automatically beside a file of another layout gets that
+// layout, carried over by the standard one.
+struct CloneLandmarks {
+  rigcook::clone::LandmarkSet reference, target;
+  bool reference_placed = false, target_placed = false;
+};
+
+StatusOr<CloneLandmarks> ResolveLandmarks(const Scene& reference, const Scene& target, const std::string& reference_path,
+                                          const std::string& target_path) {
+  namespace clone = rigcook::clone;
+  CloneLandmarks result;
+  if (!reference_path.empty()) {
+    RIGCOOK_ASSIGN_OR_RETURN(result.reference, clone::ReadLandmarks(reference_path));
+  }
+  if (!target_path.empty()) {
+    RIGCOOK_ASSIGN_OR_RETURN(result.target, clone::ReadLandmarks(target_path));
+  }
+  if (!reference_path.empty() && !target_path.empty()) return result;
+  RIGCOOK_ASSIGN_OR_RETURN(const int skin, clone::ChooseSkin(reference));
+  auto needs = [](const rigcook::Status& status, const char* flag) {
+    return rigcook::Status(status.code(), status.message() + " (or pass " + flag + ")");
+  };
+  StatusOr<clone::PlacedLandmarks> placed_reference = clone::PlaceLandmarks(reference, skin, nullptr);
+  if (!placed_reference.ok()) return needs(placed_reference.status(), "--reference-landmarks");
+  StatusOr<clone::PlacedLandmarks> placed_target = clone::PlaceLandmarks(target, -1, &placed_reference->proportions);
+  if (!placed_target.ok()) return needs(placed_target.status(), "--target-landmarks");
+  const std::string placed_note = " (landmarks placed automatically)";
+  if (reference_path.empty()) {
+    result.reference_placed = true;
+    if (target_path.empty()) {
+      result.reference = std::move(placed_reference->landmarks);
+    } else {
+      RIGCOOK_ASSIGN_OR_RETURN(result.reference, clone::TransferLandmarks(result.target, placed_target->landmarks,
+                                                                          *placed_reference, reference.source.path));
+    }
+    result.reference.file = reference.source.path + placed_note;
+  }
+  if (target_path.empty()) {
+    result.target_placed = true;
+    if (reference_path.empty()) {
+      result.target = std::move(placed_target->landmarks);
+    } else {
+      RIGCOOK_ASSIGN_OR_RETURN(result.target, clone::TransferLandmarks(result.reference, placed_reference->landmarks,
+                                                                       *placed_target, target.source.path));
+    }
+    result.target.file = target.source.path + placed_note;
+  }
+  return result;
+}
+
+nlohmann::json LandmarksReport(const rigcook::clone::LandmarkSet& set, bool placed) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const rigcook::clone::Landmark& landmark : set.landmarks) {
+    list.push_back({{"name", landmark.name}, {"position", {landmark.position.x(), landmark.position.y(), landmark.position.z()}}});
+  }
+  return {{"placed_automatically", placed}, {"landmarks", list}, {"cuts", set.cuts}};
+}
+
+// operation=place_landmarks (see the file comment).
+StatusOr<Scene> PlaceLandmarksOperation(const std::vector<Scene>& inputs, const rigcook::plugin::Options& options) {
+  namespace clone = rigcook::clone;
+  auto option = [&](const char* key) {
+    const auto found = options.find(key);
+    return found == options.end() ? std::string() : found->second;
+  };
+  const std::string out = option("landmarks_out");
+  if (inputs.empty() || inputs.size() > 2 || out.empty()) {
+    return rigcook::InvalidArgument("rig_clone place_landmarks takes one or two scenes and landmarks_out");
+  }
+  const Scene& scene = inputs[0];
+  const std::string like_path = option("like_landmarks");
+  std::optional<clone::LandmarkSet> like;
+  if (!like_path.empty()) {
+    RIGCOOK_ASSIGN_OR_RETURN(like, clone::ReadLandmarks(like_path));
+  }
+  std::optional<clone::PlacedLandmarks> other;
+  if (inputs.size() == 2) {
+    RIGCOOK_ASSIGN_OR_RETURN(other, clone::PlaceLandmarks(inputs[1], SkinOf(inputs[1]), nullptr));
+  }
+  const int skin = SkinOf(scene);
+  const clone::HumanoidProportions* proportions = other && SkinOf(inputs[1]) >= 0 ? &other->proportions : nullptr;
+  RIGCOOK_ASSIGN_OR_RETURN(clone::PlacedLandmarks placed, clone::PlaceLandmarks(scene, skin, proportions));
+  clone::LandmarkSet result = placed.landmarks;
+  if (like && option("like_names_only") == "1") {
+    // A layout of standard names: those of them, and the file's loops.
+    result.landmarks.clear();
+    for (const clone::Landmark& landmark : like->landmarks) {
+      const int i = placed.landmarks.IndexOf(landmark.name);
+      if (i < 0) return rigcook::InvalidInput(like_path, "landmark " + landmark.name, "is not a standard landmark");
+      result.landmarks.push_back(placed.landmarks.landmarks[i]);
+    }
+    result.cuts = like->cuts;
+  } else if (like) {
+    if (!other) return rigcook::InvalidArgument("rig_clone place_landmarks: like_landmarks needs the scene it lies on");
+    RIGCOOK_ASSIGN_OR_RETURN(result, clone::TransferLandmarks(*like, other->landmarks, placed, scene.source.path));
+  }
+  const std::string text = clone::LandmarksJson(result);
+  RIGCOOK_RETURN_IF_ERROR(rigcook::WriteFileBytes(out, text.data(), text.size()));
+  return scene;
+}
+
 StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::Options& options,
                       rigcook::plugin::Host& host) {
+  {
+    const auto operation = options.find("operation");
+    if (operation != options.end() && operation->second == "place_landmarks") {
+      return PlaceLandmarksOperation(inputs, options);
+    }
+    if (operation != options.end() && operation->second != "clone") {
+      return rigcook::InvalidArgument("rig_clone: unknown operation '" + operation->second + "'");
+    }
+  }
   if (inputs.size() != 2) {
     return rigcook::InvalidArgument("rig_clone takes two scenes: the reference, then the target");
   }
@@ -57,13 +189,10 @@ StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::O
     const auto found = options.find(key);
     return found == options.end() ? std::string() : found->second;
   };
-  const std::string reference_path = option("reference_landmarks");
-  const std::string target_path = option("target_landmarks");
-  if (reference_path.empty() || target_path.empty()) {
-    return rigcook::InvalidArgument("rig_clone needs the reference_landmarks and target_landmarks options");
-  }
-  RIGCOOK_ASSIGN_OR_RETURN(rigcook::clone::LandmarkSet reference_landmarks, rigcook::clone::ReadLandmarks(reference_path));
-  RIGCOOK_ASSIGN_OR_RETURN(rigcook::clone::LandmarkSet target_landmarks, rigcook::clone::ReadLandmarks(target_path));
+  RIGCOOK_ASSIGN_OR_RETURN(CloneLandmarks landmarks, ResolveLandmarks(inputs[0], inputs[1], option("reference_landmarks"),
+                                                                       option("target_landmarks")));
+  rigcook::clone::LandmarkSet& reference_landmarks = landmarks.reference;
+  rigcook::clone::LandmarkSet& target_landmarks = landmarks.target;
   rigcook::clone::CloneOptions clone_options;
   const std::string pose = option("reference_pose");
   if (!pose.empty()) {
@@ -88,6 +217,8 @@ StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::O
   if (!report_path.empty()) {
     report["reference"] = inputs[0].source.path;
     report["target"] = inputs[1].source.path;
+    report["landmarks"] = {{"reference", LandmarksReport(reference_landmarks, landmarks.reference_placed)},
+                           {"target", LandmarksReport(target_landmarks, landmarks.target_placed)}};
     const std::string text = report.dump(2) + "\n";
     RIGCOOK_RETURN_IF_ERROR(rigcook::WriteFileBytes(report_path, text.data(), text.size()));
   }

@@ -1,5 +1,5 @@
 rigcook_add_test(NAME rig_clone_test
-  SOURCES landmarks_test.cpp surface_test.cpp clone_rig_test.cpp messy_inputs_test.cpp pose_reference_test.cpp
+  SOURCES landmarks_test.cpp humanoid_landmarks_test.cpp surface_test.cpp clone_rig_test.cpp messy_inputs_test.cpp pose_reference_test.cpp
   LIBRARIES rigcook_rig_clone_core rigcook_importer rigcook_procedural)
 
 # One target per geometry algorithm, as the sources are laid out.

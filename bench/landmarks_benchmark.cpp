@@ -1,0 +1,263 @@
+// Automatic landmarks (humanoid_landmarks.h) against landmarks placed by the
+// same anatomical rules from each character's true joints, on rigged files:
+//
+//   rigcook_bench_landmarks [FILE ...]   (default: CesiumMan and arnaud from ../shared)
+//
+// For each rigged file it prints, in % of the body's height:
+//   - skeleton: the landmarks placed from the joints rigcook finds in the
+//     skeleton (by topology and shape), against those from the joints the
+//     file's names give (the procedural humanoid's, arnaud's; CesiumMan's by
+//     index), when the names are known;
+//   - shape, own proportions: the mesh taken as static, its joints estimated
+//     from the shape with the proportions measured on its own rig (the shape
+//     analysis alone);
+//   - shape, typical proportions: the same with TypicalProportions(), what
+//     `rigcook landmarks` does without --like;
+// and the proportions measured, the numbers TypicalProportions() is made of.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <Eigen/LU>
+
+#include "anatomical_landmarks.h"
+#include "bench_scene.h"
+#include "bench_support.h"
+#include "character_surface.h"
+#include "humanoid_landmarks.h"
+#include "rigcook/file_io.h"
+#include "rigcook/pipeline.h"
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace clone = rigcook::clone;
+
+struct Errors {
+  double median = 0, max = 0;
+  std::string worst;
+};
+
+Errors Compare(const clone::LandmarkSet& placed, const clone::LandmarkSet& truth, double height) {
+  std::vector<double> distances;
+  Errors errors;
+  for (const clone::Landmark& t : truth.landmarks) {
+    const int i = placed.IndexOf(t.name);
+    if (i < 0) continue;
+    const double d = 100 * (placed.landmarks[i].position - t.position).norm() / height;
+    distances.push_back(d);
+    if (d > errors.max) errors.max = d, errors.worst = t.name;
+  }
+  std::sort(distances.begin(), distances.end());
+  if (!distances.empty()) errors.median = distances[distances.size() / 2];
+  return errors;
+}
+
+void PrintRow(const std::string& file, const char* what, const Errors& e) {
+  std::printf("%-24s %-28s | median %6.2f  max %6.2f (%s)\n", file.c_str(), what, e.median, e.max, e.worst.c_str());
+}
+
+void PrintProportions(const std::string& file, const clone::HumanoidProportions& p) {
+  const std::pair<const char*, const clone::HumanoidProportions::Role*> roles[] = {
+      {"hips", &p.hips},         {"spine", &p.spine}, {"chest", &p.chest},         {"neck", &p.neck},
+      {"head", &p.head},         {"shoulder", &p.shoulder[0]}, {"elbow", &p.elbow[0]},   {"wrist", &p.wrist[0]},
+      {"upper_leg", &p.upper_leg[0]}, {"knee", &p.knee[0]},     {"ankle", &p.ankle[0]}};
+  std::printf("%s proportions (fraction, forward, outward, up):\n", file.c_str());
+  for (const auto& [name, role] : roles) {
+    std::printf("  p.%s = {%.3f, %.4f, %.4f, %.4f};\n", name, role->fraction, role->forward, role->outward, role->up);
+  }
+}
+
+struct Measured {
+  std::string name;
+  clone::HumanoidShape shape;
+  clone::LandmarkSet from_skeleton;
+  clone::HumanoidProportions own;
+};
+
+std::vector<Measured> measured;
+
+int Run(const std::string& path) {
+  rigcook::Reporter reporter;
+  rigcook::StatusOr<rigcook::Scene> scene = rigcook::ReadScene(rigcook::bench::Registry(), path, {}, reporter);
+  const std::string name = path.substr(path.find_last_of('/') + 1);
+  if (!scene.ok()) {
+    std::fprintf(stderr, "landmarks: %s\n", scene.status().message().c_str());
+    return 1;
+  }
+  if (scene->skins.empty()) {
+    std::fprintf(stderr, "landmarks: %s has no skin\n", path.c_str());
+    return 1;
+  }
+  rigcook::plugin::Host quiet(nullptr);
+  rigcook::StatusOr<clone::CharacterSurface> surface = clone::ReferenceSurface(*scene, 0, quiet);
+  if (!surface.ok()) {
+    std::fprintf(stderr, "landmarks: %s\n", surface.status().message().c_str());
+    return 1;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  rigcook::StatusOr<clone::HumanoidShape> shape = clone::AnalyzeHumanoid(surface->welded.V, surface->welded.F, path);
+  const double analysis_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (!shape.ok()) {
+    std::printf("%-24s refused: %s\n", name.c_str(), shape.status().message().c_str());
+    return 0;
+  }
+  std::printf("%-24s %lld vertices, analysis %.1f ms, up (%.2f %.2f %.2f) forward (%.2f %.2f %.2f) height %.3f\n",
+              name.c_str(), static_cast<long long>(shape->V.rows()), analysis_ms, shape->frame.up.x(),
+              shape->frame.up.y(), shape->frame.up.z(), shape->frame.forward.x(), shape->frame.forward.y(),
+              shape->frame.forward.z(), shape->height);
+  const rigcook::Skin& skin = scene->skins[0];
+  std::vector<Eigen::Vector3d> positions = rigcook::bench::BindJointPositions(skin);
+  std::vector<int> parents(skin.joints.size(), -1);
+  for (size_t j = 0; j < skin.joints.size(); ++j) {
+    const int parent = scene->nodes[static_cast<size_t>(skin.joints[j])].parent;
+    for (size_t k = 0; k < skin.joints.size(); ++k) {
+      if (skin.joints[k] == parent) parents[j] = static_cast<int>(k);
+    }
+  }
+  rigcook::StatusOr<clone::HumanoidJoints> found = clone::SkeletonJoints(*shape, positions, parents, path);
+  if (!found.ok()) {
+    std::printf("%-24s skeleton refused: %s\n", name.c_str(), found.status().message().c_str());
+    return 0;
+  }
+  const double layer = 0.0175 * shape->height;
+  auto place = [&](const clone::HumanoidJoints& joints) {
+    return clone::PlaceStandardLandmarks(shape->V, shape->F, joints, shape->frame, layer, true, path);
+  };
+  rigcook::StatusOr<clone::LandmarkSet> from_skeleton = place(*found);
+  if (!from_skeleton.ok()) {
+    std::printf("%-24s %s\n", name.c_str(), from_skeleton.status().message().c_str());
+    return 0;
+  }
+  // The joints the file's names give.
+  std::optional<rigcook::bench::JointRoles> roles;
+  if (skin.joints.size() == 19 && name.find("cesium") != std::string::npos) roles = rigcook::bench::CesiumRoles();
+  if (!roles) roles = rigcook::bench::RolesByName(*scene, rigcook::bench::HumanoidRoleNames());
+  if (!roles) roles = rigcook::bench::RolesByName(*scene, rigcook::bench::ArnaudRoleNames());
+  if (roles) {
+    rigcook::StatusOr<clone::LandmarkSet> named = place(rigcook::bench::JointsByRole(*roles, positions));
+    if (named.ok()) PrintRow(name, "skeleton vs named joints", Compare(*from_skeleton, *named, shape->height));
+  }
+  const clone::HumanoidProportions own = clone::MeasureProportions(*shape, *found);
+  for (const auto& [what, proportions] : {std::pair{"shape, own proportions", &own},
+                                          std::pair{"shape, typical proportions", &clone::TypicalProportions()}}) {
+    rigcook::StatusOr<clone::LandmarkSet> estimated = place(clone::EstimateJoints(*shape, *proportions));
+    if (!estimated.ok()) {
+      std::printf("%-24s %-28s | %s\n", name.c_str(), what, estimated.status().message().c_str());
+      continue;
+    }
+    PrintRow(name, what, Compare(*estimated, *from_skeleton, shape->height));
+  }
+  PrintProportions(name, own);
+  measured.push_back({name, *shape, *from_skeleton, own});
+  return 0;
+}
+
+// A static target with truth joints (rigcook-make-humanoids' NAME.obj and
+// NAME.truth.json), its joints estimated with the reference's proportions.
+void RunVariant(const std::string& obj, const clone::HumanoidProportions& proportions) {
+  const std::string name = obj.substr(obj.find_last_of('/') + 1);
+  rigcook::Reporter reporter;
+  rigcook::StatusOr<rigcook::Scene> scene = rigcook::ReadScene(rigcook::bench::Registry(), obj, {}, reporter);
+  rigcook::StatusOr<std::vector<uint8_t>> truth_bytes =
+      rigcook::ReadFileBytes(obj.substr(0, obj.size() - 4) + ".truth.json");
+  if (!scene.ok() || !truth_bytes.ok()) {
+    std::fprintf(stderr, "landmarks: %s: cannot read it or its truth\n", obj.c_str());
+    return;
+  }
+  const nlohmann::json truth = nlohmann::json::parse(truth_bytes->begin(), truth_bytes->end());
+  auto joint = [&](const std::string& joint_name) {
+    const auto& p = truth["joints"][joint_name];
+    return Eigen::Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+  };
+  clone::HumanoidJoints joints;
+  joints.hips = joint("hips"), joints.spine = joint("spine"), joints.chest = joint("chest");
+  joints.neck = joint("neck"), joints.head = joint("head");
+  for (int side = 0; side < 2; ++side) {
+    const std::string prefix = side == 0 ? "l_" : "r_";
+    joints.shoulder[side] = joint(prefix + "shoulder"), joints.elbow[side] = joint(prefix + "elbow");
+    joints.wrist[side] = joint(prefix + "wrist"), joints.upper_leg[side] = joint(prefix + "hip");
+    joints.knee[side] = joint(prefix + "knee"), joints.ankle[side] = joint(prefix + "ankle");
+  }
+  rigcook::plugin::Host quiet(nullptr);
+  rigcook::StatusOr<clone::CharacterSurface> surface = clone::TargetSurface(*scene, quiet);
+  const auto start = std::chrono::steady_clock::now();
+  rigcook::StatusOr<clone::HumanoidShape> shape = clone::AnalyzeHumanoid(surface->welded.V, surface->welded.F, obj);
+  if (!shape.ok()) {
+    std::printf("%-24s refused: %s\n", name.c_str(), shape.status().message().c_str());
+    return;
+  }
+  const double layer = 0.0175 * shape->height;
+  rigcook::StatusOr<clone::LandmarkSet> estimated = clone::PlaceStandardLandmarks(
+      shape->V, shape->F, clone::EstimateJoints(*shape, proportions), shape->frame, layer, true, obj);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  rigcook::StatusOr<clone::LandmarkSet> true_set =
+      clone::PlaceStandardLandmarks(shape->V, shape->F, joints, clone::BodyFrame{}, layer, true, obj);
+  if (!estimated.ok() || !true_set.ok()) {
+    std::printf("%-24s %s\n", name.c_str(), (!estimated.ok() ? estimated : true_set).status().message().c_str());
+    return;
+  }
+  const std::string what = "shape, reference's (" + std::to_string(static_cast<int>(ms)) + " ms)";
+  PrintRow(name, what.c_str(), Compare(*estimated, *true_set, shape->height));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> files, variants;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    (arg.size() > 4 && arg.substr(arg.size() - 4) == ".obj" ? variants : files).push_back(arg);
+  }
+  if (files.empty()) {
+    files = {rigcook::bench::CesiumMan(), std::string(RIGCOOK_BENCH_SHARED_DIR) + "/assets/pab/arnaud.glb"};
+  }
+  int status = 0;
+  for (const std::string& file : files) status |= Run(file);
+  // Each character's mesh taken as static with another's proportions: what
+  // a zero-touch clone with that other as its reference places.
+  for (const Measured& target : measured) {
+    for (const Measured& reference : measured) {
+      if (&target == &reference) continue;
+      rigcook::StatusOr<clone::LandmarkSet> estimated = clone::PlaceStandardLandmarks(
+          target.shape.V, target.shape.F, clone::EstimateJoints(target.shape, reference.own), target.shape.frame,
+          0.0175 * target.shape.height, true, target.name);
+      const std::string what = "shape, " + reference.name + "'s";
+      if (!estimated.ok()) {
+        std::printf("%-24s %-28s | %s\n", target.name.c_str(), what.c_str(), estimated.status().message().c_str());
+        continue;
+      }
+      PrintRow(target.name, what.c_str(), Compare(*estimated, target.from_skeleton, target.shape.height));
+    }
+  }
+  for (const std::string& variant : variants) {
+    if (!measured.empty()) RunVariant(variant, measured.back().own);
+  }
+  if (!measured.empty()) {
+    clone::HumanoidProportions mean = measured[0].own;
+    auto roles = [](clone::HumanoidProportions& p) {
+      return std::vector<clone::HumanoidProportions::Role*>{
+          &p.hips,        &p.spine,       &p.chest,    &p.neck,       &p.head,        &p.shoulder[0], &p.elbow[0],
+          &p.wrist[0],    &p.upper_leg[0], &p.knee[0], &p.ankle[0],   &p.shoulder[1], &p.elbow[1],    &p.wrist[1],
+          &p.upper_leg[1], &p.knee[1],    &p.ankle[1]};
+    };
+    std::vector<clone::HumanoidProportions::Role*> sum = roles(mean);
+    for (size_t m = 1; m < measured.size(); ++m) {
+      clone::HumanoidProportions other = measured[m].own;
+      std::vector<clone::HumanoidProportions::Role*> add = roles(other);
+      for (size_t r = 0; r < sum.size(); ++r) {
+        sum[r]->fraction += add[r]->fraction, sum[r]->forward += add[r]->forward;
+        sum[r]->outward += add[r]->outward, sum[r]->up += add[r]->up;
+      }
+    }
+    for (clone::HumanoidProportions::Role* r : sum) {
+      const double n = static_cast<double>(measured.size());
+      r->fraction /= n, r->forward /= n, r->outward /= n, r->up /= n;
+    }
+    PrintProportions("mean", mean);
+  }
+  return status;
+}

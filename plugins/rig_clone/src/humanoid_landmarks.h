@@ -1,0 +1,157 @@
+// Landmarks without typing coordinates: rigcook's standard humanoid layout,
+// placed automatically on a rigged character (from its skeleton and surface)
+// and on a static humanoid mesh (from its shape alone).
+//
+// The layout (27 landmarks, the same names on every character): head_top,
+// chin, neck_front, neck_back, chest, upper_back, navel, lower_back, crotch,
+// and on each side (l_, r_) shoulder_top, elbow_back, wrist_front, hand_tip,
+// hip_side, knee_cap, ankle_outer, heel, toe; with SPEC.md's silhouette loop
+// (head_top, l_hand_tip, l_toe, crotch, r_toe, r_hand_tip). Each is where a
+// person marks it by eye: where a ray from a joint leaves the body (the front
+// of a knee, the top of a shoulder) or an extremal vertex (a hand's tip, a toe).
+//
+// The shape analysis (AnalyzeHumanoid) works on the surface alone, in any
+// orientation, scale and common rest pose (T, A, arms down):
+//   1. geodesic distances (Dijkstra on the welded edges; separate pieces
+//      bridged at their closest vertices), whose five farthest-point samples
+//      are the extremities: the head is the one nearest the others, the feet
+//      the two farthest from the head, the hands the other two;
+//   2. the crotch, highest point of the shortest path between the feet; up
+//      from the crotch to the head, facing along the toes, left = up x facing
+//      (axes within 8 degrees of a coordinate axis snap to it);
+//   3. each arm's centreline from the level sets of the distance to its hand
+//      (their area-weighted centroids), up to where the level sets spread onto
+//      the trunk; legs and trunk by horizontal cross-sections.
+// A mesh without that structure (no five limb tips, a body bent at the hips
+// like a quadruped's, limbs of very different lengths) is refused with the
+// reason: it needs landmarks.
+//
+// Joints on a static mesh come from proportions (HumanoidProportions): each
+// joint's place relative to those centrelines and sections, measured on a
+// rigged character (the clone's reference, or --like OTHER) or, without one,
+// typical ones. The same rules applied to the reference's own surface and
+// skeleton make the two characters' landmarks correspond.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "landmarks.h"
+#include "rigcook/plugin_sdk.h"
+#include "rigcook/scene.h"
+
+namespace rigcook::clone {
+
+// The body's axes: unit vectors, up, its left, its front (right-handed:
+// left = up x forward).
+struct BodyFrame {
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  Eigen::Vector3d left = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d forward = Eigen::Vector3d::UnitZ();
+};
+
+// Joint positions by anatomical role; [0] left, [1] right.
+struct HumanoidJoints {
+  Eigen::Vector3d hips, spine, chest, neck, head;
+  Eigen::Vector3d shoulder[2], elbow[2], wrist[2];
+  Eigen::Vector3d upper_leg[2], knee[2], ankle[2];
+};
+
+// The layout's names, in order.
+const std::vector<std::string>& StandardLandmarkNames();
+
+// The standard layout on the surface V (V by 3), F (F by 3, counter-clockwise
+// seen from outside) from the joints and the frame. A ray's exit is the last
+// crossing within layer_depth of its first (the outermost of a shirt over the
+// skin). with_loop gives the silhouette loop. Fails naming the landmark whose
+// ray misses the body.
+StatusOr<LandmarkSet> PlaceStandardLandmarks(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                             const HumanoidJoints& joints, const BodyFrame& frame,
+                                             double layer_depth, bool with_loop, const std::string& file);
+
+// What the shape analysis found (see the file comment). Heights are along
+// frame.up; `height` is the body's extent along it.
+struct HumanoidShape {
+  Eigen::MatrixXd V;  // welded vertices
+  Eigen::MatrixXi F;
+  BodyFrame frame;
+  double height = 0;
+  Eigen::Vector3d head_tip, crotch;
+  Eigen::Vector3d hand_tip[2], foot_tip[2];  // [0] left, [1] right
+  double floor[2] = {0, 0};                   // each foot's lowest height
+  double top = 0;                             // the head's highest height
+  double neck = 0;                            // the height of the neck's narrowest section
+  // Each arm's centreline: level-set centroids every `arm_step` of distance
+  // from its hand tip, up to the shoulder (where the level sets spread).
+  std::vector<Eigen::Vector3d> arm_line[2];
+  std::vector<double> arm_radius[2];  // the level set's mean radius at each
+  double arm_step = 0;
+  double arm_length[2] = {0, 0};  // distance from the tip where the arm meets the trunk
+  // Per vertex: 0 trunk and head, 1/2 left/right arm, 3/4 left/right leg, -1 in no piece reached.
+  std::vector<int8_t> region;
+  std::vector<double> area;  // per vertex, a third of its faces' areas
+};
+
+// The analysis of a humanoid surface; file names the asset in errors.
+StatusOr<HumanoidShape> AnalyzeHumanoid(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::string& file);
+
+// Each joint role relative to the shape: trunk joints by height (0 at the
+// crotch, 1 at the neck's narrowest, 2 at the top), legs by the fraction of the floor-to-crotch height,
+// arms by the fraction of the arm's length from the hand tip; with the joint's
+// offset from the section's centroid or the arm's centreline (forward,
+// outward, up), in units of that section's extent along each axis (of the
+// arm's radius), so that it follows the girth. Each side is measured on its own.
+struct HumanoidProportions {
+  struct Role {
+    double fraction = 0;
+    double forward = 0, outward = 0, up = 0;
+  };
+  Role hips, spine, chest, neck, head;
+  Role shoulder[2], elbow[2], wrist[2];  // [0] left, [1] right
+  Role upper_leg[2], knee[2], ankle[2];
+};
+
+HumanoidProportions MeasureProportions(const HumanoidShape& shape, const HumanoidJoints& joints);
+// Proportions of a typical adult rig (measured on rigcook's procedural
+// humanoid and on CesiumMan), for a mesh placed without a rigged character.
+const HumanoidProportions& TypicalProportions();
+HumanoidJoints EstimateJoints(const HumanoidShape& shape, const HumanoidProportions& proportions);
+
+// A rigged character's joints by role, found from its skeleton's topology and
+// the shape: the chains from the root to the joints nearest the head, hand and
+// foot tips; the chest where the arms' chains part, the hips where the legs'
+// do; shoulder, elbow and wrist (hip, knee, ankle) the joints of the chain's
+// two longest consecutive bones. joint_positions are the skin's bind-pose
+// joints; parents their parent skin joint (-1 for a root).
+StatusOr<HumanoidJoints> SkeletonJoints(const HumanoidShape& shape, const std::vector<Eigen::Vector3d>& joint_positions,
+                                        const std::vector<int>& parents, const std::string& file);
+
+// The whole placement. On a rigged scene (skin >= 0): its surface and
+// skeleton; the proportions measured on it are returned. On a static scene
+// (skin < 0): its surface, with the given proportions (nullptr for
+// TypicalProportions()).
+struct PlacedLandmarks {
+  LandmarkSet landmarks;
+  HumanoidProportions proportions;
+  BodyFrame frame;
+  double height = 0;
+  Eigen::MatrixXd V;  // the welded surface the landmarks lie on
+  Eigen::MatrixXi F;
+};
+StatusOr<PlacedLandmarks> PlaceLandmarks(const Scene& scene, int skin, const HumanoidProportions* proportions);
+
+// Landmarks named like `like` (a user's own layout on another character whose
+// standard layout is like_standard) on the character placed as `placed`: each
+// of like's landmarks is carried by the thin-plate warp between the two
+// standard layouts and put on the closest point of placed's surface. like's
+// cuts are kept.
+StatusOr<LandmarkSet> TransferLandmarks(const LandmarkSet& like, const LandmarkSet& like_standard,
+                                        const PlacedLandmarks& placed, const std::string& file);
+
+// The landmarks file's text (SPEC.md), positions at full precision.
+std::string LandmarksJson(const LandmarkSet& landmarks);
+
+}  // namespace rigcook::clone

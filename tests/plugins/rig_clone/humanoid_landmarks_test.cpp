@@ -1,0 +1,385 @@
+// Automatic landmarks (humanoid_landmarks.h): on the procedural humanoid's
+// rig, on its static variants against their true joints, in other
+// orientations, scales and rest poses, and refusals of shapes that are not
+// humanoids.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "clone_rig.h"
+#include "humanoid_landmarks.h"
+#include "rigcook/file_io.h"
+#include "rigcook/pipeline.h"
+#include "rigcook/procedural/humanoid.h"
+#include "support/test_support.h"
+
+namespace rigcook::clone {
+namespace {
+
+// The procedural humanoid's files, written once for the whole suite.
+class HumanoidLandmarks : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    procedural::HumanoidFilesOptions files;
+    files.variants = {"tall_thin", "heavy", "child", "long_arms", "short_legs"};
+    folder_ = new std::string(testing::ScratchPath("humanoid_landmarks"));
+    std::string error;
+    ASSERT_TRUE(procedural::WriteHumanoidFiles(files, *folder_, &error)) << error;
+  }
+  static void TearDownTestSuite() { delete folder_; }
+
+  Scene Read(const std::string& name) {
+    StatusOr<Scene> scene = ReadScene(registry_, *folder_ + "/" + name, {}, reporter_);
+    EXPECT_TRUE(scene.ok()) << scene.status().message();
+    return scene.ok() ? std::move(scene).value() : Scene();
+  }
+  nlohmann::json Truth(const std::string& variant) {
+    StatusOr<std::vector<uint8_t>> bytes = ReadFileBytes(*folder_ + "/" + variant + ".truth.json");
+    EXPECT_TRUE(bytes.ok());
+    return nlohmann::json::parse(bytes->begin(), bytes->end());
+  }
+
+  static std::string* folder_;
+  PluginRegistry registry_ = PluginRegistry::Discover({testing::PluginDirectory()});
+  Reporter reporter_;
+};
+std::string* HumanoidLandmarks::folder_ = nullptr;
+
+HumanoidJoints JointsNamed(const std::map<std::string, Eigen::Vector3d>& at) {
+  HumanoidJoints joints;
+  joints.hips = at.at("hips"), joints.spine = at.at("spine"), joints.chest = at.at("chest");
+  joints.neck = at.at("neck"), joints.head = at.at("head");
+  for (int side = 0; side < 2; ++side) {
+    const std::string prefix = side == 0 ? "l_" : "r_";
+    joints.shoulder[side] = at.at(prefix + "shoulder"), joints.elbow[side] = at.at(prefix + "elbow");
+    joints.wrist[side] = at.at(prefix + "wrist"), joints.upper_leg[side] = at.at(prefix + "hip");
+    joints.knee[side] = at.at(prefix + "knee"), joints.ankle[side] = at.at(prefix + "ankle");
+  }
+  return joints;
+}
+
+std::map<std::string, Eigen::Vector3d> TruthJoints(const nlohmann::json& truth) {
+  std::map<std::string, Eigen::Vector3d> at;
+  for (const auto& [name, p] : truth["joints"].items()) at[name] = Eigen::Vector3d(p[0], p[1], p[2]);
+  return at;
+}
+
+struct Distances {
+  double median = 0, max = 0;
+  std::string worst;
+};
+
+// Per landmark, % of height.
+Distances Compare(const LandmarkSet& placed, const LandmarkSet& truth, double height) {
+  std::vector<double> all;
+  Distances d;
+  for (const Landmark& t : truth.landmarks) {
+    const int i = placed.IndexOf(t.name);
+    EXPECT_GE(i, 0) << t.name;
+    if (i < 0) continue;
+    const double distance = 100 * (placed.landmarks[i].position - t.position).norm() / height;
+    all.push_back(distance);
+    if (distance > d.max) d.max = distance, d.worst = t.name;
+  }
+  std::sort(all.begin(), all.end());
+  d.median = all.empty() ? 0 : all[all.size() / 2];
+  return d;
+}
+
+// A static scene of one mesh.
+Scene StaticScene(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::string& path) {
+  Scene scene;
+  scene.source.path = path;
+  Primitive primitive;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    primitive.positions.push_back({static_cast<float>(V(v, 0)), static_cast<float>(V(v, 1)), static_cast<float>(V(v, 2))});
+  }
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) primitive.indices.push_back(static_cast<uint32_t>(F(f, k)));
+  }
+  Mesh mesh;
+  mesh.primitives.push_back(std::move(primitive));
+  scene.meshes.push_back(std::move(mesh));
+  Node node;
+  node.mesh = 0;
+  scene.nodes.push_back(node);
+  scene.roots = {0};
+  return scene;
+}
+
+void Positions(const Scene& scene, Eigen::MatrixXd* V, Eigen::MatrixXi* F) {
+  const Primitive& p = scene.meshes[0].primitives[0];
+  V->resize(static_cast<Eigen::Index>(p.vertex_count()), 3);
+  for (size_t v = 0; v < p.vertex_count(); ++v) {
+    for (int k = 0; k < 3; ++k) (*V)(static_cast<Eigen::Index>(v), k) = p.positions[v][k];
+  }
+  F->resize(static_cast<Eigen::Index>(p.triangle_count()), 3);
+  for (size_t t = 0; t < p.triangle_count(); ++t) {
+    for (int k = 0; k < 3; ++k) (*F)(static_cast<Eigen::Index>(t), k) = static_cast<int>(p.indices[3 * t + k]);
+  }
+}
+
+TEST_F(HumanoidLandmarks, ARiggedCharacterTakesThemFromItsSkeleton) {
+  const Scene reference = Read("reference.gltf");
+  StatusOr<int> skin = ChooseSkin(reference);
+  ASSERT_TRUE(skin.ok());
+  StatusOr<PlacedLandmarks> placed = PlaceLandmarks(reference, *skin, nullptr);
+  ASSERT_TRUE(placed.ok()) << placed.status().message();
+  EXPECT_EQ(placed->landmarks.landmarks.size(), StandardLandmarkNames().size());
+  for (size_t i = 0; i < StandardLandmarkNames().size(); ++i) {
+    EXPECT_EQ(placed->landmarks.landmarks[i].name, StandardLandmarkNames()[i]);
+  }
+  ASSERT_EQ(placed->landmarks.cuts.size(), 1u);
+  EXPECT_LT((placed->frame.up - Eigen::Vector3d::UnitY()).norm(), 1e-12);
+  EXPECT_LT((placed->frame.forward - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+  // The joints found by topology are the named ones: the same landmarks.
+  std::map<std::string, Eigen::Vector3d> at;
+  const Skin& s = reference.skins[*skin];
+  for (size_t j = 0; j < s.joints.size(); ++j) {
+    Eigen::Matrix4d inverse_bind;
+    for (int c = 0; c < 4; ++c) {
+      for (int r = 0; r < 4; ++r) inverse_bind(r, c) = s.inverse_bind_matrices[j][4 * c + r];
+    }
+    at[reference.nodes[s.joints[j]].name] = inverse_bind.inverse().block<3, 1>(0, 3);
+  }
+  StatusOr<LandmarkSet> named = PlaceStandardLandmarks(placed->V, placed->F, JointsNamed(at), BodyFrame{},
+                                                       0.0175 * placed->height, true, "named");
+  ASSERT_TRUE(named.ok()) << named.status().message();
+  const Distances d = Compare(placed->landmarks, *named, placed->height);
+  EXPECT_LT(d.max, 1e-9) << d.worst;
+}
+
+// The static variants, with the reference's proportions, against the same
+// rules on their true joints. The target is 2% at worst; the figures
+// printed are what the benchmark reports.
+TEST_F(HumanoidLandmarks, StaticVariantsLieNearTheirTrueLandmarks) {
+  const Scene reference = Read("reference.gltf");
+  StatusOr<PlacedLandmarks> placed_reference = PlaceLandmarks(reference, *ChooseSkin(reference), nullptr);
+  ASSERT_TRUE(placed_reference.ok()) << placed_reference.status().message();
+  for (const std::string variant : {"tall_thin", "heavy", "child", "long_arms", "short_legs"}) {
+    const Scene target = Read(variant + ".obj");
+    StatusOr<PlacedLandmarks> placed = PlaceLandmarks(target, -1, &placed_reference->proportions);
+    ASSERT_TRUE(placed.ok()) << variant << ": " << placed.status().message();
+    StatusOr<LandmarkSet> truth = PlaceStandardLandmarks(placed->V, placed->F, JointsNamed(TruthJoints(Truth(variant))),
+                                                         BodyFrame{}, 0.0175 * placed->height, true, "truth");
+    ASSERT_TRUE(truth.ok()) << truth.status().message();
+    const Distances d = Compare(placed->landmarks, *truth, placed->height);
+    std::printf("%-10s median %.2f%% max %.2f%% (%s)\n", variant.c_str(), d.median, d.max, d.worst.c_str());
+    EXPECT_LE(d.median, 0.5) << variant;
+    EXPECT_LE(d.max, 2.0) << variant << ": " << d.worst;
+  }
+}
+
+// Turned to Z up (and to an oblique axis), and scaled: the same landmarks,
+// turned and scaled.
+TEST_F(HumanoidLandmarks, AnyOrientationAndScale) {
+  const Scene reference = Read("reference.gltf");
+  StatusOr<PlacedLandmarks> placed_reference = PlaceLandmarks(reference, *ChooseSkin(reference), nullptr);
+  ASSERT_TRUE(placed_reference.ok());
+  const Scene target = Read("heavy.obj");
+  StatusOr<PlacedLandmarks> upright = PlaceLandmarks(target, -1, &placed_reference->proportions);
+  ASSERT_TRUE(upright.ok()) << upright.status().message();
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  Positions(target, &V, &F);
+  struct Turn {
+    const char* name;
+    Eigen::Matrix3d rotation;
+    double scale;
+    double tolerance;  // % of height
+  };
+  const Turn turns[] = {
+      {"Z up, centimetres", Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix(), 100, 0.05},
+      {"facing -X, inches", Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix(), 39.37, 0.05},
+      {"oblique, half size",
+       Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix(), 0.5, 1.0},
+  };
+  for (const Turn& turn : turns) {
+    const Eigen::MatrixXd turned = (turn.scale * (turn.rotation * V.transpose())).transpose();
+    StatusOr<PlacedLandmarks> placed = PlaceLandmarks(StaticScene(turned, F, "turned.obj"), -1, &placed_reference->proportions);
+    ASSERT_TRUE(placed.ok()) << turn.name << ": " << placed.status().message();
+    EXPECT_NEAR(placed->height, turn.scale * upright->height, 0.01 * turn.scale * upright->height) << turn.name;
+    LandmarkSet expected = upright->landmarks;
+    for (Landmark& landmark : expected.landmarks) landmark.position = turn.scale * (turn.rotation * landmark.position);
+    const Distances d = Compare(placed->landmarks, expected, placed->height);
+    EXPECT_LE(d.max, turn.tolerance) << turn.name << ": " << d.worst;
+  }
+}
+
+// The reference posed by its own skin weights: arms lowered (A-pose and arms
+// down), against its posed true joints.
+TEST_F(HumanoidLandmarks, OtherRestPoses) {
+  const Scene reference = Read("reference.gltf");
+  StatusOr<PlacedLandmarks> placed_reference = PlaceLandmarks(reference, *ChooseSkin(reference), nullptr);
+  ASSERT_TRUE(placed_reference.ok());
+  const Skin& skin = reference.skins[0];
+  std::vector<std::string> names;
+  std::vector<int> parents;
+  std::map<std::string, Eigen::Vector3d> bind;
+  for (size_t j = 0; j < skin.joints.size(); ++j) {
+    const Node& node = reference.nodes[skin.joints[j]];
+    names.push_back(node.name);
+    Eigen::Matrix4d inverse_bind;
+    for (int c = 0; c < 4; ++c) {
+      for (int r = 0; r < 4; ++r) inverse_bind(r, c) = skin.inverse_bind_matrices[j][4 * c + r];
+    }
+    bind[node.name] = inverse_bind.inverse().block<3, 1>(0, 3);
+  }
+  const Primitive& body = reference.meshes[0].primitives[0];
+  for (const double degrees : {45.0, 75.0}) {
+    // Each arm turns down about its shoulder, about the facing axis.
+    std::vector<Eigen::Affine3d> pose(skin.joints.size(), Eigen::Affine3d::Identity());
+    std::map<std::string, Eigen::Vector3d> posed = bind;
+    for (int side = 0; side < 2; ++side) {
+      const std::string prefix = side == 0 ? "l_" : "r_";
+      const Eigen::Vector3d pivot = bind.at(prefix + "shoulder");
+      const double angle = (side == 0 ? -1 : 1) * degrees * M_PI / 180;
+      const Eigen::Affine3d turn = Eigen::Translation3d(pivot) * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()) *
+                                   Eigen::Translation3d(-pivot);
+      for (const char* part : {"shoulder", "elbow", "wrist", "hand"}) {
+        const auto it = std::find(names.begin(), names.end(), prefix + part);
+        ASSERT_NE(it, names.end());
+        pose[static_cast<size_t>(it - names.begin())] = turn;
+        posed[prefix + part] = turn * bind.at(prefix + part);
+      }
+    }
+    Eigen::MatrixXd V(static_cast<Eigen::Index>(body.vertex_count()), 3);
+    Eigen::MatrixXi F;
+    Eigen::MatrixXd unused;
+    Positions(reference, &unused, &F);
+    for (size_t v = 0; v < body.vertex_count(); ++v) {
+      const Eigen::Vector3d p(body.positions[v][0], body.positions[v][1], body.positions[v][2]);
+      Eigen::Vector3d q = Eigen::Vector3d::Zero();
+      for (int k = 0; k < 4; ++k) q += body.weights[v][k] * (pose[body.joints[v][k]] * p);
+      V.row(static_cast<Eigen::Index>(v)) = q.transpose();
+    }
+    const Scene target = StaticScene(V, F, "posed.obj");
+    StatusOr<PlacedLandmarks> placed = PlaceLandmarks(target, -1, &placed_reference->proportions);
+    ASSERT_TRUE(placed.ok()) << degrees << ": " << placed.status().message();
+    StatusOr<LandmarkSet> truth = PlaceStandardLandmarks(placed->V, placed->F, JointsNamed(posed), BodyFrame{},
+                                                         0.0175 * placed->height, true, "truth");
+    ASSERT_TRUE(truth.ok()) << truth.status().message();
+    const Distances d = Compare(placed->landmarks, *truth, placed->height);
+    std::printf("arms %2.0f degrees down: median %.2f%% max %.2f%% (%s)\n", degrees, d.median, d.max, d.worst.c_str());
+    EXPECT_LE(d.median, 1.0) << degrees;
+    EXPECT_LE(d.max, 4.0) << degrees << ": " << d.worst;
+  }
+}
+
+// Closed boxes: a grid of n by n quads on each face of [lo, hi].
+void AddBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int n, std::vector<Eigen::Vector3d>* V,
+            std::vector<Eigen::Vector3i>* F) {
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int high = 0; high < 2; ++high) {
+      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+      const int base = static_cast<int>(V->size());
+      for (int i = 0; i <= n; ++i) {
+        for (int j = 0; j <= n; ++j) {
+          Eigen::Vector3d p;
+          p[axis] = high ? hi[axis] : lo[axis];
+          p[u] = lo[u] + (hi[u] - lo[u]) * i / n;
+          p[w] = lo[w] + (hi[w] - lo[w]) * j / n;
+          V->push_back(p);
+        }
+      }
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          const int a = base + i * (n + 1) + j, b = a + (n + 1), c = b + 1, d = a + 1;
+          // Counter-clockwise seen from outside: (u, w) is right-handed with the axis.
+          if (high) {
+            F->push_back({a, b, c}), F->push_back({a, c, d});
+          } else {
+            F->push_back({a, c, b}), F->push_back({a, d, c});
+          }
+        }
+      }
+    }
+  }
+}
+
+Scene SceneOf(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3i>& faces, const std::string& path) {
+  Eigen::MatrixXd V(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i) V.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  Eigen::MatrixXi F(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t i = 0; i < faces.size(); ++i) F.row(static_cast<Eigen::Index>(i)) = faces[i].transpose();
+  return StaticScene(V, F, path);
+}
+
+TEST(HumanoidLandmarksRefusal, ShapesThatAreNotHumanoidsNeedLandmarks) {
+  std::map<std::string, Scene> shapes;
+  {
+    std::vector<Eigen::Vector3d> V;
+    std::vector<Eigen::Vector3i> F;
+    AddBox({0, 0, 0}, {1, 1, 1}, 12, &V, &F);
+    shapes["box.obj"] = SceneOf(V, F, "box.obj");
+  }
+  {
+    // A can: a closed cylinder, 0.12 across and 0.2 high.
+    std::vector<Eigen::Vector3d> V;
+    std::vector<Eigen::Vector3i> F;
+    const int around = 48, up = 20;
+    for (int j = 0; j <= up; ++j) {
+      for (int i = 0; i < around; ++i) {
+        const double a = 2 * M_PI * i / around;
+        V.push_back({0.06 * std::cos(a), 0.2 * j / up, 0.06 * std::sin(a)});
+      }
+    }
+    for (int j = 0; j < up; ++j) {
+      for (int i = 0; i < around; ++i) {
+        const int a = j * around + i, b = j * around + (i + 1) % around, c = a + around, d = b + around;
+        F.push_back({a, c, d}), F.push_back({a, d, b});
+      }
+    }
+    const int bottom = static_cast<int>(V.size()), top = bottom + 1;
+    V.push_back({0, 0, 0});
+    V.push_back({0, 0.2, 0});
+    for (int i = 0; i < around; ++i) {
+      F.push_back({bottom, i, (i + 1) % around});
+      F.push_back({top, up * around + (i + 1) % around, up * around + i});
+    }
+    shapes["can.obj"] = SceneOf(V, F, "can.obj");
+  }
+  {
+    // A quadruped: a long body on four legs, a head and a tail, in boxes.
+    std::vector<Eigen::Vector3d> V;
+    std::vector<Eigen::Vector3i> F;
+    AddBox({-0.15, 0.5, -0.5}, {0.15, 0.8, 0.5}, 8, &V, &F);  // body along Z
+    for (double x : {-0.1, 0.1}) {
+      for (double z : {-0.4, 0.4}) AddBox({x - 0.05, 0, z - 0.05}, {x + 0.05, 0.52, z + 0.05}, 6, &V, &F);
+    }
+    AddBox({-0.1, 0.7, 0.45}, {0.1, 0.95, 0.75}, 6, &V, &F);   // head, raised in front
+    AddBox({-0.03, 0.7, -0.85}, {0.03, 0.76, -0.48}, 6, &V, &F);  // tail
+    shapes["quadruped.obj"] = SceneOf(V, F, "quadruped.obj");
+  }
+  for (const auto& [name, scene] : shapes) {
+    StatusOr<PlacedLandmarks> placed = PlaceLandmarks(scene, -1, nullptr);
+    ASSERT_FALSE(placed.ok()) << name << " was taken for a humanoid";
+    std::printf("%s\n", placed.status().message().c_str());
+    EXPECT_NE(placed.status().message().find(name), std::string::npos) << placed.status().message();
+    EXPECT_NE(placed.status().message().find("needs a landmarks file"), std::string::npos) << placed.status().message();
+  }
+}
+
+TEST_F(HumanoidLandmarks, LandmarksFilesRoundTrip) {
+  const Scene reference = Read("reference.gltf");
+  StatusOr<PlacedLandmarks> placed = PlaceLandmarks(reference, *ChooseSkin(reference), nullptr);
+  ASSERT_TRUE(placed.ok());
+  StatusOr<LandmarkSet> parsed = ParseLandmarks(LandmarksJson(placed->landmarks), "round.json");
+  ASSERT_TRUE(parsed.ok()) << parsed.status().message();
+  ASSERT_EQ(parsed->landmarks.size(), placed->landmarks.landmarks.size());
+  for (size_t i = 0; i < parsed->landmarks.size(); ++i) {
+    EXPECT_EQ(parsed->landmarks[i].name, placed->landmarks.landmarks[i].name);
+    EXPECT_LT((parsed->landmarks[i].position - placed->landmarks.landmarks[i].position).norm(), 1e-7);
+  }
+  EXPECT_EQ(parsed->cuts, placed->landmarks.cuts);
+}
+
+}  // namespace
+}  // namespace rigcook::clone
