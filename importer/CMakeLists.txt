@@ -28,10 +28,37 @@ target_link_libraries(rigcook_importer
   PRIVATE nlohmann_json::nlohmann_json OpenSSL::Crypto ${CMAKE_DL_LIBS})
 rigcook_set_warnings(rigcook_importer)
 
-add_executable(rigcook cli/main.cpp cli/inspect.cpp cli/preview.cpp)
-target_include_directories(rigcook PRIVATE cli)
-# The previews play cooked files with the runtime and draw them with runtime/gl.
-target_link_libraries(rigcook PRIVATE rigcook_importer rigcook_runtime rigcook_runtime_gl CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The landmark editor's page and script, built into the executable.
+set(RIGCOOK_EDITOR_PAGE "${CMAKE_CURRENT_BINARY_DIR}/generated/editor_page.h")
+add_custom_command(OUTPUT "${RIGCOOK_EDITOR_PAGE}"
+  COMMAND "${CMAKE_COMMAND}" -DHTML=${CMAKE_CURRENT_SOURCE_DIR}/cli/editor/index.html
+          -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/editor/editor.js -DOUT=${RIGCOOK_EDITOR_PAGE}
+          -P "${PROJECT_SOURCE_DIR}/cmake/RigcookEmbedEditor.cmake"
+  DEPENDS cli/editor/index.html cli/editor/editor.js "${PROJECT_SOURCE_DIR}/cmake/RigcookEmbedEditor.cmake"
+  COMMENT "Embedding the landmark editor's page")
+
+# three.js for the editor: the files its page loads, copied from the npm
+# package scripts/setup.sh installs to editor/three beside the executable.
+set(RIGCOOK_THREEJS_DIR "${PROJECT_SOURCE_DIR}/tools/threejs/node_modules/three" CACHE PATH
+    "three.js's npm package, for the landmark editor")
+foreach(file build/three.module.js build/three.core.js examples/jsm/controls/OrbitControls.js
+             examples/jsm/loaders/GLTFLoader.js examples/jsm/utils/BufferGeometryUtils.js)
+  if(EXISTS "${RIGCOOK_THREEJS_DIR}/${file}")
+    configure_file("${RIGCOOK_THREEJS_DIR}/${file}" "${RIGCOOK_OUTPUT_DIR}/editor/three/${file}" COPYONLY)
+  else()
+    message(STATUS "rigcook: ${RIGCOOK_THREEJS_DIR}/${file} is missing: the landmark editor will say so (run scripts/setup.sh)")
+  endif()
+endforeach()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+
+add_executable(rigcook cli/main.cpp cli/inspect.cpp cli/preview.cpp cli/landmark_editor.cpp "${RIGCOOK_EDITOR_PAGE}")
+target_include_directories(rigcook PRIVATE cli "${CMAKE_CURRENT_BINARY_DIR}/generated")
+# The previews play cooked files with the runtime and draw them with runtime/gl;
+# the landmark editor serves its page with cpp-httplib.
+target_link_libraries(rigcook PRIVATE rigcook_importer rigcook_runtime rigcook_runtime_gl CLI11::CLI11 nlohmann_json::nlohmann_json
+  PkgConfig::CPP_HTTPLIB)
 target_compile_definitions(rigcook PRIVATE RIGCOOK_VERSION="${PROJECT_VERSION}")
 rigcook_set_warnings(rigcook)
 

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs what building, testing and the demo need on Debian 12: the Debian
 # packages below (chromium runs three.js, the outside client cooked files are
-# checked with), and two pinned npm packages in tools/: the Khronos glTF
-# validator and three.js.
+# checked with), and three pinned npm packages in tools/: the Khronos glTF
+# validator, three.js (also served by the landmark editor) and puppeteer-core
+# (the editor's browser test drives Chromium with it).
 # Idempotent: when everything is present it only checks, in about a second.
 #   --bench   also the other encoders the size benchmark (rigcook_bench_size)
 #             compares with: Debian's draco tools, and gltfpack and
@@ -19,7 +20,7 @@ apt_packages=(
   libnanoflann-dev libtbb-dev libmeshoptimizer-dev libembree-dev libssl-dev
   libglfw3-dev libepoxy-dev libpng-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   chromium clang libclang-rt-14-dev
-  libassimp-dev assimp-testmodels
+  libassimp-dev assimp-testmodels libcpp-httplib-dev
 )
 
 validator_package="gltf-validator"
@@ -122,6 +123,8 @@ if [[ ${with_bench_tools} -eq 1 ]]; then apt_packages+=(draco); fi
 install_apt_packages
 install_npm_package "${validator_prefix}" "${validator_package}" "${validator_version}"
 install_npm_package "${threejs_prefix}" three "${threejs_version}"
+# The landmark editor's browser test drives Chromium through puppeteer-core.
+install_npm_package "${repo_root}/tools/editor-test" puppeteer-core 24.10.0
 if [[ ${with_bench_tools} -eq 1 ]]; then
   install_npm_package "${repo_root}/tools/encoders" gltfpack 1.3.0
   install_npm_package "${repo_root}/tools/encoders" @gltf-transform/cli 4.5.1

@@ -37,3 +37,16 @@ add_subdirectory(importer)
 add_subdirectory(plugins)
 add_subdirectory(sample_project)
 add_subdirectory(roundtrip)
+
+# The landmark editor in headless Chromium, driven through its controls
+# (tests/editor/editor_browser_test.mjs); screenshots in its output folder.
+find_program(RIGCOOK_NODE node)
+if(RIGCOOK_NODE)
+  add_test(NAME landmark_editor_browser
+    COMMAND "${RIGCOOK_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/editor/editor_browser_test.mjs"
+            --cli $<TARGET_FILE:rigcook> --make-humanoids $<TARGET_FILE:rigcook-make-humanoids>
+            --out "${RIGCOOK_TEST_OUTPUT_DIR}/landmark_editor_browser")
+  set_tests_properties(landmark_editor_browser PROPERTIES TIMEOUT 600)
+else()
+  message(WARNING "rigcook: node not found: the landmark editor's browser test is not run")
+endif()

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "inspect.h"
+#include "landmark_editor.h"
 #include "preview.h"
 #include "rigcook/cook.h"
 #include "rigcook/file_io.h"
@@ -376,10 +377,18 @@ int main(int argc, char** argv) {
   rigcook::LandmarksRequest landmarks;
   CLI::App* landmarks_command = app.add_subcommand(
       "landmarks", "Place rigcook's standard humanoid landmarks on a mesh, for a person to check or edit");
-  landmarks_command->add_option("MESH", landmarks.mesh, "Character mesh (rigged or static)")->required();
-  landmarks_command->add_option("--out", landmarks.output, "Output .landmarks.json")->required();
+  landmarks_command->add_option("MESH", landmarks.mesh, "Character mesh (rigged or static)");
+  landmarks_command->add_option("--out", landmarks.output, "Output .landmarks.json");
   landmarks_command->add_option("--like", landmarks.like,
                                 "A landmarks file (the names to place) or a rigged asset (its proportions)");
+  rigcook::cli::EditorOptions editor;
+  bool no_open = false;
+  CLI::App* edit_command = landmarks_command->add_subcommand(
+      "edit", "Serve the landmark editor (a web page on 127.0.0.1) for MESH; saves MESH.landmarks.json");
+  edit_command->add_option("MESH", editor.mesh, "Character mesh (rigged or static)")->required();
+  edit_command->add_option("--like", editor.like, "Another character (or its landmarks file) to show beside it");
+  edit_command->add_option("--port", editor.port, "Port on 127.0.0.1 (0: any free one)")->check(CLI::Range(0, 65535));
+  edit_command->add_flag("--no-open", no_open, "Do not start a browser; open the printed URL yourself");
 
   try {
     app.parse(argc, argv);
@@ -392,7 +401,21 @@ int main(int argc, char** argv) {
   if (*plugins_command) return RunPlugins(global);
   if (*clone_command) return RunClone(global, clone);
   if (*cook_command) return RunCook(global, cook);
-  if (*landmarks_command) return RunLandmarks(global, landmarks);
+  if (*edit_command) {
+    rigcook::PluginRegistry registry = Discover(global);
+    rigcook::Reporter reporter = MakeReporter(global);
+    editor.open = !no_open;
+    editor.three_dir = (std::filesystem::path(SelfPath()).parent_path() / "editor" / "three").string();
+    editor.reader_options = global.ReaderOptions();
+    return rigcook::cli::RunLandmarkEditor(registry, editor, reporter);
+  }
+  if (*landmarks_command) {
+    if (landmarks.mesh.empty() || landmarks.output.empty()) {
+      std::fprintf(stderr, "rigcook landmarks: MESH and --out are required (or: rigcook landmarks edit MESH)\n");
+      return kExitUsage;
+    }
+    return RunLandmarks(global, landmarks);
+  }
   if (*preview_command) return RunPreview(preview_input, preview_png, preview);
   return kExitUsage;
 }

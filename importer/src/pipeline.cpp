@@ -139,11 +139,7 @@ Status CloneWithReference(PluginRegistry& registry, const Scene& reference, cons
   return status;
 }
 
-namespace {
-
-// The asset a landmarks file goes with (hero.landmarks.json -> hero.glb, or
-// any extension a reader takes); empty when there is none.
-std::string AssetBeside(PluginRegistry& registry, const std::string& landmarks) {
+std::string AssetBesideLandmarks(PluginRegistry& registry, const std::string& landmarks) {
   const std::string suffix = ".landmarks.json";
   if (landmarks.size() <= suffix.size() || landmarks.compare(landmarks.size() - suffix.size(), suffix.size(), suffix) != 0) {
     return std::string();
@@ -157,6 +153,8 @@ std::string AssetBeside(PluginRegistry& registry, const std::string& landmarks) 
   }
   return std::string();
 }
+
+namespace {
 
 bool EndsWith(const std::string& text, const std::string& suffix) {
   return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -176,7 +174,7 @@ Status PlaceLandmarks(PluginRegistry& registry, const LandmarksRequest& request,
     if (!std::filesystem::exists(request.like, error)) return NotFound(request.like, "--like: no such file");
     if (EndsWith(request.like, ".json")) {
       options["like_landmarks"] = request.like;
-      like_asset = AssetBeside(registry, request.like);
+      like_asset = AssetBesideLandmarks(registry, request.like);
       if (like_asset.empty()) options["like_names_only"] = "1";
     } else {
       like_asset = request.like;

@@ -54,6 +54,10 @@ Status Clone(PluginRegistry& registry, const CloneRequest& request, Reporter& re
 Status CloneWithReference(PluginRegistry& registry, const Scene& reference, const CloneRequest& request,
                           Reporter& reporter);
 
+// The asset a landmarks file goes with (hero.landmarks.json -> hero.glb, or
+// any extension a reader takes); empty when there is none.
+std::string AssetBesideLandmarks(PluginRegistry& registry, const std::string& landmarks);
+
 // `rigcook landmarks MESH --out FILE [--like OTHER]`: the landmarks rigcook
 // places on MESH, written atomically. OTHER is a landmarks file (its names are
 // placed; carried over from the asset beside it when they are not all

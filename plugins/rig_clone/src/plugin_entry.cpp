@@ -21,13 +21,24 @@
 //                    those (no second scene is needed)
 // The second scene, when rigged, also lends its proportions to a static one.
 // It returns the first scene unchanged.
+//
+// With operation=export_surface it takes one scene and writes, for the
+// landmark editor, the surface landmarks are placed on (a rigged character's
+// skinned mesh in its bind space, a static one with its node transforms):
+//   surface_out       float32 positions (V x 3), then uint32 triangles (T x 3)
+//   surface_info_out  JSON: vertex_count, triangle_count, height, the body's
+//                     frame (up, forward, left), rigged, the standard
+//                     landmark names, and why the shape analysis failed
+//                     (analysis_error) when it did
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <optional>
 #include <utility>
 
 #include <nlohmann/json.hpp>
 
+#include "character_surface.h"
 #include "clone_rig.h"
 #include "humanoid_landmarks.h"
 #include "landmarks.h"
@@ -171,6 +182,54 @@ StatusOr<Scene> PlaceLandmarksOperation(const std::vector<Scene>& inputs, const 
   return scene;
 }
 
+// operation=export_surface (see the file comment).
+StatusOr<Scene> ExportSurfaceOperation(const std::vector<Scene>& inputs, const rigcook::plugin::Options& options) {
+  namespace clone = rigcook::clone;
+  const auto surface_out = options.find("surface_out"), info_out = options.find("surface_info_out");
+  if (inputs.size() != 1 || surface_out == options.end() || info_out == options.end()) {
+    return rigcook::InvalidArgument("rig_clone export_surface takes one scene, surface_out and surface_info_out");
+  }
+  const Scene& scene = inputs[0];
+  const int skin = SkinOf(scene);
+  rigcook::plugin::Host quiet(nullptr);
+  RIGCOOK_ASSIGN_OR_RETURN(const clone::CharacterSurface surface, skin >= 0 ? clone::ReferenceSurface(scene, skin, quiet)
+                                                                             : clone::TargetSurface(scene, quiet));
+  const Eigen::MatrixXd& V = surface.welded.V;
+  const Eigen::MatrixXi& F = surface.welded.F;
+  std::vector<uint8_t> bytes(static_cast<size_t>(V.rows() * 12 + F.rows() * 12));
+  uint8_t* out = bytes.data();
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    for (int k = 0; k < 3; ++k, out += 4) {
+      const float x = static_cast<float>(V(v, k));
+      std::memcpy(out, &x, 4);
+    }
+  }
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k, out += 4) {
+      const uint32_t i = static_cast<uint32_t>(F(f, k));
+      std::memcpy(out, &i, 4);
+    }
+  }
+  RIGCOOK_RETURN_IF_ERROR(rigcook::WriteFileBytes(surface_out->second, bytes.data(), bytes.size()));
+  nlohmann::json info = {{"vertex_count", V.rows()}, {"triangle_count", F.rows()}, {"rigged", skin >= 0},
+                         {"standard_names", clone::StandardLandmarkNames()}};
+  auto array = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  StatusOr<clone::HumanoidShape> shape = clone::AnalyzeHumanoid(V, F, scene.source.path);
+  clone::BodyFrame frame;
+  double height = V.rows() > 0 ? (V.colwise().maxCoeff() - V.colwise().minCoeff())(1) : 1.0;
+  if (shape.ok()) {
+    frame = shape->frame;
+    height = shape->height;
+  } else {
+    info["analysis_error"] = shape.status().message();
+  }
+  info["height"] = height > 0 ? height : 1.0;
+  info["frame"] = {{"up", array(frame.up)}, {"forward", array(frame.forward)}, {"left", array(frame.left)}};
+  const std::string text = info.dump(2) + "\n";
+  RIGCOOK_RETURN_IF_ERROR(rigcook::WriteFileBytes(info_out->second, text.data(), text.size()));
+  return scene;
+}
+
 StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::Options& options,
                       rigcook::plugin::Host& host) {
   {
@@ -178,6 +237,7 @@ StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::O
     if (operation != options.end() && operation->second == "place_landmarks") {
       return PlaceLandmarksOperation(inputs, options);
     }
+    if (operation != options.end() && operation->second == "export_surface") return ExportSurfaceOperation(inputs, options);
     if (operation != options.end() && operation->second != "clone") {
       return rigcook::InvalidArgument("rig_clone: unknown operation '" + operation->second + "'");
     }
