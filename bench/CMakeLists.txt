@@ -43,4 +43,4 @@ add_dependencies(rigcook_bench_size rigcook)
 
 # Automatic landmarks against those placed from each character's true joints.
 rigcook_add_bench(NAME rigcook_bench_landmarks SOURCES landmarks_benchmark.cpp anatomical_landmarks.cpp
-  LIBRARIES rigcook_importer rigcook_rig_clone_core)
+  LIBRARIES rigcook_importer rigcook_rig_clone_core rigcook_procedural)

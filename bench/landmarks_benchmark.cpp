@@ -13,13 +13,17 @@
 //     analysis alone);
 //   - shape, typical proportions: the same with TypicalProportions(), what
 //     `rigcook landmarks` does without --like;
-// and the proportions measured, the numbers TypicalProportions() is made of.
+// and the proportions measured, the numbers TypicalProportions() is made of;
+// then the procedural humanoid in three rest poses, three orientations and
+// two scales, taken as static (RunProceduralPoses).
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 
 #include "anatomical_landmarks.h"
@@ -29,6 +33,7 @@
 #include "humanoid_landmarks.h"
 #include "rigcook/file_io.h"
 #include "rigcook/pipeline.h"
+#include "rigcook/procedural/humanoid.h"
 
 #include <nlohmann/json.hpp>
 
@@ -204,6 +209,113 @@ void RunVariant(const std::string& obj, const clone::HumanoidProportions& propor
   PrintRow(name, what.c_str(), Compare(*estimated, *true_set, shape->height));
 }
 
+// The procedural humanoid (rigcook-make-humanoids' reference) in three rest
+// poses (T, arms 45 degrees down, arms 75 degrees down: posed by its own skin
+// weights), three orientations (as built, Z up, oblique) and two scales (metres,
+// centimetres), taken as static and placed with its own proportions, against
+// the same rules on its posed true joints.
+void RunProceduralPoses() {
+  rigcook::procedural::HumanoidFilesOptions files;
+  files.variants = {};
+  const std::string folder = rigcook::bench::Scratch("landmarks_poses");
+  std::string error;
+  if (!rigcook::procedural::WriteHumanoidFiles(files, folder, &error)) {
+    std::fprintf(stderr, "landmarks: %s\n", error.c_str());
+    return;
+  }
+  rigcook::Reporter reporter;
+  rigcook::StatusOr<rigcook::Scene> read =
+      rigcook::ReadScene(rigcook::bench::Registry(), folder + "/reference.gltf", {}, reporter);
+  if (!read.ok()) {
+    std::fprintf(stderr, "landmarks: %s\n", read.status().message().c_str());
+    return;
+  }
+  const rigcook::Scene& reference = *read;
+  rigcook::StatusOr<clone::PlacedLandmarks> placed_reference = clone::PlaceLandmarks(reference, 0, nullptr);
+  if (!placed_reference.ok()) {
+    std::fprintf(stderr, "landmarks: %s\n", placed_reference.status().message().c_str());
+    return;
+  }
+  const rigcook::Skin& skin = reference.skins[0];
+  std::vector<std::string> names;
+  std::map<std::string, Eigen::Vector3d> bind;
+  const std::vector<Eigen::Vector3d> positions = rigcook::bench::BindJointPositions(skin);
+  for (size_t j = 0; j < skin.joints.size(); ++j) {
+    names.push_back(reference.nodes[static_cast<size_t>(skin.joints[j])].name);
+    bind[names.back()] = positions[j];
+  }
+  const rigcook::Primitive& body = reference.meshes[0].primitives[0];
+  const Eigen::MatrixXi F = rigcook::bench::FacesOf(body);
+  std::printf("\nprocedural humanoid (%zu vertices), static, in other rest poses, orientations and scales (%% of height):\n",
+              body.vertex_count());
+  std::printf("%-14s %-10s %-6s | %7s %7s %-16s | %7s\n", "pose", "turned", "scale", "median", "max", "worst", "ms");
+  for (const double degrees : {0.0, 45.0, 75.0}) {
+    std::vector<Eigen::Affine3d> pose(skin.joints.size(), Eigen::Affine3d::Identity());
+    std::map<std::string, Eigen::Vector3d> posed = bind;
+    for (int side = 0; side < 2; ++side) {
+      const std::string prefix = side == 0 ? "l_" : "r_";
+      const Eigen::Vector3d pivot = bind.at(prefix + "shoulder");
+      const double angle = (side == 0 ? -1 : 1) * degrees * M_PI / 180;
+      const Eigen::Affine3d turn =
+          Eigen::Translation3d(pivot) * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(-pivot);
+      for (const char* part : {"shoulder", "elbow", "wrist", "hand"}) {
+        const size_t j = static_cast<size_t>(std::find(names.begin(), names.end(), prefix + part) - names.begin());
+        pose[j] = turn;
+        posed[prefix + part] = turn * bind.at(prefix + part);
+      }
+    }
+    Eigen::MatrixXd V(static_cast<Eigen::Index>(body.vertex_count()), 3);
+    for (size_t v = 0; v < body.vertex_count(); ++v) {
+      const Eigen::Vector3d p(body.positions[v][0], body.positions[v][1], body.positions[v][2]);
+      Eigen::Vector3d q = Eigen::Vector3d::Zero();
+      for (int k = 0; k < 4; ++k) q += body.weights[v][k] * (pose[body.joints[v][k]] * p);
+      V.row(static_cast<Eigen::Index>(v)) = q.transpose();
+    }
+    const std::pair<const char*, Eigen::Matrix3d> turns[] = {
+        {"as built", Eigen::Matrix3d::Identity()},
+        {"Z up", Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix()},
+        {"oblique", Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix()}};
+    for (const auto& [turn_name, rotation] : turns) {
+      for (const double scale : {1.0, 100.0}) {
+        const Eigen::MatrixXd turned = (scale * (rotation * V.transpose())).transpose();
+        const auto start = std::chrono::steady_clock::now();
+        rigcook::StatusOr<clone::HumanoidShape> shape = clone::AnalyzeHumanoid(turned, F, "posed");
+        rigcook::StatusOr<clone::LandmarkSet> estimated =
+            shape.ok() ? clone::PlaceStandardLandmarks(shape->V, shape->F, clone::EstimateJoints(*shape, placed_reference->proportions),
+                                                       shape->frame, 0.0175 * shape->height, true, "posed")
+                       : rigcook::StatusOr<clone::LandmarkSet>(shape.status());
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        const std::string label = std::to_string(static_cast<int>(degrees)) + " deg down";
+        if (!estimated.ok()) {
+          std::printf("%-14s %-10s %-6.0f | %s\n", label.c_str(), turn_name, scale, estimated.status().message().c_str());
+          continue;
+        }
+        clone::HumanoidJoints joints;
+        auto at = [&](const std::string& name) { return Eigen::Vector3d(scale * (rotation * posed.at(name))); };
+        joints.hips = at("hips"), joints.spine = at("spine"), joints.chest = at("chest");
+        joints.neck = at("neck"), joints.head = at("head");
+        for (int side = 0; side < 2; ++side) {
+          const std::string prefix = side == 0 ? "l_" : "r_";
+          joints.shoulder[side] = at(prefix + "shoulder"), joints.elbow[side] = at(prefix + "elbow");
+          joints.wrist[side] = at(prefix + "wrist"), joints.upper_leg[side] = at(prefix + "hip");
+          joints.knee[side] = at(prefix + "knee"), joints.ankle[side] = at(prefix + "ankle");
+        }
+        clone::BodyFrame frame;
+        frame.up = rotation * frame.up, frame.left = rotation * frame.left, frame.forward = rotation * frame.forward;
+        rigcook::StatusOr<clone::LandmarkSet> truth =
+            clone::PlaceStandardLandmarks(shape->V, shape->F, joints, frame, 0.0175 * shape->height, true, "truth");
+        if (!truth.ok()) {
+          std::printf("%-14s %-10s %-6.0f | truth: %s\n", label.c_str(), turn_name, scale, truth.status().message().c_str());
+          continue;
+        }
+        const Errors e = Compare(*estimated, *truth, shape->height);
+        std::printf("%-14s %-10s %-6.0f | %7.2f %7.2f %-16s | %7.1f\n", label.c_str(), turn_name, scale, e.median, e.max,
+                    e.worst.c_str(), ms);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -236,6 +348,7 @@ int main(int argc, char** argv) {
   for (const std::string& variant : variants) {
     if (!measured.empty()) RunVariant(variant, measured.back().own);
   }
+  RunProceduralPoses();
   if (!measured.empty()) {
     clone::HumanoidProportions mean = measured[0].own;
     auto roles = [](clone::HumanoidProportions& p) {
