@@ -1661,6 +1661,22 @@ int main(int argc, char** argv) {
         arnaud_results.push_back(
             CesiumOntoArnaudCase(cesium, arnaud, cesium.anatomical, arnaud_landmarks, "sparse", clone_options, out));
       }
+      // No landmarks given: placed on CesiumMan from its skeleton, on arnaud
+      // (its rig stripped) from its shape with CesiumMan's proportions.
+      if (std::find(layouts.begin(), layouts.end(), "auto") != layouts.end()) {
+        const rigcook::StatusOr<rigcook::clone::PlacedLandmarks> on_cesium =
+            rigcook::clone::PlaceLandmarks(cesium.scene, 0, nullptr);
+        const Scene arnaud_static = StaticScene("arnaud_static", PositionsOf(skinned), skinned.indices);
+        const rigcook::StatusOr<rigcook::clone::PlacedLandmarks> on_arnaud =
+            on_cesium.ok() ? rigcook::clone::PlaceLandmarks(arnaud_static, -1, &on_cesium->proportions)
+                           : rigcook::StatusOr<rigcook::clone::PlacedLandmarks>(on_cesium.status());
+        if (!on_arnaud.ok()) {
+          std::fprintf(stderr, "quality: arnaud: the auto layout cannot be placed: %s\n", on_arnaud.status().message().c_str());
+        } else {
+          arnaud_results.push_back(CesiumOntoArnaudCase(cesium, arnaud, on_cesium->landmarks, on_arnaud->landmarks, "auto",
+                                                        clone_options, out));
+        }
+      }
     }
   }
 
