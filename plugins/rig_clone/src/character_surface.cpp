@@ -197,23 +197,37 @@ Status Finish(const std::vector<Eigen::Vector3d>& positions,
 
 }  // namespace
 
+namespace {
+
+// Every primitive a character presents: with skin >= 0, the skinned
+// primitives of the nodes bound to it, positions as stored (glTF skinned
+// meshes live in their bind space); with skin < 0, every primitive of every
+// mesh node, with node transforms applied. Fails when there is none.
+Status Gather(const Scene& scene, int skin, std::vector<Eigen::Vector3d>* positions,
+              std::vector<Eigen::Vector3i>* triangles, std::vector<PrimitiveSpan>* spans) {
+  const std::vector<Matrix4> world = skin < 0 ? ComputeWorldMatrices(scene) : std::vector<Matrix4>();
+  for (size_t n = 0; n < scene.nodes.size(); ++n) {
+    const Node& node = scene.nodes[n];
+    if (node.mesh < 0 || (skin >= 0 && node.skin != skin)) continue;
+    const Mesh& mesh = scene.meshes[node.mesh];
+    for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+      if (skin >= 0 && !mesh.primitives[p].skinned()) continue;
+      Append(mesh.primitives[p], skin >= 0 ? kIdentityMatrix : world[n], static_cast<int>(n), node.mesh,
+             static_cast<int>(p), positions, triangles, spans);
+    }
+  }
+  if (!spans->empty()) return Status::Ok();
+  if (skin >= 0) return InvalidInput(scene.source.path, "skin " + std::to_string(skin), "no skinned mesh uses it");
+  return InvalidInput(scene.source.path, "scene", "has no mesh to rig");
+}
+
+}  // namespace
+
 StatusOr<CharacterSurface> ReferenceSurface(const Scene& scene, int skin, plugin::Host& host) {
   CharacterSurface surface;
   std::vector<Eigen::Vector3d> positions;
   std::vector<Eigen::Vector3i> triangles;
-  for (size_t n = 0; n < scene.nodes.size(); ++n) {
-    const Node& node = scene.nodes[n];
-    if (node.mesh < 0 || node.skin != skin) continue;
-    const Mesh& mesh = scene.meshes[node.mesh];
-    for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-      if (!mesh.primitives[p].skinned()) continue;
-      Append(mesh.primitives[p], kIdentityMatrix, static_cast<int>(n), node.mesh, static_cast<int>(p),
-             &positions, &triangles, &surface.primitives);
-    }
-  }
-  if (surface.primitives.empty()) {
-    return InvalidInput(scene.source.path, "skin " + std::to_string(skin), "no skinned mesh uses it");
-  }
+  RIGCOOK_RETURN_IF_ERROR(Gather(scene, skin, &positions, &triangles, &surface.primitives));
   RIGCOOK_RETURN_IF_ERROR(Finish(positions, triangles, scene.source.path, host, &surface));
   return surface;
 }
@@ -222,19 +236,26 @@ StatusOr<CharacterSurface> TargetSurface(const Scene& scene, plugin::Host& host)
   CharacterSurface surface;
   std::vector<Eigen::Vector3d> positions;
   std::vector<Eigen::Vector3i> triangles;
-  const std::vector<Matrix4> world = ComputeWorldMatrices(scene);
-  for (size_t n = 0; n < scene.nodes.size(); ++n) {
-    const Node& node = scene.nodes[n];
-    if (node.mesh < 0) continue;
-    const Mesh& mesh = scene.meshes[node.mesh];
-    for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-      Append(mesh.primitives[p], world[n], static_cast<int>(n), node.mesh, static_cast<int>(p),
-             &positions, &triangles, &surface.primitives);
-    }
-  }
-  if (surface.primitives.empty()) return InvalidInput(scene.source.path, "scene", "has no mesh to rig");
+  RIGCOOK_RETURN_IF_ERROR(Gather(scene, -1, &positions, &triangles, &surface.primitives));
   RIGCOOK_RETURN_IF_ERROR(Finish(positions, triangles, scene.source.path, host, &surface));
   return surface;
+}
+
+StatusOr<WeldedSurface> WeldedCharacter(const Scene& scene, int skin) {
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<Eigen::Vector3i> triangles;
+  std::vector<PrimitiveSpan> spans;
+  RIGCOOK_RETURN_IF_ERROR(Gather(scene, skin, &positions, &triangles, &spans));
+  if (triangles.empty()) return InvalidInput(scene.source.path, "mesh", "has no faces");
+  Eigen::MatrixXd V(static_cast<Eigen::Index>(positions.size()), 3);
+  for (size_t v = 0; v < positions.size(); ++v) V.row(static_cast<Eigen::Index>(v)) = positions[v];
+  Eigen::MatrixXi F(static_cast<Eigen::Index>(triangles.size()), 3);
+  for (size_t t = 0; t < triangles.size(); ++t) F.row(static_cast<Eigen::Index>(t)) = triangles[t];
+  const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+  if (!(diagonal > 0)) return InvalidInput(scene.source.path, "mesh", "has zero extent");
+  WeldedSurface welded = WeldVertices(V, F, kWeldFraction * diagonal);
+  DropNonManifoldFaces(&welded);
+  return welded;
 }
 
 namespace {

@@ -58,6 +58,11 @@ StatusOr<CharacterSurface> ReferenceSurface(const Scene& scene, int skin, plugin
 // Every primitive of every mesh node, with node transforms applied.
 StatusOr<CharacterSurface> TargetSurface(const Scene& scene, plugin::Host& host);
 
+// The welded surface alone (the first steps of the two above: no stitching,
+// no hole filling), for placing landmarks on a mesh the clone may refuse.
+// skin >= 0: that skin's skinned primitives; skin < 0: every mesh node's.
+StatusOr<WeldedSurface> WeldedCharacter(const Scene& scene, int skin);
+
 // Mean edge length of the real (not fill) faces.
 double MeanEdgeLength(const CharacterSurface& surface);
 

@@ -921,10 +921,15 @@ StatusOr<HumanoidJoints> SkeletonJoints(const HumanoidShape& shape, const std::v
     arm[side] = chain(nearest_joint(shape.hand_tip[side]));
     leg[side] = chain(nearest_joint(shape.foot_tip[side]));
   }
+  // Where the arms' chains part (also an index into the head's chain, which
+  // they share up to there), where the legs' part, and where the legs leave
+  // the head's chain: the hips (the same joint, or the root above a pelvis
+  // joint the legs hang from, as BCN_Epileptic's do).
   const int arms_at = last_shared(arm[0], arm[1]);
-  const int hips_at = last_shared(leg[0], leg[1]);
-  if (arms_at < 0 || hips_at < 0 || last_shared(arm[0], head_chain) < arms_at ||
-      last_shared(leg[0], head_chain) < hips_at || arms_at <= hips_at) {
+  const int legs_at = last_shared(leg[0], leg[1]);
+  const int hips_at = std::min(last_shared(leg[0], head_chain), last_shared(leg[1], head_chain));
+  if (arms_at < 0 || legs_at < 0 || hips_at < 0 || last_shared(arm[0], head_chain) < arms_at ||
+      last_shared(arm[1], head_chain) < arms_at || arms_at <= hips_at) {
     return refuse("its arms, legs and head do not hang from one spine");
   }
   // Down the head's chain: the head, the deepest joint not at the crown (an
@@ -967,7 +972,7 @@ StatusOr<HumanoidJoints> SkeletonJoints(const HumanoidShape& shape, const std::v
     if (!limb(arm[side], arms_at + 1, &joints.shoulder[side], &joints.elbow[side], &joints.wrist[side])) {
       return refuse(std::string("its ") + (side == 0 ? "left" : "right") + " arm has fewer than three joints");
     }
-    if (!limb(leg[side], hips_at + 1, &joints.upper_leg[side], &joints.knee[side], &joints.ankle[side])) {
+    if (!limb(leg[side], legs_at + 1, &joints.upper_leg[side], &joints.knee[side], &joints.ankle[side])) {
       return refuse(std::string("its ") + (side == 0 ? "left" : "right") + " leg has fewer than three joints");
     }
   }
@@ -975,11 +980,11 @@ StatusOr<HumanoidJoints> SkeletonJoints(const HumanoidShape& shape, const std::v
 }
 
 StatusOr<PlacedLandmarks> PlaceLandmarks(const Scene& scene, int skin, const HumanoidProportions* proportions) {
-  plugin::Host quiet(nullptr);  // the clone reports the surface's repairs itself
   const std::string& file = scene.source.path;
-  StatusOr<CharacterSurface> surface = skin >= 0 ? ReferenceSurface(scene, skin, quiet) : TargetSurface(scene, quiet);
-  RIGCOOK_RETURN_IF_ERROR(surface.status());
-  RIGCOOK_ASSIGN_OR_RETURN(HumanoidShape shape, AnalyzeHumanoid(surface->welded.V, surface->welded.F, file));
+  // The welded surface alone: the clone's further repairs (stitching, hole
+  // filling) neither move it nor are needed to mark it.
+  RIGCOOK_ASSIGN_OR_RETURN(const WeldedSurface surface, WeldedCharacter(scene, skin));
+  RIGCOOK_ASSIGN_OR_RETURN(HumanoidShape shape, AnalyzeHumanoid(surface.V, surface.F, file));
   PlacedLandmarks placed;
   HumanoidJoints joints;
   if (skin >= 0) {

@@ -191,11 +191,9 @@ StatusOr<Scene> ExportSurfaceOperation(const std::vector<Scene>& inputs, const r
   }
   const Scene& scene = inputs[0];
   const int skin = SkinOf(scene);
-  rigcook::plugin::Host quiet(nullptr);
-  RIGCOOK_ASSIGN_OR_RETURN(const clone::CharacterSurface surface, skin >= 0 ? clone::ReferenceSurface(scene, skin, quiet)
-                                                                             : clone::TargetSurface(scene, quiet));
-  const Eigen::MatrixXd& V = surface.welded.V;
-  const Eigen::MatrixXi& F = surface.welded.F;
+  RIGCOOK_ASSIGN_OR_RETURN(const clone::WeldedSurface surface, clone::WeldedCharacter(scene, skin));
+  const Eigen::MatrixXd& V = surface.V;
+  const Eigen::MatrixXi& F = surface.F;
   std::vector<uint8_t> bytes(static_cast<size_t>(V.rows() * 12 + F.rows() * 12));
   uint8_t* out = bytes.data();
   for (Eigen::Index v = 0; v < V.rows(); ++v) {

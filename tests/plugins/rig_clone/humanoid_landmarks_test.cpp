@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <optional>
 #include <map>
 #include <string>
 #include <vector>
@@ -379,6 +381,49 @@ TEST_F(HumanoidLandmarks, LandmarksFilesRoundTrip) {
     EXPECT_LT((parsed->landmarks[i].position - placed->landmarks.landmarks[i].position).norm(), 1e-7);
   }
   EXPECT_EQ(parsed->cuts, placed->landmarks.cuts);
+}
+
+}  // namespace
+}  // namespace rigcook::clone
+
+namespace rigcook::clone {
+namespace {
+
+// Rigged models of Debian's assimp-testmodels, read through the Assimp reader:
+// BCN_Epileptic.X, a man in three pieces whose legs hang from a pelvis joint
+// below the root, gets its landmarks from its skeleton; Testwuson.X, a bison,
+// huesitos.fbx, a bent cylinder, and RiggedSimple are refused.
+TEST(HumanoidLandmarksCollection, RiggedModelsOfOtherTools) {
+  const std::string folder = "/usr/share/assimp/models";
+  if (!std::filesystem::exists(folder + "/X/BCN_Epileptic.X")) GTEST_SKIP() << "assimp-testmodels is not installed";
+  PluginRegistry registry = PluginRegistry::Discover({testing::PluginDirectory()});
+  Reporter reporter;
+  auto place = [&](const std::string& path) -> StatusOr<PlacedLandmarks> {
+    RIGCOOK_ASSIGN_OR_RETURN(Scene scene, ReadScene(registry, path, {}, reporter));
+    RIGCOOK_ASSIGN_OR_RETURN(const int skin, ChooseSkin(scene));
+    return PlaceLandmarks(scene, skin, nullptr);
+  };
+  StatusOr<PlacedLandmarks> man = place(folder + "/X/BCN_Epileptic.X");
+  ASSERT_TRUE(man.ok()) << man.status().message();
+  EXPECT_EQ(man->landmarks.landmarks.size(), StandardLandmarkNames().size());
+  // Its head top is the highest landmark and its toes the lowest ones, along its own up axis.
+  const auto height_of = [&](const std::string& name) {
+    return man->landmarks.landmarks[static_cast<size_t>(man->landmarks.IndexOf(name))].position.dot(man->frame.up);
+  };
+  for (const Landmark& landmark : man->landmarks.landmarks) {
+    EXPECT_LE(landmark.position.dot(man->frame.up), height_of("head_top") + 1e-9) << landmark.name;
+  }
+  EXPECT_LT(height_of("l_toe"), height_of("l_knee_cap"));
+  EXPECT_LT(height_of("l_knee_cap"), height_of("crotch"));
+  EXPECT_LT(height_of("crotch"), height_of("navel"));
+  EXPECT_LT(height_of("navel"), height_of("chin"));
+  for (const std::string refused : {"/X/Testwuson.X", "/FBX/huesitos.fbx"}) {
+    StatusOr<PlacedLandmarks> placed = place(folder + refused);
+    EXPECT_FALSE(placed.ok()) << refused << " was taken for a humanoid";
+  }
+  if (const std::optional<std::string> simple = testing::SharedAsset("khronos/rigged_simple.gltf")) {
+    EXPECT_FALSE(place(*simple).ok()) << "RiggedSimple was taken for a humanoid";
+  }
 }
 
 }  // namespace
