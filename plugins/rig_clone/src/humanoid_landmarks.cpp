@@ -95,52 +95,49 @@ SurfaceGraph BuildGraph(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, doub
   // a trunk), so that paths cross between pieces wherever they meet, not at
   // one point.
   const PointTree tree(V);
-  {
+  auto in_a_face = [&](int v) { return connectivity.neighbours_begin(v) != connectivity.neighbours_end(v); };
+  // The nearest vertex to v (among its `neighbours` nearest, at most 24) in
+  // a face of another piece, and its distance; -1 when there is none.
+  auto nearest_other = [&](const std::vector<int>& piece, int v, size_t neighbours) -> std::pair<int, double> {
+    Eigen::Index indices[24];
+    double distances[24];
+    const Eigen::Vector3d p = V.row(v).transpose();
+    const size_t found = tree.Nearest(p.data(), std::min<size_t>(neighbours, 24), indices, distances);
+    for (size_t k = 0; k < found; ++k) {
+      const int w = static_cast<int>(indices[k]);
+      if (piece[w] != piece[v] && in_a_face(w)) return {w, std::sqrt(distances[k])};
+    }
+    return {-1, kInfinity};
+  };
+  auto pieces = [&] {
     std::vector<int> piece(static_cast<size_t>(count));
     for (int v = 0; v < count; ++v) piece[v] = FindRoot(parent, v);
-    constexpr size_t kNeighbours = 16;
-    Eigen::Index indices[kNeighbours];
-    double distances[kNeighbours];
+    return piece;
+  };
+  {
+    const std::vector<int> piece = pieces();
     for (int v = 0; v < count; ++v) {
-      if (connectivity.neighbours_begin(v) == connectivity.neighbours_end(v)) continue;  // in no face
-      const Eigen::Vector3d p = V.row(v).transpose();
-      const size_t found = tree.Nearest(p.data(), kNeighbours, indices, distances);
-      for (size_t k = 0; k < found; ++k) {
-        const int w = static_cast<int>(indices[k]);
-        if (piece[w] == piece[v] || connectivity.neighbours_begin(w) == connectivity.neighbours_end(w)) continue;
-        if (std::sqrt(distances[k]) <= seam) {
-          edges.push_back({v, w});
-          parent[FindRoot(parent, v)] = FindRoot(parent, w);
-        }
-        break;
+      if (!in_a_face(v)) continue;
+      const auto [w, d] = nearest_other(piece, v, 16);
+      if (w >= 0 && d <= seam) {
+        edges.push_back({v, w});
+        parent[FindRoot(parent, v)] = FindRoot(parent, w);
       }
     }
   }
-  // Bridges: each piece's closest vertex pair to another piece, by a k-d tree
-  // over all vertices (the nearest few of each vertex).
+  // Bridges: each piece's closest vertex pair to another piece.
   for (int round = 0; round < 8; ++round) {
-    std::vector<int> piece(static_cast<size_t>(count));
-    for (int v = 0; v < count; ++v) piece[v] = FindRoot(parent, v);
+    const std::vector<int> piece = pieces();
     struct Bridge {
       double distance;
       int a, b;
     };
     std::vector<Bridge> best(static_cast<size_t>(count), Bridge{kInfinity, -1, -1});
-    constexpr size_t kNeighbours = 24;
-    Eigen::Index indices[kNeighbours];
-    double distances[kNeighbours];
     bool any = false;
     for (int v = 0; v < count; ++v) {
-      if (connectivity.neighbours_begin(v) == connectivity.neighbours_end(v)) continue;  // in no face
-      const Eigen::Vector3d p = V.row(v).transpose();
-      const size_t found = tree.Nearest(p.data(), kNeighbours, indices, distances);
-      for (size_t k = 0; k < found; ++k) {
-        const int w = static_cast<int>(indices[k]);
-        if (piece[w] == piece[v] || connectivity.neighbours_begin(w) == connectivity.neighbours_end(w)) continue;
-        const double d = std::sqrt(distances[k]);
-        if (d <= reach && d < best[piece[v]].distance) best[piece[v]] = {d, v, w}, any = true;
-        break;
-      }
+      if (!in_a_face(v)) continue;
+      const auto [w, d] = nearest_other(piece, v, 24);
+      if (w >= 0 && d <= reach && d < best[piece[v]].distance) best[piece[v]] = {d, v, w}, any = true;
     }
     if (!any) break;
     std::vector<Bridge> bridges;
