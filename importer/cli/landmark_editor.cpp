@@ -173,13 +173,21 @@ std::string LandmarksText(const json& landmarks) {
 
 json JsonError(const std::string& message) { return {{"ok", false}, {"error", message}}; }
 
+// Starts xdg-open on the URL, detached: an intermediate child forks it and
+// exits at once, so nothing is left to reap (SIGCHLD keeps its default: the
+// Assimp reader waits for its own helper processes).
 void OpenBrowser(const std::string& url) {
   const pid_t child = fork();
-  if (child != 0) return;
-  const int null = open("/dev/null", O_RDWR);
-  if (null >= 0) dup2(null, STDOUT_FILENO), dup2(null, STDERR_FILENO);
-  execlp("xdg-open", "xdg-open", url.c_str(), static_cast<char*>(nullptr));
-  _exit(127);
+  if (child < 0) return;
+  if (child == 0) {
+    if (fork() == 0) {
+      const int null = open("/dev/null", O_RDWR);
+      if (null >= 0) dup2(null, STDOUT_FILENO), dup2(null, STDERR_FILENO);
+      execlp("xdg-open", "xdg-open", url.c_str(), static_cast<char*>(nullptr));
+    }
+    _exit(0);
+  }
+  waitpid(child, nullptr, 0);
 }
 
 }  // namespace
@@ -417,7 +425,6 @@ int RunLandmarkEditor(PluginRegistry& registry, const EditorOptions& options, Re
   sigaddset(&stop_signals, SIGINT);
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
-  signal(SIGCHLD, SIG_IGN);  // the browser's launcher is not waited for
   std::thread serving([&] { server.listen_after_bind(); });
   if (options.open) OpenBrowser(url);
   int received = 0;
