@@ -54,6 +54,19 @@ const RoleNames& ArnaudRoleNames() {
   return names;
 }
 
+AnatomicalJoints JointsNamed(const RoleNames& names, const std::function<Eigen::Vector3d(const std::string&)>& at) {
+  AnatomicalJoints joints;
+  joints.hips = at(names.hips), joints.spine = at(names.spine), joints.chest = at(names.chest);
+  joints.neck = at(names.neck), joints.head = at(names.head);
+  for (int side = 0; side < 2; ++side) {
+    const std::string& prefix = names.side_prefix[side];
+    joints.shoulder[side] = at(prefix + names.shoulder), joints.elbow[side] = at(prefix + names.elbow);
+    joints.wrist[side] = at(prefix + names.wrist), joints.upper_leg[side] = at(prefix + names.upper_leg);
+    joints.knee[side] = at(prefix + names.knee), joints.ankle[side] = at(prefix + names.ankle);
+  }
+  return joints;
+}
+
 std::optional<JointRoles> RolesByName(const Scene& scene, const RoleNames& names, std::string* missing) {
   bool complete = true;
   auto named = [&](const std::string& name) {

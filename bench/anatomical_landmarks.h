@@ -12,6 +12,7 @@
 // wrist_front, hand_tip, hip_side, knee_cap, ankle_outer, heel, toe.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +53,9 @@ const RoleNames& HumanoidRoleNames();
 // arnaud's artist's (Pelvis, Spine1, Spine3, Neck, Head, LeftArm, LeftForeArm,
 // LeftHand, LeftUpLeg, LeftLeg, LeftFoot and the right side's).
 const RoleNames& ArnaudRoleNames();
+// The joints by role, at(name) giving the position of the joint of each
+// name (a limb's after its side's prefix).
+AnatomicalJoints JointsNamed(const RoleNames& names, const std::function<Eigen::Vector3d(const std::string&)>& at);
 // The roles of the scene's first skin by those names, ignoring case; nullopt
 // (with the first name missing in *missing) when one is absent.
 std::optional<JointRoles> RolesByName(const Scene& scene, const RoleNames& names, std::string* missing = nullptr);

@@ -178,15 +178,7 @@ void RunVariant(const std::string& obj, const clone::HumanoidProportions& propor
     const auto& p = truth["joints"][joint_name];
     return Eigen::Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
   };
-  clone::HumanoidJoints joints;
-  joints.hips = joint("hips"), joints.spine = joint("spine"), joints.chest = joint("chest");
-  joints.neck = joint("neck"), joints.head = joint("head");
-  for (int side = 0; side < 2; ++side) {
-    const std::string prefix = side == 0 ? "l_" : "r_";
-    joints.shoulder[side] = joint(prefix + "shoulder"), joints.elbow[side] = joint(prefix + "elbow");
-    joints.wrist[side] = joint(prefix + "wrist"), joints.upper_leg[side] = joint(prefix + "hip");
-    joints.knee[side] = joint(prefix + "knee"), joints.ankle[side] = joint(prefix + "ankle");
-  }
+  const clone::HumanoidJoints joints = rigcook::bench::JointsNamed(rigcook::bench::HumanoidRoleNames(), joint);
   rigcook::plugin::Host quiet(nullptr);
   rigcook::StatusOr<clone::CharacterSurface> surface = clone::TargetSurface(*scene, quiet);
   const auto start = std::chrono::steady_clock::now();
@@ -290,16 +282,9 @@ void RunProceduralPoses() {
           std::printf("%-14s %-10s %-6.0f | %s\n", label.c_str(), turn_name, scale, estimated.status().message().c_str());
           continue;
         }
-        clone::HumanoidJoints joints;
-        auto at = [&](const std::string& name) { return Eigen::Vector3d(scale * (rotation * posed.at(name))); };
-        joints.hips = at("hips"), joints.spine = at("spine"), joints.chest = at("chest");
-        joints.neck = at("neck"), joints.head = at("head");
-        for (int side = 0; side < 2; ++side) {
-          const std::string prefix = side == 0 ? "l_" : "r_";
-          joints.shoulder[side] = at(prefix + "shoulder"), joints.elbow[side] = at(prefix + "elbow");
-          joints.wrist[side] = at(prefix + "wrist"), joints.upper_leg[side] = at(prefix + "hip");
-          joints.knee[side] = at(prefix + "knee"), joints.ankle[side] = at(prefix + "ankle");
-        }
+        const clone::HumanoidJoints joints = rigcook::bench::JointsNamed(
+            rigcook::bench::HumanoidRoleNames(),
+            [&](const std::string& name) { return Eigen::Vector3d(scale * (rotation * posed.at(name))); });
         clone::BodyFrame frame;
         frame.up = rotation * frame.up, frame.left = rotation * frame.left, frame.forward = rotation * frame.forward;
         rigcook::StatusOr<clone::LandmarkSet> truth =

@@ -10,9 +10,10 @@ include(GoogleTest)
 set(RIGCOOK_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/test-output")
 get_filename_component(RIGCOOK_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
 
-add_library(rigcook_test_support STATIC support/test_support.cpp support/gltf_builder.cpp support/scene_compare.cpp)
+add_library(rigcook_test_support STATIC support/test_support.cpp support/gltf_builder.cpp support/scene_compare.cpp
+  support/humanoid_files.cpp)
 target_include_directories(rigcook_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(rigcook_test_support PUBLIC rigcook_scene GTest::gtest nlohmann_json::nlohmann_json)
+target_link_libraries(rigcook_test_support PUBLIC rigcook_scene rigcook_procedural GTest::gtest nlohmann_json::nlohmann_json)
 target_compile_definitions(rigcook_test_support PRIVATE
   RIGCOOK_DEFAULT_SHARED_DIR="${RIGCOOK_SHARED_DIR}"
   RIGCOOK_DEFAULT_PLUGIN_DIR="${RIGCOOK_PLUGIN_OUTPUT_DIR}"

@@ -67,10 +67,9 @@ struct Character {
   std::string source_note;
 };
 
-Status ExportSurface(PluginRegistry& registry, const std::string& asset, const std::string& folder, const std::string& stem,
-                     const Options& reader_options, Reporter& reporter, Character* character) {
+Status ExportSurface(PluginRegistry& registry, const Scene& scene, const std::string& folder, const std::string& stem,
+                     Reporter& reporter, Character* character) {
   RIGCOOK_ASSIGN_OR_RETURN(LoadedPlugin * processor, registry.Processor("rig_clone"));
-  RIGCOOK_ASSIGN_OR_RETURN(Scene scene, ReadScene(registry, asset, reader_options, reporter));
   const std::string surface = folder + "/" + stem + ".surface", info = folder + "/" + stem + ".json";
   RIGCOOK_RETURN_IF_ERROR(CallProcess(*processor, {&scene},
                                       {{"operation", "export_surface"}, {"surface_out", surface}, {"surface_info_out", info}},
@@ -79,7 +78,7 @@ Status ExportSurface(PluginRegistry& registry, const std::string& asset, const s
   RIGCOOK_ASSIGN_OR_RETURN(character->surface, ReadFileBytes(surface));
   RIGCOOK_ASSIGN_OR_RETURN(const std::vector<uint8_t> text, ReadFileBytes(info));
   character->info = json::parse(text.begin(), text.end());
-  character->path = asset;
+  character->path = scene.source.path;
   return Status::Ok();
 }
 
@@ -216,9 +215,21 @@ int RunLandmarkEditor(PluginRegistry& registry, const EditorOptions& options, Re
     }
   } cleanup{folder};
 
+  // Each character is read once: the mesh, and --like's asset (or the one
+  // beside --like's landmarks file).
+  StatusOr<LikeInputs> like = ResolveLike(registry, options.like);
+  if (!like.ok()) return fail(like.status());
+  StatusOr<Scene> mesh_scene = ReadScene(registry, options.mesh, options.reader_options, reporter);
+  if (!mesh_scene.ok()) return fail(mesh_scene.status());
+  std::optional<Scene> other_scene;
+  if (!like->asset.empty()) {
+    StatusOr<Scene> read = ReadScene(registry, like->asset, options.reader_options, reporter);
+    if (!read.ok()) return fail(read.status());
+    other_scene = std::move(*read);
+  }
   // The mesh and its landmarks: the file beside it, else placed automatically.
   Character mesh;
-  Status status = ExportSurface(registry, options.mesh, folder, "mesh", options.reader_options, reporter, &mesh);
+  Status status = ExportSurface(registry, *mesh_scene, folder, "mesh", reporter, &mesh);
   if (!status.ok()) return fail(status);
   const std::string save_path = DefaultLandmarksPath(options.mesh);
   std::string error;
@@ -228,37 +239,31 @@ int RunLandmarkEditor(PluginRegistry& registry, const EditorOptions& options, Re
     mesh.landmarks = *file;
     mesh.source_note = "landmarks from " + save_path;
   } else {
-    LandmarksRequest place{options.mesh, options.like, folder + "/automatic.landmarks.json", options.reader_options};
-    const Status placed = PlaceLandmarks(registry, place, reporter);
+    const std::string automatic = folder + "/automatic.landmarks.json";
+    const Status placed = PlaceLandmarksOn(registry, *mesh_scene, other_scene ? &*other_scene : nullptr, like->landmarks,
+                                           automatic, reporter);
     if (placed.ok()) {
-      std::optional<json> file = ReadLandmarksJson(place.output, &error);
+      std::optional<json> file = ReadLandmarksJson(automatic, &error);
       if (file) mesh.landmarks = *file;
       mesh.source_note = "automatic landmarks: check them, drag any that is off, then save";
     } else {
       mesh.source_note = "no automatic landmarks (" + placed.message() + "): click to place them";
     }
   }
-  // The other character: --like's asset (or the one beside --like's file).
+  // The other character and its landmarks: --like's file, the file beside
+  // its asset, else placed automatically.
   std::optional<Character> other;
-  std::string other_asset = options.like, other_landmarks;
-  if (!options.like.empty()) {
-    if (options.like.size() > 5 && options.like.substr(options.like.size() - 5) == ".json") {
-      other_landmarks = options.like;
-      other_asset = AssetBesideLandmarks(registry, options.like);
-    } else if (fs::exists(DefaultLandmarksPath(options.like), code)) {
-      other_landmarks = DefaultLandmarksPath(options.like);
+  std::string other_landmarks = like->landmarks;
+  if (other_scene) {
+    other.emplace();
+    status = ExportSurface(registry, *other_scene, folder, "other", reporter, &*other);
+    if (!status.ok()) return fail(status);
+    if (other_landmarks.empty()) {
+      const std::string automatic = folder + "/other.landmarks.json";
+      if (PlaceLandmarksOn(registry, *other_scene, nullptr, "", automatic, reporter).ok()) other_landmarks = automatic;
     }
   }
   json names = json::array();
-  if (!other_asset.empty()) {
-    other.emplace();
-    status = ExportSurface(registry, other_asset, folder, "other", options.reader_options, reporter, &*other);
-    if (!status.ok()) return fail(status);
-    if (other_landmarks.empty()) {
-      LandmarksRequest place{other_asset, "", folder + "/other.landmarks.json", options.reader_options};
-      if (PlaceLandmarks(registry, place, reporter).ok()) other_landmarks = place.output;
-    }
-  }
   if (!other_landmarks.empty()) {
     std::optional<json> file = ReadLandmarksJson(other_landmarks, &error);
     if (!file) return fail(InvalidInput(other_landmarks, "landmarks", error));

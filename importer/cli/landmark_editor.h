@@ -23,7 +23,6 @@ struct EditorOptions {
   int port = 0;        // 0: any free port
   bool open = true;    // start the user's browser (xdg-open)
   std::string three_dir;  // three.js's files (editor/three beside the executable)
-  std::string self;       // this executable, for the previews' clone
   Options reader_options;
 };
 

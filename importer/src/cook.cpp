@@ -201,14 +201,6 @@ Status WriteTextAtomically(const std::string& path, const std::string& text) {
   return WriteFileAtomically(path, text.data(), text.size());
 }
 
-// The landmarks file beside an asset when there is one; empty (placed
-// automatically) when not.
-std::string LandmarksBeside(const std::string& asset) {
-  const std::string path = DefaultLandmarksPath(asset);
-  std::error_code error;
-  return fs::exists(path, error) ? path : std::string();
-}
-
 // A landmarks file's part of a key; landmarks placed automatically are keyed
 // by the assets and the cooker alone.
 StatusOr<std::string> HashLandmarks(const std::string& path) {

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <tuple>
 
 #include "rigcook/file_io.h"
@@ -65,6 +66,12 @@ std::string DefaultLandmarksPath(const std::string& asset) {
   return (std::filesystem::path(asset).replace_extension(".landmarks.json")).string();
 }
 
+std::string LandmarksBeside(const std::string& asset) {
+  const std::string path = DefaultLandmarksPath(asset);
+  std::error_code error;
+  return std::filesystem::exists(path, error) ? path : std::string();
+}
+
 namespace {
 
 // Fills in the default landmarks files beside the assets; where there is
@@ -78,9 +85,7 @@ StatusOr<CloneRequest> ResolveLandmarks(const CloneRequest& request) {
       if (!std::filesystem::exists(*landmarks, error)) return NotFound(*landmarks, "no such landmarks file");
       continue;
     }
-    const std::string beside = DefaultLandmarksPath(*asset);
-    std::error_code error;
-    if (std::filesystem::exists(beside, error)) *landmarks = beside;
+    *landmarks = LandmarksBeside(*asset);
   }
   return resolved;
 }
@@ -162,44 +167,50 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
 
 }  // namespace
 
+StatusOr<LikeInputs> ResolveLike(PluginRegistry& registry, const std::string& like) {
+  LikeInputs inputs;
+  if (like.empty()) return inputs;
+  std::error_code error;
+  if (!std::filesystem::exists(like, error)) return NotFound(like, "--like: no such file");
+  if (EndsWith(like, ".json")) {
+    inputs.landmarks = like;
+    inputs.asset = AssetBesideLandmarks(registry, like);
+  } else {
+    inputs.asset = like;
+    inputs.landmarks = LandmarksBeside(like);
+  }
+  return inputs;
+}
+
+Status PlaceLandmarksOn(PluginRegistry& registry, const Scene& scene, const Scene* like, const std::string& like_landmarks,
+                        const std::string& output, Reporter& reporter) {
+  RIGCOOK_ASSIGN_OR_RETURN(LoadedPlugin * processor, registry.Processor("rig_clone"));
+  const std::string draft = TemporaryPathBeside(output);
+  Options options = {{"operation", "place_landmarks"}, {"landmarks_out", draft}};
+  if (!like_landmarks.empty()) options["like_landmarks"] = like_landmarks;
+  if (!like_landmarks.empty() && like == nullptr) options["like_names_only"] = "1";
+  std::vector<const Scene*> scenes = {&scene};
+  if (like != nullptr) scenes.push_back(like);
+  Status status = CallProcess(*processor, scenes, options, reporter).status();
+  if (status.ok() && std::rename(draft.c_str(), output.c_str()) != 0) {
+    status = IoError(output, "cannot rename the finished landmarks into place");
+  }
+  std::remove(draft.c_str());
+  return status;
+}
+
 Status PlaceLandmarks(PluginRegistry& registry, const LandmarksRequest& request, Reporter& reporter) {
   std::vector<std::string> inputs = {request.mesh};
   if (!request.like.empty()) inputs.push_back(request.like);
   RIGCOOK_RETURN_IF_ERROR(CheckOutputPath(request.output, inputs));
-  RIGCOOK_ASSIGN_OR_RETURN(LoadedPlugin * processor, registry.Processor("rig_clone"));
-  Options options;
-  std::string like_asset;
-  if (!request.like.empty()) {
-    std::error_code error;
-    if (!std::filesystem::exists(request.like, error)) return NotFound(request.like, "--like: no such file");
-    if (EndsWith(request.like, ".json")) {
-      options["like_landmarks"] = request.like;
-      like_asset = AssetBesideLandmarks(registry, request.like);
-      if (like_asset.empty()) options["like_names_only"] = "1";
-    } else {
-      like_asset = request.like;
-      const std::string beside = DefaultLandmarksPath(request.like);
-      if (std::filesystem::exists(beside, error)) options["like_landmarks"] = beside;
-    }
+  RIGCOOK_RETURN_IF_ERROR(registry.Processor("rig_clone").status());
+  RIGCOOK_ASSIGN_OR_RETURN(const LikeInputs like, ResolveLike(registry, request.like));
+  RIGCOOK_ASSIGN_OR_RETURN(const Scene scene, ReadScene(registry, request.mesh, request.reader_options, reporter));
+  std::optional<Scene> like_scene;
+  if (!like.asset.empty()) {
+    RIGCOOK_ASSIGN_OR_RETURN(like_scene, ReadScene(registry, like.asset, request.reader_options, reporter));
   }
-  RIGCOOK_ASSIGN_OR_RETURN(Scene scene, ReadScene(registry, request.mesh, request.reader_options, reporter));
-  std::vector<Scene> scenes;
-  scenes.push_back(std::move(scene));
-  if (!like_asset.empty()) {
-    RIGCOOK_ASSIGN_OR_RETURN(Scene like, ReadScene(registry, like_asset, request.reader_options, reporter));
-    scenes.push_back(std::move(like));
-  }
-  const std::string draft = TemporaryPathBeside(request.output);
-  options["operation"] = "place_landmarks";
-  options["landmarks_out"] = draft;
-  std::vector<const Scene*> pointers;
-  for (const Scene& s : scenes) pointers.push_back(&s);
-  Status status = CallProcess(*processor, pointers, options, reporter).status();
-  if (status.ok() && std::rename(draft.c_str(), request.output.c_str()) != 0) {
-    status = IoError(request.output, "cannot rename the finished landmarks into place");
-  }
-  std::remove(draft.c_str());
-  return status;
+  return PlaceLandmarksOn(registry, scene, like_scene ? &*like_scene : nullptr, like.landmarks, request.output, reporter);
 }
 
 }  // namespace rigcook

@@ -10,6 +10,7 @@
 
 #include "rigcook/procedural/humanoid.h"
 #include "rigcook/rigcook.h"
+#include "support/humanoid_files.h"
 #include "support/test_support.h"
 
 namespace {
@@ -17,17 +18,11 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string& Assets() {
-  static const std::string folder = [] {
-    rigcook::procedural::HumanoidFilesOptions files;
-    files.reference_meshing.cell_size_m = 0.04;
-    files.variant_meshing.cell_size_m = 0.035;
-    files.variants = {"heavy", "child"};
-    const std::string out = rigcook::testing::ScratchPath("c_api_assets");
-    std::string error;
-    EXPECT_TRUE(rigcook::procedural::WriteHumanoidFiles(files, out, &error)) << error;
-    return out;
-  }();
-  return folder;
+  rigcook::procedural::HumanoidFilesOptions files;
+  files.reference_meshing.cell_size_m = 0.04;
+  files.variant_meshing.cell_size_m = 0.035;
+  files.variants = {"heavy", "child"};
+  return rigcook::testing::HumanoidFiles("c_api_assets", files);
 }
 
 struct Messages {

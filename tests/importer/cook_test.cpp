@@ -14,6 +14,7 @@
 #include "rigcook/cook.h"
 #include "rigcook/glb_container.h"
 #include "rigcook/procedural/humanoid.h"
+#include "support/humanoid_files.h"
 #include "support/test_support.h"
 
 namespace rigcook {
@@ -24,17 +25,11 @@ using nlohmann::json;
 
 // The procedural reference and three variants, coarse so the cooks are quick.
 const std::string& Assets() {
-  static const std::string folder = [] {
-    procedural::HumanoidFilesOptions files;
-    files.reference_meshing.cell_size_m = 0.04;
-    files.variant_meshing.cell_size_m = 0.035;
-    files.variants = {"heavy", "child", "long_arms"};
-    const std::string out = testing::ScratchPath("cook_assets");
-    std::string error;
-    EXPECT_TRUE(procedural::WriteHumanoidFiles(files, out, &error)) << error;
-    return out;
-  }();
-  return folder;
+  procedural::HumanoidFilesOptions files;
+  files.reference_meshing.cell_size_m = 0.04;
+  files.variant_meshing.cell_size_m = 0.035;
+  files.variants = {"heavy", "child", "long_arms"};
+  return testing::HumanoidFiles("cook_assets", files);
 }
 
 // A fresh folder (emptied: tests may run again over an old output folder).

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rigcook/procedural/humanoid.h"
+#include "support/humanoid_files.h"
 #include "support/test_support.h"
 
 namespace rigcook::testing {
@@ -21,16 +22,11 @@ using nlohmann::json;
 // The procedural reference and two variants, copied into `folder` without
 // their landmarks files.
 std::string Characters(const std::string& name) {
-  static const std::string assets = [] {
-    procedural::HumanoidFilesOptions files;
-    files.reference_meshing.cell_size_m = 0.03;
-    files.variant_meshing.cell_size_m = 0.03;
-    files.variants = {"child", "heavy"};
-    const std::string out = ScratchPath("landmarks_cli_assets");
-    std::string error;
-    EXPECT_TRUE(procedural::WriteHumanoidFiles(files, out, &error)) << error;
-    return out;
-  }();
+  procedural::HumanoidFilesOptions files;
+  files.reference_meshing.cell_size_m = 0.03;
+  files.variant_meshing.cell_size_m = 0.03;
+  files.variants = {"child", "heavy"};
+  const std::string& assets = HumanoidFiles("landmarks_cli_assets", files);
   const std::string folder = OutputPath(name);
   fs::remove_all(folder);
   fs::create_directories(folder);

@@ -4,6 +4,7 @@
 
 #include "rigcook/pipeline.h"
 #include "rigcook/procedural/humanoid.h"
+#include "support/humanoid_files.h"
 #include "support/test_support.h"
 
 namespace rigcook::testing {
@@ -33,13 +34,8 @@ const std::string& HumanoidSource() {
     procedural::HumanoidFilesOptions files;
     files.reference_meshing.cell_size_m = 0.03;
     files.variants = {};
-    const std::string folder = ScratchPath("humanoid_source");
-    std::string error;
-    if (!procedural::WriteHumanoidFiles(files, folder, &error)) {
-      ADD_FAILURE() << error;
-      return std::string();
-    }
-    return folder + "/reference.gltf";
+    const std::string& folder = HumanoidFiles("humanoid_source", files);
+    return folder.empty() ? folder : folder + "/reference.gltf";
   }();
   return path;
 }

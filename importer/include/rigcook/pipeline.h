@@ -46,6 +46,8 @@ struct CloneRequest {
 
 // The landmarks file that goes with an asset when none is named.
 std::string DefaultLandmarksPath(const std::string& asset);
+// That file when it exists; empty (landmarks placed automatically) when not.
+std::string LandmarksBeside(const std::string& asset);
 
 Status Clone(PluginRegistry& registry, const CloneRequest& request, Reporter& reporter);
 
@@ -68,5 +70,18 @@ struct LandmarksRequest {
   Options reader_options;
 };
 Status PlaceLandmarks(PluginRegistry& registry, const LandmarksRequest& request, Reporter& reporter);
+
+// What `--like OTHER` names: the asset to read (empty for a landmarks file
+// with none beside it) and the landmarks file whose names to place (empty for
+// an asset with none beside it). Fails when OTHER does not exist.
+struct LikeInputs {
+  std::string asset, landmarks;
+};
+StatusOr<LikeInputs> ResolveLike(PluginRegistry& registry, const std::string& like);
+
+// PlaceLandmarks on scenes already read: like is the other character (or
+// nullptr, when like_landmarks must name standard landmarks only).
+Status PlaceLandmarksOn(PluginRegistry& registry, const Scene& scene, const Scene* like, const std::string& like_landmarks,
+                        const std::string& output, Reporter& reporter);
 
 }  // namespace rigcook

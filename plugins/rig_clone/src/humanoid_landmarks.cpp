@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -599,10 +598,10 @@ StatusOr<HumanoidShape> AnalyzeHumanoid(const Eigen::MatrixXd& V, const Eigen::M
   // it is a narrow ring, not a growing cap (the corner of a box, the rim of a can).
   const double step = 0.01 * leg_reach;
   const int band_count = static_cast<int>(0.7 * leg_reach / step);
-  std::vector<Bands> bands(5);
+  std::vector<Bands> bands(5);  // the head's are not needed
   for (int a = 0; a < 5; ++a) {
-    bands[a] = LevelSets(V, F, fields[a], step, band_count);
     if (a == head) continue;
+    bands[a] = LevelSets(V, F, fields[a], step, band_count);
     std::vector<double> radii;
     for (int k = static_cast<int>(0.12 * leg_reach / step); k < static_cast<int>(0.2 * leg_reach / step); ++k) {
       radii.push_back(bands[a].radius[k]);
@@ -829,21 +828,39 @@ Eigen::Vector3d EstimateArm(const HumanoidShape& shape, int side, const Humanoid
   return Apply(shape, side, ArmCentre(shape, side, role.fraction * shape.arm_length[side]), role);
 }
 
+// Every role: its joint, its proportion and its part of the body.
+using TrunkJoint = Eigen::Vector3d HumanoidJoints::*;
+using TrunkRole = HumanoidProportions::Role HumanoidProportions::*;
+using LimbJoint = Eigen::Vector3d (HumanoidJoints::*)[2];
+using LimbRole = HumanoidProportions::Role (HumanoidProportions::*)[2];
+constexpr std::pair<TrunkJoint, TrunkRole> kTrunkRoles[] = {
+    {&HumanoidJoints::hips, &HumanoidProportions::hips},   {&HumanoidJoints::spine, &HumanoidProportions::spine},
+    {&HumanoidJoints::chest, &HumanoidProportions::chest}, {&HumanoidJoints::neck, &HumanoidProportions::neck},
+    {&HumanoidJoints::head, &HumanoidProportions::head}};
+struct LimbRoleOf {
+  LimbJoint joint;
+  LimbRole role;
+  bool arm;
+};
+constexpr LimbRoleOf kLimbRoles[] = {
+    {&HumanoidJoints::shoulder, &HumanoidProportions::shoulder, true},
+    {&HumanoidJoints::elbow, &HumanoidProportions::elbow, true},
+    {&HumanoidJoints::wrist, &HumanoidProportions::wrist, true},
+    {&HumanoidJoints::upper_leg, &HumanoidProportions::upper_leg, false},
+    {&HumanoidJoints::knee, &HumanoidProportions::knee, false},
+    {&HumanoidJoints::ankle, &HumanoidProportions::ankle, false}};
+
 }  // namespace
 
 HumanoidProportions MeasureProportions(const HumanoidShape& shape, const HumanoidJoints& joints) {
   HumanoidProportions p;
-  p.hips = MeasureTrunk(shape, joints.hips);
-  p.spine = MeasureTrunk(shape, joints.spine);
-  p.chest = MeasureTrunk(shape, joints.chest);
-  p.neck = MeasureTrunk(shape, joints.neck);
-  p.head = MeasureTrunk(shape, joints.head);
-  for (int side = 0; side < 2; ++side) p.shoulder[side] = MeasureArm(shape, side, joints.shoulder[side]);
-  for (int side = 0; side < 2; ++side) p.elbow[side] = MeasureArm(shape, side, joints.elbow[side]);
-  for (int side = 0; side < 2; ++side) p.wrist[side] = MeasureArm(shape, side, joints.wrist[side]);
-  for (int side = 0; side < 2; ++side) p.upper_leg[side] = MeasureLeg(shape, side, joints.upper_leg[side]);
-  for (int side = 0; side < 2; ++side) p.knee[side] = MeasureLeg(shape, side, joints.knee[side]);
-  for (int side = 0; side < 2; ++side) p.ankle[side] = MeasureLeg(shape, side, joints.ankle[side]);
+  for (const auto& [joint, role] : kTrunkRoles) p.*role = MeasureTrunk(shape, joints.*joint);
+  for (const LimbRoleOf& limb : kLimbRoles) {
+    for (int side = 0; side < 2; ++side) {
+      const Eigen::Vector3d& at = (joints.*limb.joint)[side];
+      (p.*limb.role)[side] = limb.arm ? MeasureArm(shape, side, at) : MeasureLeg(shape, side, at);
+    }
+  }
   return p;
 }
 
@@ -870,18 +887,12 @@ const HumanoidProportions& TypicalProportions() {
 
 HumanoidJoints EstimateJoints(const HumanoidShape& shape, const HumanoidProportions& p) {
   HumanoidJoints joints;
-  joints.hips = EstimateTrunk(shape, p.hips);
-  joints.spine = EstimateTrunk(shape, p.spine);
-  joints.chest = EstimateTrunk(shape, p.chest);
-  joints.neck = EstimateTrunk(shape, p.neck);
-  joints.head = EstimateTrunk(shape, p.head);
-  for (int side = 0; side < 2; ++side) {
-    joints.shoulder[side] = EstimateArm(shape, side, p.shoulder[side]);
-    joints.elbow[side] = EstimateArm(shape, side, p.elbow[side]);
-    joints.wrist[side] = EstimateArm(shape, side, p.wrist[side]);
-    joints.upper_leg[side] = EstimateLeg(shape, side, p.upper_leg[side]);
-    joints.knee[side] = EstimateLeg(shape, side, p.knee[side]);
-    joints.ankle[side] = EstimateLeg(shape, side, p.ankle[side]);
+  for (const auto& [joint, role] : kTrunkRoles) joints.*joint = EstimateTrunk(shape, p.*role);
+  for (const LimbRoleOf& limb : kLimbRoles) {
+    for (int side = 0; side < 2; ++side) {
+      const HumanoidProportions::Role& role = (p.*limb.role)[side];
+      (joints.*limb.joint)[side] = limb.arm ? EstimateArm(shape, side, role) : EstimateLeg(shape, side, role);
+    }
   }
   return joints;
 }

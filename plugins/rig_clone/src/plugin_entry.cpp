@@ -107,27 +107,27 @@ StatusOr<CloneLandmarks> ResolveLandmarks(const Scene& reference, const Scene& t
   if (!placed_reference.ok()) return needs(placed_reference.status(), "--reference-landmarks");
   StatusOr<clone::PlacedLandmarks> placed_target = clone::PlaceLandmarks(target, -1, &placed_reference->proportions);
   if (!placed_target.ok()) return needs(placed_target.status(), "--target-landmarks");
-  const std::string placed_note = " (landmarks placed automatically)";
-  if (reference_path.empty()) {
-    result.reference_placed = true;
-    if (target_path.empty()) {
-      result.reference = std::move(placed_reference->landmarks);
+  // A side without a file takes the standard layout, or the other side's
+  // layout carried over when the other side has a file.
+  auto fill = [](const std::string& path, const std::string& other_path, const clone::LandmarkSet& other_file,
+                 const clone::PlacedLandmarks& other_placed, clone::PlacedLandmarks& placed, const Scene& scene,
+                 clone::LandmarkSet* landmarks, bool* placed_automatically) -> rigcook::Status {
+    if (!path.empty()) return rigcook::Status::Ok();
+    *placed_automatically = true;
+    if (other_path.empty()) {
+      *landmarks = std::move(placed.landmarks);
     } else {
-      RIGCOOK_ASSIGN_OR_RETURN(result.reference, clone::TransferLandmarks(result.target, placed_target->landmarks,
-                                                                          *placed_reference, reference.source.path));
+      RIGCOOK_ASSIGN_OR_RETURN(*landmarks, clone::TransferLandmarks(other_file, other_placed.landmarks, placed,
+                                                                    scene.source.path));
     }
-    result.reference.file = reference.source.path + placed_note;
-  }
-  if (target_path.empty()) {
-    result.target_placed = true;
-    if (reference_path.empty()) {
-      result.target = std::move(placed_target->landmarks);
-    } else {
-      RIGCOOK_ASSIGN_OR_RETURN(result.target, clone::TransferLandmarks(result.reference, placed_reference->landmarks,
-                                                                       *placed_target, target.source.path));
-    }
-    result.target.file = target.source.path + placed_note;
-  }
+    landmarks->file = scene.source.path + " (landmarks placed automatically)";
+    return rigcook::Status::Ok();
+  };
+  // (At most one side is carried over, from the other side's file, which fill leaves as read.)
+  RIGCOOK_RETURN_IF_ERROR(fill(reference_path, target_path, result.target, *placed_target, *placed_reference, reference,
+                               &result.reference, &result.reference_placed));
+  RIGCOOK_RETURN_IF_ERROR(fill(target_path, reference_path, result.reference, *placed_reference, *placed_target, target,
+                               &result.target, &result.target_placed));
   return result;
 }
 
@@ -157,11 +157,12 @@ StatusOr<Scene> PlaceLandmarksOperation(const std::vector<Scene>& inputs, const 
     RIGCOOK_ASSIGN_OR_RETURN(like, clone::ReadLandmarks(like_path));
   }
   std::optional<clone::PlacedLandmarks> other;
+  const int other_skin = inputs.size() == 2 ? SkinOf(inputs[1]) : -1;
   if (inputs.size() == 2) {
-    RIGCOOK_ASSIGN_OR_RETURN(other, clone::PlaceLandmarks(inputs[1], SkinOf(inputs[1]), nullptr));
+    RIGCOOK_ASSIGN_OR_RETURN(other, clone::PlaceLandmarks(inputs[1], other_skin, nullptr));
   }
   const int skin = SkinOf(scene);
-  const clone::HumanoidProportions* proportions = other && SkinOf(inputs[1]) >= 0 ? &other->proportions : nullptr;
+  const clone::HumanoidProportions* proportions = other && other_skin >= 0 ? &other->proportions : nullptr;
   RIGCOOK_ASSIGN_OR_RETURN(clone::PlacedLandmarks placed, clone::PlaceLandmarks(scene, skin, proportions));
   clone::LandmarkSet result = placed.landmarks;
   if (like && option("like_names_only") == "1") {

@@ -21,6 +21,7 @@
 #include "rigcook/procedural/humanoid.h"
 #include "rigcook/scene_evaluation.h"
 #include "support/recording_host.h"
+#include "support/humanoid_files.h"
 #include "support/test_support.h"
 
 namespace rigcook::assimp {
@@ -41,13 +42,8 @@ const std::string& HumanoidGltf() {
     procedural::HumanoidFilesOptions files;
     files.reference_meshing.cell_size_m = 0.04;
     files.variants = {};
-    const std::string folder = testing::ScratchPath("humanoid");
-    std::string error;
-    if (!procedural::WriteHumanoidFiles(files, folder, &error)) {
-      ADD_FAILURE() << error;
-      return std::string();
-    }
-    return folder + "/reference.gltf";
+    const std::string& folder = testing::HumanoidFiles("humanoid", files);
+    return folder.empty() ? folder : folder + "/reference.gltf";
   }();
   return path;
 }
@@ -292,9 +288,8 @@ TEST(ReadAssimp, AnFbxReferenceClonesLikeItsGltfTwin) {
   procedural::HumanoidFilesOptions files;
   files.reference_meshing.cell_size_m = 0.04;
   files.variants = {"child"};
-  const std::string folder = testing::ScratchPath("twin_clone");
-  std::string error;
-  ASSERT_TRUE(procedural::WriteHumanoidFiles(files, folder, &error)) << error;
+  const std::string& folder = testing::HumanoidFiles("twin_clone", files);
+  ASSERT_FALSE(folder.empty());
   const std::string fbx = folder + "/reference_fbx.fbx";
   ASSERT_EQ(WriteFbxTwin(folder + "/reference.gltf", fbx), "");
   testing::WriteFileBytes(folder + "/reference_fbx.landmarks.json",

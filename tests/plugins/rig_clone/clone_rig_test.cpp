@@ -16,6 +16,7 @@
 #include "rig_math.h"
 #include "rigcook/pipeline.h"
 #include "rigcook/procedural/humanoid.h"
+#include "support/humanoid_files.h"
 #include "support/test_support.h"
 
 namespace rigcook::clone {
@@ -237,20 +238,11 @@ namespace {
 // The procedural reference and its heavy variant at a coarse meshing, written
 // once for the tests that read them.
 const std::string& HeavyHumanoidFiles() {
-  static const std::string folder = [] {
-    procedural::HumanoidFilesOptions files;
-    files.reference_meshing.cell_size_m = 0.025;
-    files.variant_meshing.cell_size_m = 0.03;
-    files.variants = {"heavy"};
-    const std::string out = testing::ScratchPath("humanoids");
-    std::string error;
-    if (!procedural::WriteHumanoidFiles(files, out, &error)) {
-      ADD_FAILURE() << error;
-      return std::string();
-    }
-    return out;
-  }();
-  return folder;
+  procedural::HumanoidFilesOptions files;
+  files.reference_meshing.cell_size_m = 0.025;
+  files.variant_meshing.cell_size_m = 0.03;
+  files.variants = {"heavy"};
+  return testing::HumanoidFiles("humanoids", files);
 }
 
 // The coarse heavy humanoid as the tests read it: the reference, the heavy
@@ -329,9 +321,8 @@ JointScore ScoreJoints(const Scene& cloned, const json& truth) {
 TEST(CloneRig, ProceduralVariantsMeetTheJointTargets) {
   procedural::HumanoidFilesOptions files;  // the quality benchmark's meshing
   files.variants = {"remesh", "tall_thin", "heavy", "child", "long_arms", "short_legs"};
-  const std::string folder = testing::ScratchPath("humanoid_quality");
-  std::string error;
-  ASSERT_TRUE(procedural::WriteHumanoidFiles(files, folder, &error)) << error;
+  const std::string& folder = testing::HumanoidFiles("humanoid_quality", files);
+  ASSERT_FALSE(folder.empty());
   Loaded loaded;
   const Scene reference = loaded.Read(folder + "/reference.gltf");
   StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");

@@ -20,6 +20,7 @@
 #include "rigcook/file_io.h"
 #include "rigcook/pipeline.h"
 #include "rigcook/procedural/humanoid.h"
+#include "support/humanoid_files.h"
 #include "support/test_support.h"
 
 namespace rigcook::clone {
@@ -31,11 +32,9 @@ class HumanoidLandmarks : public ::testing::Test {
   static void SetUpTestSuite() {
     procedural::HumanoidFilesOptions files;
     files.variants = {"tall_thin", "heavy", "child", "long_arms", "short_legs"};
-    folder_ = new std::string(testing::ScratchPath("humanoid_landmarks"));
-    std::string error;
-    ASSERT_TRUE(procedural::WriteHumanoidFiles(files, *folder_, &error)) << error;
+    folder_ = &testing::HumanoidFiles("humanoid_landmarks", files);
+    ASSERT_FALSE(folder_->empty());
   }
-  static void TearDownTestSuite() { delete folder_; }
 
   Scene Read(const std::string& name) {
     StatusOr<Scene> scene = ReadScene(registry_, *folder_ + "/" + name, {}, reporter_);
@@ -48,11 +47,11 @@ class HumanoidLandmarks : public ::testing::Test {
     return nlohmann::json::parse(bytes->begin(), bytes->end());
   }
 
-  static std::string* folder_;
+  static const std::string* folder_;
   PluginRegistry registry_ = PluginRegistry::Discover({testing::PluginDirectory()});
   Reporter reporter_;
 };
-std::string* HumanoidLandmarks::folder_ = nullptr;
+const std::string* HumanoidLandmarks::folder_ = nullptr;
 
 HumanoidJoints JointsNamed(const std::map<std::string, Eigen::Vector3d>& at) {
   HumanoidJoints joints;

@@ -9,23 +9,18 @@
 #include <nlohmann/json.hpp>
 
 #include "rigcook/procedural/humanoid.h"
+#include "support/humanoid_files.h"
 #include "support/test_support.h"
 
 namespace rigcook::clone {
 namespace {
 
 const std::string& Assets() {
-  static const std::string folder = [] {
-    procedural::HumanoidFilesOptions files;
-    files.reference_meshing.cell_size_m = 0.04;
-    files.variant_meshing.cell_size_m = 0.035;
-    files.variants = {"heavy"};
-    const std::string out = testing::ScratchPath("messy_assets");
-    std::string error;
-    EXPECT_TRUE(procedural::WriteHumanoidFiles(files, out, &error)) << error;
-    return out;
-  }();
-  return folder;
+  procedural::HumanoidFilesOptions files;
+  files.reference_meshing.cell_size_m = 0.04;
+  files.variant_meshing.cell_size_m = 0.035;
+  files.variants = {"heavy"};
+  return testing::HumanoidFiles("messy_assets", files);
 }
 
 // The heavy variant's OBJ with lines appended; new vertices get indices after

@@ -17,6 +17,7 @@
 #include "rigcook/pipeline.h"
 #include "rigcook/procedural/humanoid.h"
 #include "rigcook/scene_evaluation.h"
+#include "support/humanoid_files.h"
 #include "support/test_support.h"
 #include "transfer_weights.h"
 
@@ -44,18 +45,10 @@ struct Humanoid {
   std::vector<Influences> influences;
 
   bool Read() {
-    static const std::string folder = [] {
-      procedural::HumanoidFilesOptions files;
-      files.reference_meshing.cell_size_m = 0.025;
-      files.variants = {};
-      const std::string out = testing::ScratchPath("posed_humanoid");
-      std::string error;
-      if (!procedural::WriteHumanoidFiles(files, out, &error)) {
-        ADD_FAILURE() << error;
-        return std::string();
-      }
-      return out;
-    }();
+    procedural::HumanoidFilesOptions files;
+    files.reference_meshing.cell_size_m = 0.025;
+    files.variants = {};
+    const std::string& folder = testing::HumanoidFiles("posed_humanoid", files);
     if (folder.empty()) return false;
     PluginRegistry registry = PluginRegistry::Discover({testing::PluginDirectory()});
     Reporter reporter;
