@@ -338,7 +338,8 @@ struct PosedReference {
   LandmarkSet landmarks;
   SkeletonBind skeleton;  // the reference's, unposed
   JointRotations pose;
-  bool fitted = false;    // found by the landmark fit (not given by the user)
+  bool fitted = false;    // found by the landmark fit or the cloned bones (not given by the user)
+  std::string source;     // how, for the report
 };
 
 // The pose turned, joint by joint from the root, so that each posed bone (to
@@ -346,7 +347,8 @@ struct PosedReference {
 // the target by the correspondence, which a reshaped body (a thicker trunk, a
 // shorter leg) does not mislead as it misleads the landmark fit. cloned:
 // J by 3, target space.
-JointRotations PoseAlongClonedBones(const SkeletonBind& skeleton, JointRotations pose, const Eigen::MatrixXd& cloned) {
+JointRotations PoseAlongClonedBones(const SkeletonBind& skeleton, JointRotations pose, const Eigen::MatrixXd& cloned,
+                                    double min_bone = 0.0) {
   const size_t joints = skeleton.bind.size();
   // Posed reference joints -> target: the best similarity of all joints.
   Eigen::MatrixXd posed_joints(static_cast<Eigen::Index>(joints), 3);
@@ -367,14 +369,20 @@ JointRotations PoseAlongClonedBones(const SkeletonBind& skeleton, JointRotations
     for (int child : children[joint]) {
       const Eigen::Vector3d a = bind[static_cast<size_t>(child)].block<3, 1>(0, 3) - bind[joint].block<3, 1>(0, 3);
       const Eigen::Vector3d b = to_reference * (cloned.row(child) - cloned.row(j)).transpose();
-      if (a.norm() < 1e-9 || b.norm() < 1e-9) continue;
+      if (a.norm() < std::max(1e-9, min_bone) || b.norm() < 1e-9) continue;
       H += a.norm() * b.normalized() * a.normalized().transpose();
       single_a = a, single_b = b;
     }
     // One child: the least turn onto its bone; several: the rotation that
     // best maps the bones (orthogonal Procrustes, the polar factor of H).
+    int used_children = 0;
+    for (int child : children[joint]) {
+      const Eigen::Vector3d a = bind[static_cast<size_t>(child)].block<3, 1>(0, 3) - bind[joint].block<3, 1>(0, 3);
+      if (a.norm() >= std::max(1e-9, min_bone)) ++used_children;
+    }
+    if (used_children == 0) continue;
     Eigen::Matrix3d turn = Eigen::Matrix3d::Identity();
-    if (children[joint].size() == 1) {
+    if (used_children == 1) {
       if (single_a.norm() > 0) turn = Eigen::Quaterniond::FromTwoVectors(single_a, single_b).toRotationMatrix();
     } else {
       turn = Orthonormalize(H);
@@ -383,6 +391,15 @@ JointRotations PoseAlongClonedBones(const SkeletonBind& skeleton, JointRotations
     pose[joint] = Orthonormalize(frame.transpose() * turn * frame * pose[joint]);
   }
   return pose;
+}
+
+// The length from which a bone counts as long for the pose (the reference's units).
+double LongBone(const SkeletonBind& skeleton, const CloneOptions& options) {
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::max()), high = -low;
+  for (const Eigen::Matrix4d& bind : skeleton.bind) {
+    low = low.cwiseMin(bind.block<3, 1>(0, 3)), high = high.cwiseMax(bind.block<3, 1>(0, 3));
+  }
+  return options.min_pose_bone * (high - low).norm();
 }
 
 // The pose to clone from: the user's (a clip at a time), or the one fitted to
@@ -394,7 +411,7 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
                                                    const LandmarkSet& target_landmarks,
                                                    const CharacterSurface& target_surface, const CloneOptions& options,
                                                    plugin::Host& host, Json* report) {
-  if (options.fixed_pose.empty() && options.reference_pose_clip < 0 && !options.estimate_pose) {
+  if (options.fixed_pose.empty() && options.reference_pose_clip < 0 && !options.estimate_pose && options.bones_pose.empty()) {
     if (report != nullptr) (*report)["reference_pose"] = {{"source", "rest"}, {"fit", Json::object()}};
     return std::optional<PosedReference>();
   }
@@ -417,7 +434,8 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
   bool fitted_pose = false;
   if (!options.fixed_pose.empty()) {
     pose = options.fixed_pose;
-    source = "fitted to the landmarks, then along the cloned bones";
+    source = options.pose_source.empty() ? "given" : options.pose_source;
+    fitted_pose = options.pose_pass < options.max_pose_passes;
   } else if (options.reference_pose_clip >= 0) {
     if (options.reference_pose_clip >= static_cast<int>(reference.animations.size())) {
       return InvalidInput(reference.source.path, "animations",
@@ -459,6 +477,11 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
       fitted_pose = true;
     }
   }
+  if (pose.empty() && !options.bones_pose.empty()) {
+    pose = options.bones_pose;
+    source = "along the cloned bones";
+    fitted_pose = true;
+  }
   if (pose.empty()) {
     if (report != nullptr) (*report)["reference_pose"] = {{"source", "rest"}, {"fit", fitted}};
     return std::optional<PosedReference>();
@@ -469,6 +492,7 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
   posed.skeleton = skeleton;
   posed.pose = pose;
   posed.fitted = fitted_pose;
+  posed.source = source;
   const std::vector<Eigen::Matrix4d> skinning = SkinningMatrices(skeleton, pose);
   for (size_t i = 0; i < posed.landmarks.landmarks.size(); ++i) {
     posed.landmarks.landmarks[i].position = SkinPoint(skinning, influences[i], reference_points.row(static_cast<Eigen::Index>(i)).transpose());
@@ -482,7 +506,8 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
                       {"degrees", degrees[j]},
                       {"rotation", {q.x(), q.y(), q.z(), q.w()}}});
   }
-  if (report != nullptr) (*report)["reference_pose"] = {{"source", source}, {"fit", fitted}, {"joints", joints}};
+  if (report != nullptr) (*report)["reference_pose"] = {
+      {"source", source}, {"fit", fitted}, {"clones", options.pose_pass + 1}, {"joints", joints}};
   host.Info(reference.source.path, "pose", "cloned from the reference posed like the target (" + source + ")");
   return std::optional<PosedReference>(std::move(posed));
 }
@@ -684,7 +709,12 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
     // again from it when that turns some joint by more than a degree.
     Eigen::MatrixXd cloned(static_cast<Eigen::Index>(joints.size()), 3);
     for (size_t j = 0; j < joints.size(); ++j) cloned.row(static_cast<Eigen::Index>(j)) = joints[j].position.transpose();
-    const JointRotations refined = PoseAlongClonedBones(posed->skeleton, posed->pose, cloned);
+    // A pose from the bones alone turns long bones only (short ones, a hand
+    // or a foot, stay as the reference holds them); one from the landmarks
+    // has turned every joint already.
+    const bool from_bones = posed->source.rfind("along the cloned bones", 0) == 0;
+    const JointRotations refined =
+        PoseAlongClonedBones(posed->skeleton, posed->pose, cloned, from_bones ? LongBone(posed->skeleton, options) : 0.0);
     double change = 0;
     for (size_t j = 0; j < refined.size(); ++j) {
       change = std::max(change, RotationDegrees(refined[j].transpose() * posed->pose[j]));
@@ -692,11 +722,42 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
     if (change > 1.0) {
       CloneOptions again = options;
       again.fixed_pose = refined;
+      const std::string then = ", then along the cloned bones";
+      const bool said = from_bones || (posed->source.size() >= then.size() &&
+                                       posed->source.compare(posed->source.size() - then.size(), then.size(), then) == 0);
+      again.pose_source = said ? posed->source : posed->source + then;
+      ++again.pose_pass;
       const Json fitted = report != nullptr ? (*report)["reference_pose"].value("fit", Json::object()) : Json::object();
       StatusOr<Scene> second = CloneRig(given_reference, target, given_reference_landmarks, target_landmarks, again, host,
                                         report, diagnostics);
       if (second.ok() && report != nullptr) (*report)["reference_pose"]["fit"] = fitted;
       return second;
+    }
+  }
+  if (!posed && options.pose_from_cloned_bones && options.fixed_pose.empty() && options.bones_pose.empty() &&
+      options.reference_pose_clip < 0) {
+    // No pose fitted to the landmarks: the one the cloned bones show, when
+    // some long bone turns by min_bone_pose_degrees or more.
+    const SkeletonBind skeleton = SkeletonBind::Of(given_reference, skin);
+    Eigen::MatrixXd cloned(static_cast<Eigen::Index>(joints.size()), 3);
+    for (size_t j = 0; j < joints.size(); ++j) cloned.row(static_cast<Eigen::Index>(j)) = joints[j].position.transpose();
+    const double min_bone = LongBone(skeleton, options);
+    const JointRotations rest(skeleton.bind.size(), Eigen::Matrix3d::Identity());
+    const JointRotations along = PoseAlongClonedBones(skeleton, rest, cloned, min_bone);
+    const std::vector<double> degrees = PoseDegrees(along);
+    const double largest = degrees.empty() ? 0.0 : *std::max_element(degrees.begin(), degrees.end());
+    if (report != nullptr) (*report)["reference_pose"]["rest_clone_largest_turn_degrees"] = largest;
+    if (largest >= options.min_bone_pose_degrees) {
+      // Cloned again, from the pose fitted to the landmarks when that fits
+      // them well (as estimate_pose), else from this one.
+      CloneOptions again = options;
+      again.estimate_pose = true;
+      again.bones_pose = along;
+      again.pose_pass = 1;
+      StatusOr<Scene> posed_clone =
+          CloneRig(given_reference, target, given_reference_landmarks, target_landmarks, again, host, report, diagnostics);
+      if (posed_clone.ok() && report != nullptr) (*report)["reference_pose"]["rest_clone_largest_turn_degrees"] = largest;
+      return posed_clone;
     }
   }
   timings["transfer_joints"] = Since(start);

@@ -73,8 +73,9 @@ struct CloneOptions {
   // at least. A body reshaped in the reference's own pose also fits better
   // posed (its girth taken for bending): on the quality benchmark's cases the
   // misfit fell 1.5-11x for those, 16-78x for bodies in another pose. Off by
-  // default: the fit's surface term makes every clone 1.5-4x slower, and a
-  // body both posed and reshaped is left in rest (its gain is 5-10x).
+  // default on the first clone (its surface term makes every clone 1.5-4x
+  // slower); pose_from_cloned_bones turns it on for the clones after one
+  // whose bones show another pose.
   bool estimate_pose = false;
   int min_pose_landmarks = 12;
   double min_pose_degrees = 5;
@@ -88,8 +89,24 @@ struct CloneOptions {
   // it (which the target's shape does not mislead), and the target cloned
   // again from that pose when it moved some joint by more than a degree.
   bool refine_pose_by_joints = true;
-  // A pose to clone from as it is (the refinement's second pass).
+  // Without a fitted pose: when a bone of the rest-pose clone at least
+  // min_pose_bone of the reference joints' extent long turns by
+  // min_bone_pose_degrees or more from the reference's, the target is in
+  // another pose. It is then cloned again from the reference posed by the
+  // landmark fit (when its gain passes) or else along those bones, and that
+  // pose straightened along each clone's bones, up to max_pose_passes clones
+  // after the first. A target in the reference's pose costs nothing more.
+  bool pose_from_cloned_bones = true;
+  double min_pose_bone = 0.08;
+  double min_bone_pose_degrees = 8;
+  // A pose to clone from as it is (the refinement's later passes), what it
+  // came from (for the report), and which pass it is: up to max_pose_passes
+  // clones in all, each from the pose the one before found.
   JointRotations fixed_pose;
+  std::string pose_source;
+  JointRotations bones_pose;  // the pose the rest-pose clone's bones showed (pose_from_cloned_bones)
+  int pose_pass = 0;
+  int max_pose_passes = 3;
 };
 
 // What a quality measurement needs beyond the report: where each target input

@@ -246,7 +246,26 @@ TEST(PoseReference, AClipsPoseIsRecovered) {
 // with the pose estimated (each joint within 3 degrees), the output is bound
 // in the target's pose (its joints where the posed skeleton's are) and its
 // clips play close to the reference posed so.
-TEST(PoseReference, ATargetInAnotherPoseIsClonedInItsPose) {
+// How the pose is found: with the landmark fit asked for, by default (the
+// rest-pose clone's bones show it, then the landmark fit is tried), and by the
+// bones alone (the landmark fit refused by an unreachable gain).
+struct PoseSearch {
+  const char* name;
+  bool estimate_pose;
+  double min_pose_gain;
+  const char* expected_source;  // a prefix of the report's reference_pose.source
+};
+
+class PosedTarget : public ::testing::TestWithParam<PoseSearch> {};
+
+INSTANTIATE_TEST_SUITE_P(PoseReference, PosedTarget,
+                         ::testing::Values(PoseSearch{"LandmarkFit", true, 15, "fitted to the landmarks"},
+                                           PoseSearch{"Default", false, 15, ""},
+                                           PoseSearch{"ClonedBones", false, 1e9, "along the cloned bones"}),
+                         [](const ::testing::TestParamInfo<PoseSearch>& param) { return std::string(param.param.name); });
+
+TEST_P(PosedTarget, IsClonedInItsPose) {
+  const PoseSearch search = GetParam();
   Humanoid humanoid;
   ASSERT_TRUE(humanoid.Read());
   const SkeletonBind& skeleton = humanoid.skeleton;
@@ -283,13 +302,15 @@ TEST(PoseReference, ATargetInAnotherPoseIsClonedInItsPose) {
     target_landmarks.landmarks[i].position = posed_points.row(static_cast<Eigen::Index>(i)).transpose();
   }
   CloneOptions options;
-  options.estimate_pose = true;
+  options.estimate_pose = search.estimate_pose;
+  options.min_pose_gain = search.min_pose_gain;
   plugin::Host host(nullptr);
   json report;
   StatusOr<Scene> cloned = CloneRig(humanoid.scene, target, humanoid.landmarks, target_landmarks, options, host, &report);
   ASSERT_TRUE(cloned.ok()) << cloned.status().message();
-  EXPECT_EQ(report["reference_pose"]["source"].get<std::string>().rfind("fitted to the landmarks", 0), 0u)
-      << report["reference_pose"].dump();
+  const std::string source = report["reference_pose"]["source"].get<std::string>();
+  EXPECT_NE(source, "rest") << report["reference_pose"].dump();
+  EXPECT_EQ(source.rfind(search.expected_source, 0), 0u) << report["reference_pose"].dump();
   EXPECT_EQ(report["foldovers"], 0);
   ASSERT_TRUE(cloned->Validate().ok());
   double pose_worst = 0;
@@ -349,8 +370,8 @@ TEST(PoseReference, ATargetInAnotherPoseIsClonedInItsPose) {
   // benchmark's posed cases track it).
   const double animated_mean = animated_sum / static_cast<double>(animated_count);
   EXPECT_LT(animated_mean, 1.0);
-  std::printf("posed clone: pose worst %.2f deg (%s), joints mean %.3f%% max %.3f%%, animated mean %.3f%% of height\n",
-              pose_worst, pose_worst_name.c_str(), joint_sum, joint_worst, animated_mean);
+  std::printf("posed clone (%s, %s): pose worst %.2f deg (%s), joints mean %.3f%% max %.3f%%, animated mean %.3f%% of height\n",
+              search.name, source.c_str(), pose_worst, pose_worst_name.c_str(), joint_sum, joint_worst, animated_mean);
 }
 
 }  // namespace
