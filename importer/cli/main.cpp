@@ -324,7 +324,7 @@ int main(int argc, char** argv) {
 
   ConvertOptions convert;
   CLI::App* convert_command = app.add_subcommand("convert", "Re-encode any supported input as Draco GLB");
-  convert_command->add_option("IN", convert.input, "Input file (.gltf, .glb, .obj)")->required();
+  convert_command->add_option("IN", convert.input, "Input file (glTF, GLB, OBJ, or any format the Assimp reader opens: FBX, Collada, X, ...)")->required();
   convert_command->add_option("OUT", convert.output, "Output .glb")->required();
   convert.quantization.AddTo(convert_command);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -66,7 +67,8 @@ class BinaryBuilder {
   // target: 0, or the GPU buffer kind (vertex attributes or indices).
   int AddView(const void* data, size_t size, int target = 0) {
     while (bin_.size() % 4 != 0) bin_.push_back(0);
-    Json view = {{"buffer", 0}, {"byteOffset", bin_.size()}, {"byteLength", size}};
+    Json view = {{"buffer", 0}, {"byteLength", size}};
+    if (!bin_.empty()) view["byteOffset"] = bin_.size();  // 0 is glTF's default
     if (target != 0) view["target"] = target;
     const auto* bytes = static_cast<const uint8_t*>(data);
     bin_.insert(bin_.end(), bytes, bytes + size);
@@ -332,7 +334,7 @@ class GlbBuilder {
     auto add = [&](const void* data, size_t size, Json accessor) {
       while (bytes.size() % 4 != 0) bytes.push_back(0);
       accessor["bufferView"] = view;
-      accessor["byteOffset"] = bytes.size();
+      if (!bytes.empty()) accessor["byteOffset"] = bytes.size();  // 0 is glTF's default
       const auto* begin = static_cast<const uint8_t*>(data);
       bytes.insert(bytes.end(), begin, begin + size);
       return AddAccessor(std::move(accessor));
@@ -367,9 +369,10 @@ class GlbBuilder {
           output = add(track.values.data(), track.values.size() * sizeof(float),
                        {{"componentType", kFloat}, {"count", track.values.size() / components}, {"type", type}});
         }
-        samplers.push_back({{"input", input},
-                            {"output", output},
-                            {"interpolation", InterpolationName(track.interpolation)}});
+        Json sampler = {{"input", input}, {"output", output}};
+        // LINEAR is glTF's default.
+        if (track.interpolation != Interpolation::kLinear) sampler["interpolation"] = InterpolationName(track.interpolation);
+        samplers.push_back(std::move(sampler));
         channels.push_back({{"sampler", samplers.size() - 1},
                             {"target", {{"node", track.node}, {"path", AnimationPathName(track.path)}}}});
       }

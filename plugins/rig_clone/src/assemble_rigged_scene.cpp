@@ -24,6 +24,12 @@ void SetLocalTransform(const Eigen::Matrix4d& local, Node* node) {
                        static_cast<float>(local(2, 3))};
   node->rotation = {static_cast<float>(rotation.x()), static_cast<float>(rotation.y()),
                     static_cast<float>(rotation.z()), static_cast<float>(rotation.w())};
+  // So do unturned joints: the arithmetic's noise (turns of 1e-17 radians)
+  // is no rotation, and an identity is not written at all.
+  for (int k = 0; k < 3; ++k) {
+    if (std::fabs(node->rotation[k]) < 1e-9f) node->rotation[k] = 0.0f;
+  }
+  if (node->rotation[0] == 0.0f && node->rotation[1] == 0.0f && node->rotation[2] == 0.0f) node->rotation[3] = 1.0f;
   // Unit scales stay exactly 1 so clean rigs stay clean.
   for (int k = 0; k < 3; ++k) {
     node->scale[k] = std::fabs(scale[k] - 1.0) < 1e-6 ? 1.0f : static_cast<float>(scale[k]);

@@ -120,7 +120,7 @@ TEST(EncodeGlb, EveryPrimitiveIsDracoAndRequiredAndDecodesToValidSkinData) {
   // Decode with Draco directly, not through the project's reader.
   const json& view = document["bufferViews"][draco["bufferView"].get<int>()];
   draco::DecoderBuffer buffer;
-  buffer.Init(reinterpret_cast<const char*>(chunks->bin) + view["byteOffset"].get<size_t>(),
+  buffer.Init(reinterpret_cast<const char*>(chunks->bin) + view.value("byteOffset", size_t{0}),
               view["byteLength"].get<size_t>());
   draco::Decoder decoder;
   auto mesh = decoder.DecodeMeshFromBuffer(&buffer);
@@ -188,7 +188,7 @@ TEST(EncodeGlb, DecodeSpeedIsAnOption) {
 std::vector<uint8_t> AccessorBytes(const json& document, const GlbChunks& chunks, int index, size_t element_bytes) {
   const json& accessor = document["accessors"][index];
   const json& view = document["bufferViews"][accessor["bufferView"].get<int>()];
-  const size_t offset = view["byteOffset"].get<size_t>() + accessor.value("byteOffset", size_t{0});
+  const size_t offset = view.value("byteOffset", size_t{0}) + accessor.value("byteOffset", size_t{0});
   const size_t size = accessor["count"].get<size_t>() * element_bytes;
   EXPECT_LE(offset + size, chunks.bin_size);
   EXPECT_LE(size, view["byteLength"].get<size_t>());
