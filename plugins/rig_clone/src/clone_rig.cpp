@@ -331,6 +331,7 @@ StatusOr<int> ChooseSkin(const Scene& scene) {
   return InvalidInput(scene.source.path, "reference", "has no skinned mesh to take the rig from");
 }
 
+namespace {
 
 // The reference in the target's pose, and its landmarks carried along.
 struct PosedReference {
@@ -338,8 +339,8 @@ struct PosedReference {
   LandmarkSet landmarks;
   SkeletonBind skeleton;  // the reference's, unposed
   JointRotations pose;
-  bool fitted = false;    // found by the landmark fit or the cloned bones (not given by the user)
-  std::string source;     // how, for the report
+  PoseOrigin origin = PoseOrigin::kGiven;
+  bool refine = false;  // found here (not given), with clones to spare: straightened along the cloned bones
 };
 
 // The pose turned, joint by joint from the root, so that each posed bone (to
@@ -366,21 +367,19 @@ JointRotations PoseAlongClonedBones(const SkeletonBind& skeleton, JointRotations
     // Child offsets: posed now (a) and as cloned (b), in the reference's frame.
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     Eigen::Vector3d single_a = Eigen::Vector3d::Zero(), single_b = Eigen::Vector3d::Zero();
+    int used_children = 0;  // bones at least min_bone long
     for (int child : children[joint]) {
       const Eigen::Vector3d a = bind[static_cast<size_t>(child)].block<3, 1>(0, 3) - bind[joint].block<3, 1>(0, 3);
+      if (a.norm() < std::max(1e-9, min_bone)) continue;
+      ++used_children;
       const Eigen::Vector3d b = to_reference * (cloned.row(child) - cloned.row(j)).transpose();
-      if (a.norm() < std::max(1e-9, min_bone) || b.norm() < 1e-9) continue;
+      if (b.norm() < 1e-9) continue;
       H += a.norm() * b.normalized() * a.normalized().transpose();
       single_a = a, single_b = b;
     }
-    // One child: the least turn onto its bone; several: the rotation that
-    // best maps the bones (orthogonal Procrustes, the polar factor of H).
-    int used_children = 0;
-    for (int child : children[joint]) {
-      const Eigen::Vector3d a = bind[static_cast<size_t>(child)].block<3, 1>(0, 3) - bind[joint].block<3, 1>(0, 3);
-      if (a.norm() >= std::max(1e-9, min_bone)) ++used_children;
-    }
     if (used_children == 0) continue;
+    // One bone: the least turn onto it; several: the rotation that best maps
+    // them (orthogonal Procrustes, the polar factor of H).
     Eigen::Matrix3d turn = Eigen::Matrix3d::Identity();
     if (used_children == 1) {
       if (single_a.norm() > 0) turn = Eigen::Quaterniond::FromTwoVectors(single_a, single_b).toRotationMatrix();
@@ -400,6 +399,20 @@ double LongBone(const SkeletonBind& skeleton, const CloneOptions& options) {
     low = low.cwiseMin(bind.block<3, 1>(0, 3)), high = high.cwiseMax(bind.block<3, 1>(0, 3));
   }
   return options.min_pose_bone * (high - low).norm();
+}
+
+// How a pose was found, for the report; refined: then straightened along
+// the cloned bones.
+std::string PoseSource(PoseOrigin origin, bool refined) {
+  switch (origin) {
+    case PoseOrigin::kLandmarks:
+      return refined ? "fitted to the landmarks, then along the cloned bones" : "fitted to the landmarks";
+    case PoseOrigin::kBones:
+      return "along the cloned bones";
+    case PoseOrigin::kGiven:
+      break;
+  }
+  return "given";
 }
 
 // The pose to clone from: the user's (a clip at a time), or the one fitted to
@@ -431,11 +444,11 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
   JointRotations pose;
   std::string source;
   Json fitted = Json::object();
-  bool fitted_pose = false;
+  PoseOrigin origin = PoseOrigin::kGiven;
   if (!options.fixed_pose.empty()) {
     pose = options.fixed_pose;
-    source = options.pose_source.empty() ? "given" : options.pose_source;
-    fitted_pose = options.pose_pass < options.max_pose_passes;
+    origin = options.fixed_pose_origin;
+    source = PoseSource(origin, true);
   } else if (options.reference_pose_clip >= 0) {
     if (options.reference_pose_clip >= static_cast<int>(reference.animations.size())) {
       return InvalidInput(reference.source.path, "animations",
@@ -473,14 +486,14 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
               {"used", used}};
     if (used) {
       pose = fit.pose;
-      source = "fitted to the landmarks";
-      fitted_pose = true;
+      origin = PoseOrigin::kLandmarks;
+      source = PoseSource(origin, false);
     }
   }
   if (pose.empty() && !options.bones_pose.empty()) {
     pose = options.bones_pose;
-    source = "along the cloned bones";
-    fitted_pose = true;
+    origin = PoseOrigin::kBones;
+    source = PoseSource(origin, false);
   }
   if (pose.empty()) {
     if (report != nullptr) (*report)["reference_pose"] = {{"source", "rest"}, {"fit", fitted}};
@@ -491,8 +504,8 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
   posed.landmarks = reference_landmarks;
   posed.skeleton = skeleton;
   posed.pose = pose;
-  posed.fitted = fitted_pose;
-  posed.source = source;
+  posed.origin = origin;
+  posed.refine = origin != PoseOrigin::kGiven && options.pose_pass < options.max_pose_passes;
   const std::vector<Eigen::Matrix4d> skinning = SkinningMatrices(skeleton, pose);
   for (size_t i = 0; i < posed.landmarks.landmarks.size(); ++i) {
     posed.landmarks.landmarks[i].position = SkinPoint(skinning, influences[i], reference_points.row(static_cast<Eigen::Index>(i)).transpose());
@@ -512,37 +525,70 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
   return std::optional<PosedReference>(std::move(posed));
 }
 
-StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
-                         const LandmarkSet& given_reference_landmarks, const LandmarkSet& target_landmarks,
-                         const CloneOptions& options, plugin::Host& host, Json* report,
-                         CloneDiagnostics* diagnostics) {
+// What every pass of one clone shares, prepared once: the reference's skin and
+// its surface at rest, the target's surface as given and as cloned (on one
+// closed envelope around a target built of large pieces).
+struct CloneInputs {
+  int skin = -1;
+  CharacterSurface reference_surface;
+  CharacterSurface input_surface;
+  std::optional<Envelope> envelope;
+  CharacterSurface target_surface;
+  double seconds = 0;
+};
+
+StatusOr<CloneInputs> PrepareClone(const Scene& reference, const Scene& target, const CloneOptions& options,
+                                   plugin::Host& host) {
+  const auto start = Clock::now();
+  CloneInputs inputs;
+  RIGCOOK_ASSIGN_OR_RETURN(inputs.skin, ChooseSkin(reference));
+  RIGCOOK_ASSIGN_OR_RETURN(inputs.reference_surface, ReferenceSurface(reference, inputs.skin, host));
+  RIGCOOK_ASSIGN_OR_RETURN(inputs.input_surface, TargetSurface(target, host));
+  // The target's own vertices take their weights from the envelope afterwards.
+  if (options.envelope_pieces && HasLargePieces(inputs.input_surface)) {
+    inputs.envelope = EnvelopeFor(inputs.input_surface, target.source.path, host);
+  }
+  if (inputs.envelope) {
+    plugin::Host quiet(nullptr);
+    RIGCOOK_ASSIGN_OR_RETURN(inputs.target_surface, TargetSurface(EnvelopeScene(*inputs.envelope), quiet));
+  } else {
+    inputs.target_surface = inputs.input_surface;
+  }
+  inputs.seconds = Since(start);
+  return inputs;
+}
+
+// One pass's outcome: the rigged scene, or the options to clone again with
+// (the target found in another pose), with the report's reference_pose
+// fields of this pass to keep through the next ones.
+struct PassOutcome {
+  std::optional<Scene> scene;
+  std::optional<CloneOptions> again;
+  Json keep = Json::object();
+};
+
+StatusOr<PassOutcome> ClonePass(const CloneInputs& inputs, const Scene& given_reference, const Scene& target,
+                                const LandmarkSet& given_reference_landmarks, const LandmarkSet& target_landmarks,
+                                const CloneOptions& options, plugin::Host& host, Json* report,
+                                CloneDiagnostics* diagnostics) {
   Json timings = Json::object();
   auto start = Clock::now();
-  RIGCOOK_ASSIGN_OR_RETURN(const int skin, ChooseSkin(given_reference));
-  RIGCOOK_ASSIGN_OR_RETURN(CharacterSurface reference_surface, ReferenceSurface(given_reference, skin, host));
-  RIGCOOK_ASSIGN_OR_RETURN(CharacterSurface input_surface, TargetSurface(target, host));
-  // A target built of large pieces is cloned on one closed envelope around
-  // them; its own vertices take their weights from it afterwards.
-  std::optional<Envelope> envelope;
-  if (options.envelope_pieces && HasLargePieces(input_surface)) {
-    envelope = EnvelopeFor(input_surface, target.source.path, host);
-  }
-  CharacterSurface target_surface;
-  if (envelope) {
-    plugin::Host quiet(nullptr);
-    RIGCOOK_ASSIGN_OR_RETURN(target_surface, TargetSurface(EnvelopeScene(*envelope), quiet));
-  } else {
-    target_surface = input_surface;
-  }
+  const int skin = inputs.skin;
+  const CharacterSurface& input_surface = inputs.input_surface;
+  const std::optional<Envelope>& envelope = inputs.envelope;
+  CharacterSurface target_surface = inputs.target_surface;
   // The reference posed like the target, when it is not already: the rest of
   // the clone runs on it (and its landmarks, skinned along).
   RIGCOOK_ASSIGN_OR_RETURN(std::optional<PosedReference> posed,
-                           ChoosePose(given_reference, skin, reference_surface, given_reference_landmarks,
+                           ChoosePose(given_reference, skin, inputs.reference_surface, given_reference_landmarks,
                                       target_landmarks, target_surface, options, host, report));
+  CharacterSurface reference_surface;
   if (posed) {
     RIGCOOK_ASSIGN_OR_RETURN(reference_surface, ReferenceSurface(posed->scene, skin, host));
+  } else {
+    reference_surface = inputs.reference_surface;
   }
-  timings["pose"] = Since(start);
+  timings["pose"] = inputs.seconds + Since(start);
   start = Clock::now();
   const Scene& reference = posed ? posed->scene : given_reference;
   const LandmarkSet& reference_landmarks = posed ? posed->landmarks : given_reference_landmarks;
@@ -704,15 +750,15 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
   const std::vector<TransferredJoint> joints = TransferJoints(
       records, *correspondence, target_surface, target_caster, options.landmark_fit_sigma > 0 ? &landmark_fit : nullptr);
   const Eigen::Matrix3d frame_rotation = Orthonormalize(similarity.topLeftCorner<3, 3>());
-  if (posed && posed->fitted && options.refine_pose_by_joints) {
+  Eigen::MatrixXd cloned(static_cast<Eigen::Index>(joints.size()), 3);
+  for (size_t j = 0; j < joints.size(); ++j) cloned.row(static_cast<Eigen::Index>(j)) = joints[j].position.transpose();
+  if (posed && posed->refine && options.refine_pose_by_joints) {
     // The fitted pose, straightened along the bones the clone found; cloned
-    // again from it when that turns some joint by more than a degree.
-    Eigen::MatrixXd cloned(static_cast<Eigen::Index>(joints.size()), 3);
-    for (size_t j = 0; j < joints.size(); ++j) cloned.row(static_cast<Eigen::Index>(j)) = joints[j].position.transpose();
-    // A pose from the bones alone turns long bones only (short ones, a hand
-    // or a foot, stay as the reference holds them); one from the landmarks
-    // has turned every joint already.
-    const bool from_bones = posed->source.rfind("along the cloned bones", 0) == 0;
+    // again from it when that turns some joint by more than a degree. A pose
+    // from the bones alone turns long bones only (short ones, a hand or a
+    // foot, stay as the reference holds them); one from the landmarks has
+    // turned every joint already.
+    const bool from_bones = posed->origin == PoseOrigin::kBones;
     const JointRotations refined =
         PoseAlongClonedBones(posed->skeleton, posed->pose, cloned, from_bones ? LongBone(posed->skeleton, options) : 0.0);
     double change = 0;
@@ -720,45 +766,35 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
       change = std::max(change, RotationDegrees(refined[j].transpose() * posed->pose[j]));
     }
     if (change > 1.0) {
-      CloneOptions again = options;
-      again.fixed_pose = refined;
-      const std::string then = ", then along the cloned bones";
-      const bool said = from_bones || (posed->source.size() >= then.size() &&
-                                       posed->source.compare(posed->source.size() - then.size(), then.size(), then) == 0);
-      again.pose_source = said ? posed->source : posed->source + then;
-      ++again.pose_pass;
-      const Json fitted = report != nullptr ? (*report)["reference_pose"].value("fit", Json::object()) : Json::object();
-      StatusOr<Scene> second = CloneRig(given_reference, target, given_reference_landmarks, target_landmarks, again, host,
-                                        report, diagnostics);
-      if (second.ok() && report != nullptr) (*report)["reference_pose"]["fit"] = fitted;
-      return second;
+      PassOutcome outcome;
+      outcome.again = options;
+      outcome.again->fixed_pose = refined;
+      outcome.again->fixed_pose_origin = posed->origin;
+      ++outcome.again->pose_pass;
+      if (report != nullptr) outcome.keep["fit"] = (*report)["reference_pose"].value("fit", Json::object());
+      return outcome;
     }
   }
-  if (!posed && options.pose_from_cloned_bones && options.fixed_pose.empty() && options.bones_pose.empty() &&
-      options.reference_pose_clip < 0) {
-    // No pose fitted to the landmarks: the one the cloned bones show, when
-    // some long bone turns by min_bone_pose_degrees or more.
+  if (!posed && options.pose_from_cloned_bones) {
+    // Cloned from the rest pose: the pose the cloned bones show, cloned
+    // again from when some long bone turns by min_bone_pose_degrees or more,
+    // from the pose fitted to the landmarks when that fits them well (as
+    // estimate_pose), else from this one.
     const SkeletonBind skeleton = SkeletonBind::Of(given_reference, skin);
-    Eigen::MatrixXd cloned(static_cast<Eigen::Index>(joints.size()), 3);
-    for (size_t j = 0; j < joints.size(); ++j) cloned.row(static_cast<Eigen::Index>(j)) = joints[j].position.transpose();
-    const double min_bone = LongBone(skeleton, options);
     const JointRotations rest(skeleton.bind.size(), Eigen::Matrix3d::Identity());
-    const JointRotations along = PoseAlongClonedBones(skeleton, rest, cloned, min_bone);
+    const JointRotations along = PoseAlongClonedBones(skeleton, rest, cloned, LongBone(skeleton, options));
     const std::vector<double> degrees = PoseDegrees(along);
     const double largest = degrees.empty() ? 0.0 : *std::max_element(degrees.begin(), degrees.end());
-    if (report != nullptr) (*report)["reference_pose"]["rest_clone_largest_turn_degrees"] = largest;
     if (largest >= options.min_bone_pose_degrees) {
-      // Cloned again, from the pose fitted to the landmarks when that fits
-      // them well (as estimate_pose), else from this one.
-      CloneOptions again = options;
-      again.estimate_pose = true;
-      again.bones_pose = along;
-      again.pose_pass = 1;
-      StatusOr<Scene> posed_clone =
-          CloneRig(given_reference, target, given_reference_landmarks, target_landmarks, again, host, report, diagnostics);
-      if (posed_clone.ok() && report != nullptr) (*report)["reference_pose"]["rest_clone_largest_turn_degrees"] = largest;
-      return posed_clone;
+      PassOutcome outcome;
+      outcome.again = options;
+      outcome.again->estimate_pose = true;
+      outcome.again->bones_pose = along;
+      outcome.again->pose_pass = 1;
+      outcome.keep["rest_clone_largest_turn_degrees"] = largest;
+      return outcome;
     }
+    if (report != nullptr) (*report)["reference_pose"]["rest_clone_largest_turn_degrees"] = largest;
   }
   timings["transfer_joints"] = Since(start);
 
@@ -968,7 +1004,34 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
     }
     (*report)["refinements"] = {{"reference", reference_refinements}, {"target", target_refinements}};
   }
-  return output;
+  PassOutcome done;
+  done.scene = std::move(output);
+  return done;
+}
+
+}  // namespace
+
+StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
+                         const LandmarkSet& given_reference_landmarks, const LandmarkSet& target_landmarks,
+                         const CloneOptions& options, plugin::Host& host, Json* report,
+                         CloneDiagnostics* diagnostics) {
+  RIGCOOK_ASSIGN_OR_RETURN(const CloneInputs inputs, PrepareClone(given_reference, target, options, host));
+  CloneOptions pass = options;
+  Json keep = Json::object();  // the first pass's word on each field wins
+  for (;;) {
+    RIGCOOK_ASSIGN_OR_RETURN(PassOutcome outcome, ClonePass(inputs, given_reference, target, given_reference_landmarks,
+                                                            target_landmarks, pass, host, report, diagnostics));
+    for (const auto& [key, value] : outcome.keep.items()) {
+      if (!keep.contains(key)) keep[key] = value;
+    }
+    if (outcome.scene) {
+      if (report != nullptr) {
+        for (const auto& [key, value] : keep.items()) (*report)["reference_pose"][key] = value;
+      }
+      return std::move(*outcome.scene);
+    }
+    pass = std::move(*outcome.again);
+  }
 }
 
 }  // namespace rigcook::clone

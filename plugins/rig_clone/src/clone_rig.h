@@ -23,6 +23,9 @@
 
 namespace rigcook::clone {
 
+// How the pose a clone starts from was found.
+enum class PoseOrigin { kGiven, kLandmarks, kBones };
+
 struct CloneOptions {
   CorrespondenceOptions correspondence;
   double max_landmark_distance = 0.05;  // landmark snap limit, fraction of the bounding-box diagonal
@@ -99,11 +102,11 @@ struct CloneOptions {
   bool pose_from_cloned_bones = true;
   double min_pose_bone = 0.08;
   double min_bone_pose_degrees = 8;
-  // A pose to clone from as it is (the refinement's later passes), what it
-  // came from (for the report), and which pass it is: up to max_pose_passes
-  // clones in all, each from the pose the one before found.
+  // A pose to clone from as it is (the refinement's later passes), how it
+  // was first found, and which pass it is: up to max_pose_passes clones in
+  // all, each from the pose the one before found.
   JointRotations fixed_pose;
-  std::string pose_source;
+  PoseOrigin fixed_pose_origin = PoseOrigin::kGiven;
   JointRotations bones_pose;  // the pose the rest-pose clone's bones showed (pose_from_cloned_bones)
   int pose_pass = 0;
   int max_pose_passes = 3;
