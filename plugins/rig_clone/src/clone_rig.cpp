@@ -558,6 +558,42 @@ StatusOr<CloneInputs> PrepareClone(const Scene& reference, const Scene& target, 
   return inputs;
 }
 
+// A pass's warnings and notes, kept until it is known to be the last (the
+// earlier passes' would repeat, or speak of a pose the clone left behind).
+class PassMessages {
+ public:
+  PassMessages() : host_(&sink_) {}
+  PassMessages(const PassMessages&) = delete;
+  PassMessages& operator=(const PassMessages&) = delete;
+
+  plugin::Host& host() { return host_; }
+  void ForwardTo(const plugin::Host& host) const {
+    for (const Message& m : messages_) {
+      if (m.severity == RC_SEVERITY_WARNING) {
+        host.Warn(m.file, m.object, m.text);
+      } else if (m.severity == RC_SEVERITY_ERROR) {
+        host.Error(m.text);
+      } else {
+        host.Info(m.file, m.object, m.text);
+      }
+    }
+  }
+
+ private:
+  struct Message {
+    int32_t severity;
+    std::string file, object, text;
+  };
+  static void Record(void* context, int32_t severity, const char* file, const char* object, const char* text) {
+    static_cast<std::vector<Message>*>(context)->push_back(
+        {severity, file ? file : "", object ? object : "", text ? text : ""});
+  }
+
+  std::vector<Message> messages_;
+  rc_host sink_ = {RIGCOOK_PLUGIN_ABI_VERSION, &messages_, Record};
+  plugin::Host host_;
+};
+
 // One pass's outcome: the rigged scene, or the options to clone again with
 // (the target found in another pose), with the report's reference_pose
 // fields of this pass to keep through the next ones.
@@ -1019,8 +1055,12 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
   CloneOptions pass = options;
   Json keep = Json::object();  // the first pass's word on each field wins
   for (;;) {
-    RIGCOOK_ASSIGN_OR_RETURN(PassOutcome outcome, ClonePass(inputs, given_reference, target, given_reference_landmarks,
-                                                            target_landmarks, pass, host, report, diagnostics));
+    PassMessages messages;
+    StatusOr<PassOutcome> result = ClonePass(inputs, given_reference, target, given_reference_landmarks,
+                                             target_landmarks, pass, messages.host(), report, diagnostics);
+    if (!result.ok() || result->scene) messages.ForwardTo(host);
+    RIGCOOK_RETURN_IF_ERROR(result.status());
+    PassOutcome& outcome = *result;
     for (const auto& [key, value] : outcome.keep.items()) {
       if (!keep.contains(key)) keep[key] = value;
     }

@@ -18,6 +18,7 @@
 #include "rigcook/procedural/humanoid.h"
 #include "rigcook/scene_evaluation.h"
 #include "support/humanoid_files.h"
+#include "support/recording_host.h"
 #include "support/test_support.h"
 #include "transfer_weights.h"
 
@@ -304,10 +305,16 @@ TEST_P(PosedTarget, IsClonedInItsPose) {
   CloneOptions options;
   options.estimate_pose = search.estimate_pose;
   options.min_pose_gain = search.min_pose_gain;
-  plugin::Host host(nullptr);
+  testing::RecordingHost recorder;
   json report;
-  StatusOr<Scene> cloned = CloneRig(humanoid.scene, target, humanoid.landmarks, target_landmarks, options, host, &report);
+  StatusOr<Scene> cloned =
+      CloneRig(humanoid.scene, target, humanoid.landmarks, target_landmarks, options, recorder.host(), &report);
   ASSERT_TRUE(cloned.ok()) << cloned.status().message();
+  // However many clones it took, the pose is told once: the last clone's.
+  EXPECT_EQ(std::count_if(recorder.lines().begin(), recorder.lines().end(),
+                          [](const std::string& line) { return line.rfind("pose: ", 0) == 0; }),
+            1)
+      << report["reference_pose"]["clones"];
   const std::string source = report["reference_pose"]["source"].get<std::string>();
   EXPECT_NE(source, "rest") << report["reference_pose"].dump();
   EXPECT_EQ(source.rfind(search.expected_source, 0), 0u) << report["reference_pose"].dump();
