@@ -31,6 +31,7 @@
 #include "bench_support.h"
 #include "character_surface.h"
 #include "humanoid_landmarks.h"
+#include "pose_reference.h"
 #include "rigcook/file_io.h"
 #include "rigcook/pipeline.h"
 #include "rigcook/procedural/humanoid.h"
@@ -97,14 +98,14 @@ int Run(const std::string& path) {
     std::fprintf(stderr, "landmarks: %s has no skin\n", path.c_str());
     return 1;
   }
-  rigcook::plugin::Host quiet(nullptr);
-  rigcook::StatusOr<clone::CharacterSurface> surface = clone::ReferenceSurface(*scene, 0, quiet);
+  // The welded surface PlaceLandmarks analyses.
+  rigcook::StatusOr<clone::WeldedSurface> surface = clone::WeldedCharacter(*scene, 0);
   if (!surface.ok()) {
     std::fprintf(stderr, "landmarks: %s\n", surface.status().message().c_str());
     return 1;
   }
   const auto start = std::chrono::steady_clock::now();
-  rigcook::StatusOr<clone::HumanoidShape> shape = clone::AnalyzeHumanoid(surface->welded.V, surface->welded.F, path);
+  rigcook::StatusOr<clone::HumanoidShape> shape = clone::AnalyzeHumanoid(surface->V, surface->F, path);
   const double analysis_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   if (!shape.ok()) {
     std::printf("%-24s refused: %s\n", name.c_str(), shape.status().message().c_str());
@@ -115,20 +116,12 @@ int Run(const std::string& path) {
               shape->frame.up.y(), shape->frame.up.z(), shape->frame.forward.x(), shape->frame.forward.y(),
               shape->frame.forward.z(), shape->height);
   const rigcook::Skin& skin = scene->skins[0];
-  std::vector<Eigen::Vector3d> positions = rigcook::bench::BindJointPositions(skin);
-  std::vector<int> parents(skin.joints.size(), -1);
-  for (size_t j = 0; j < skin.joints.size(); ++j) {
-    const int parent = scene->nodes[static_cast<size_t>(skin.joints[j])].parent;
-    for (size_t k = 0; k < skin.joints.size(); ++k) {
-      if (skin.joints[k] == parent) parents[j] = static_cast<int>(k);
-    }
-  }
-  rigcook::StatusOr<clone::HumanoidJoints> found = clone::SkeletonJoints(*shape, positions, parents, path);
+  rigcook::StatusOr<clone::HumanoidJoints> found = clone::SkeletonJoints(*shape, *scene, 0);
   if (!found.ok()) {
     std::printf("%-24s skeleton refused: %s\n", name.c_str(), found.status().message().c_str());
     return 0;
   }
-  const double layer = 0.0175 * shape->height;
+  const double layer = clone::kStandardLayerDepth * shape->height;
   auto place = [&](const clone::HumanoidJoints& joints) {
     return clone::PlaceStandardLandmarks(shape->V, shape->F, joints, shape->frame, layer, true, path);
   };
@@ -143,7 +136,7 @@ int Run(const std::string& path) {
   if (!roles) roles = rigcook::bench::RolesByName(*scene, rigcook::bench::HumanoidRoleNames());
   if (!roles) roles = rigcook::bench::RolesByName(*scene, rigcook::bench::ArnaudRoleNames());
   if (roles) {
-    rigcook::StatusOr<clone::LandmarkSet> named = place(rigcook::bench::JointsByRole(*roles, positions));
+    rigcook::StatusOr<clone::LandmarkSet> named = place(rigcook::bench::JointsByRole(*roles, rigcook::bench::BindJointPositions(skin)));
     if (named.ok()) PrintRow(name, "skeleton vs named joints", Compare(*from_skeleton, *named, shape->height));
   }
   const clone::HumanoidProportions own = clone::MeasureProportions(*shape, *found);
@@ -179,15 +172,18 @@ void RunVariant(const std::string& obj, const clone::HumanoidProportions& propor
     return Eigen::Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
   };
   const clone::HumanoidJoints joints = rigcook::bench::JointsNamed(rigcook::bench::HumanoidRoleNames(), joint);
-  rigcook::plugin::Host quiet(nullptr);
-  rigcook::StatusOr<clone::CharacterSurface> surface = clone::TargetSurface(*scene, quiet);
+  rigcook::StatusOr<clone::WeldedSurface> surface = clone::WeldedCharacter(*scene, -1);
+  if (!surface.ok()) {
+    std::printf("%-24s %s\n", name.c_str(), surface.status().message().c_str());
+    return;
+  }
   const auto start = std::chrono::steady_clock::now();
-  rigcook::StatusOr<clone::HumanoidShape> shape = clone::AnalyzeHumanoid(surface->welded.V, surface->welded.F, obj);
+  rigcook::StatusOr<clone::HumanoidShape> shape = clone::AnalyzeHumanoid(surface->V, surface->F, obj);
   if (!shape.ok()) {
     std::printf("%-24s refused: %s\n", name.c_str(), shape.status().message().c_str());
     return;
   }
-  const double layer = 0.0175 * shape->height;
+  const double layer = clone::kStandardLayerDepth * shape->height;
   rigcook::StatusOr<clone::LandmarkSet> estimated = clone::PlaceStandardLandmarks(
       shape->V, shape->F, clone::EstimateJoints(*shape, proportions), shape->frame, layer, true, obj);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -228,41 +224,24 @@ void RunProceduralPoses() {
     std::fprintf(stderr, "landmarks: %s\n", placed_reference.status().message().c_str());
     return;
   }
-  const rigcook::Skin& skin = reference.skins[0];
-  std::vector<std::string> names;
-  std::map<std::string, Eigen::Vector3d> bind;
-  const std::vector<Eigen::Vector3d> positions = rigcook::bench::BindJointPositions(skin);
-  for (size_t j = 0; j < skin.joints.size(); ++j) {
-    names.push_back(reference.nodes[static_cast<size_t>(skin.joints[j])].name);
-    bind[names.back()] = positions[j];
-  }
+  const clone::SkeletonBind skeleton = clone::SkeletonBind::Of(reference, 0);
   const rigcook::Primitive& body = reference.meshes[0].primitives[0];
   const Eigen::MatrixXi F = rigcook::bench::FacesOf(body);
   std::printf("\nprocedural humanoid (%zu vertices), static, in other rest poses, orientations and scales (%% of height):\n",
               body.vertex_count());
   std::printf("%-14s %-10s %-6s | %7s %7s %-16s | %7s\n", "pose", "turned", "scale", "median", "max", "worst", "ms");
   for (const double degrees : {0.0, 45.0, 75.0}) {
-    std::vector<Eigen::Affine3d> pose(skin.joints.size(), Eigen::Affine3d::Identity());
-    std::map<std::string, Eigen::Vector3d> posed = bind;
+    // Each arm turned down about its shoulder, about the facing axis, and the
+    // body skinned so.
+    clone::JointRotations pose(skeleton.bind.size(), Eigen::Matrix3d::Identity());
     for (int side = 0; side < 2; ++side) {
-      const std::string prefix = side == 0 ? "l_" : "r_";
-      const Eigen::Vector3d pivot = bind.at(prefix + "shoulder");
+      const int j = rigcook::bench::SkinJointNamed(reference, side == 0 ? "l_shoulder" : "r_shoulder");
       const double angle = (side == 0 ? -1 : 1) * degrees * M_PI / 180;
-      const Eigen::Affine3d turn =
-          Eigen::Translation3d(pivot) * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(-pivot);
-      for (const char* part : {"shoulder", "elbow", "wrist", "hand"}) {
-        const size_t j = static_cast<size_t>(std::find(names.begin(), names.end(), prefix + part) - names.begin());
-        pose[j] = turn;
-        posed[prefix + part] = turn * bind.at(prefix + part);
-      }
+      pose[j] = clone::TurnedInBindSpace(pose[j], clone::PosedBind(skeleton, pose)[j],
+                                         Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix());
     }
-    Eigen::MatrixXd V(static_cast<Eigen::Index>(body.vertex_count()), 3);
-    for (size_t v = 0; v < body.vertex_count(); ++v) {
-      const Eigen::Vector3d p(body.positions[v][0], body.positions[v][1], body.positions[v][2]);
-      Eigen::Vector3d q = Eigen::Vector3d::Zero();
-      for (int k = 0; k < 4; ++k) q += body.weights[v][k] * (pose[body.joints[v][k]] * p);
-      V.row(static_cast<Eigen::Index>(v)) = q.transpose();
-    }
+    const std::vector<Eigen::Matrix4d> posed_bind = clone::PosedBind(skeleton, pose);
+    const Eigen::MatrixXd V = rigcook::bench::PositionsOf(clone::PoseScene(reference, 0, skeleton, pose).meshes[0].primitives[0]);
     const std::pair<const char*, Eigen::Matrix3d> turns[] = {
         {"as built", Eigen::Matrix3d::Identity()},
         {"Z up", Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix()},
@@ -274,7 +253,7 @@ void RunProceduralPoses() {
         rigcook::StatusOr<clone::HumanoidShape> shape = clone::AnalyzeHumanoid(turned, F, "posed");
         rigcook::StatusOr<clone::LandmarkSet> estimated =
             shape.ok() ? clone::PlaceStandardLandmarks(shape->V, shape->F, clone::EstimateJoints(*shape, placed_reference->proportions),
-                                                       shape->frame, 0.0175 * shape->height, true, "posed")
+                                                       shape->frame, clone::kStandardLayerDepth * shape->height, true, "posed")
                        : rigcook::StatusOr<clone::LandmarkSet>(shape.status());
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         const std::string label = std::to_string(static_cast<int>(degrees)) + " deg down";
@@ -284,11 +263,14 @@ void RunProceduralPoses() {
         }
         const clone::HumanoidJoints joints = rigcook::bench::JointsNamed(
             rigcook::bench::HumanoidRoleNames(),
-            [&](const std::string& name) { return Eigen::Vector3d(scale * (rotation * posed.at(name))); });
+            [&](const std::string& name) {
+              const Eigen::Vector3d at = posed_bind[rigcook::bench::SkinJointNamed(reference, name)].block<3, 1>(0, 3);
+              return Eigen::Vector3d(scale * (rotation * at));
+            });
         clone::BodyFrame frame;
         frame.up = rotation * frame.up, frame.left = rotation * frame.left, frame.forward = rotation * frame.forward;
         rigcook::StatusOr<clone::LandmarkSet> truth =
-            clone::PlaceStandardLandmarks(shape->V, shape->F, joints, frame, 0.0175 * shape->height, true, "truth");
+            clone::PlaceStandardLandmarks(shape->V, shape->F, joints, frame, clone::kStandardLayerDepth * shape->height, true, "truth");
         if (!truth.ok()) {
           std::printf("%-14s %-10s %-6.0f | truth: %s\n", label.c_str(), turn_name, scale, truth.status().message().c_str());
           continue;
@@ -321,7 +303,7 @@ int main(int argc, char** argv) {
       if (&target == &reference) continue;
       rigcook::StatusOr<clone::LandmarkSet> estimated = clone::PlaceStandardLandmarks(
           target.shape.V, target.shape.F, clone::EstimateJoints(target.shape, reference.own), target.shape.frame,
-          0.0175 * target.shape.height, true, target.name);
+          clone::kStandardLayerDepth * target.shape.height, true, target.name);
       const std::string what = "shape, " + reference.name + "'s";
       if (!estimated.ok()) {
         std::printf("%-24s %-28s | %s\n", target.name.c_str(), what.c_str(), estimated.status().message().c_str());

@@ -995,7 +995,6 @@ struct PosedCaseSpec {
 
 rigcook::clone::JointRotations PoseFromTurns(const rigcook::clone::SkeletonBind& skeleton, const std::vector<PoseTurn>& turns,
                                              const Eigen::Vector3d& forward) {
-  using rigcook::clone::Orthonormalize;
   rigcook::clone::JointRotations pose(skeleton.bind.size(), Eigen::Matrix3d::Identity());
   for (int j : skeleton.order) {
     for (const PoseTurn& turn : turns) {
@@ -1014,9 +1013,8 @@ rigcook::clone::JointRotations PoseFromTurns(const rigcook::clone::SkeletonBind&
         axis = bone.cross(forward);
       }
       if (axis.norm() < 1e-12) continue;
-      const Eigen::Matrix3d frame = Orthonormalize(bind[static_cast<size_t>(j)].topLeftCorner<3, 3>()) * pose[static_cast<size_t>(j)].transpose();
       const Eigen::Matrix3d world_turn(Eigen::AngleAxisd(turn.degrees * M_PI / 180, axis.normalized()));
-      pose[static_cast<size_t>(j)] = Orthonormalize(frame.transpose() * world_turn * frame * pose[static_cast<size_t>(j)]);
+      pose[static_cast<size_t>(j)] = rigcook::clone::TurnedInBindSpace(pose[static_cast<size_t>(j)], bind[static_cast<size_t>(j)], world_turn);
     }
   }
   return pose;

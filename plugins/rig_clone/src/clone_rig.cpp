@@ -386,8 +386,7 @@ JointRotations PoseAlongClonedBones(const SkeletonBind& skeleton, JointRotations
     } else {
       turn = Orthonormalize(H);
     }
-    const Eigen::Matrix3d frame = Orthonormalize(bind[joint].topLeftCorner<3, 3>()) * pose[joint].transpose();
-    pose[joint] = Orthonormalize(frame.transpose() * turn * frame * pose[joint]);
+    pose[joint] = TurnedInBindSpace(pose[joint], bind[joint], turn);
   }
   return pose;
 }

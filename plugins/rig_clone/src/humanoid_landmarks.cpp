@@ -19,15 +19,13 @@
 #include "geometry/point_tree.h"
 #include "geometry/ray_caster.h"
 #include "geometry/surface_closest_points.h"
+#include "pose_reference.h"
 #include "rig_math.h"
 
 namespace rigcook::clone {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-// Layers closer than this (a fraction of the height; 3 cm on a 1.7 m body)
-// are one surface to a ray's exit.
-constexpr double kLayerDepth = 0.0175;
 
 // ---------------------------------------------------------------------------
 // The standard layout's rules.
@@ -897,8 +895,12 @@ HumanoidJoints EstimateJoints(const HumanoidShape& shape, const HumanoidProporti
   return joints;
 }
 
-StatusOr<HumanoidJoints> SkeletonJoints(const HumanoidShape& shape, const std::vector<Eigen::Vector3d>& positions,
-                                        const std::vector<int>& parents, const std::string& file) {
+StatusOr<HumanoidJoints> SkeletonJoints(const HumanoidShape& shape, const Scene& scene, int skin) {
+  const std::string& file = scene.source.path;
+  const SkeletonBind skeleton = SkeletonBind::Of(scene, skin);
+  std::vector<Eigen::Vector3d> positions;
+  for (const Eigen::Matrix4d& bind : skeleton.bind) positions.push_back(bind.block<3, 1>(0, 3));
+  const std::vector<int>& parents = skeleton.parent;
   auto refuse = [&](const std::string& why) {
     return InvalidInput(file, "skeleton", "cannot place landmarks: " + why + "; it needs a landmarks file");
   };
@@ -996,24 +998,14 @@ StatusOr<PlacedLandmarks> PlaceLandmarks(const Scene& scene, int skin, const Hum
   PlacedLandmarks placed;
   HumanoidJoints joints;
   if (skin >= 0) {
-    const Skin& s = scene.skins[static_cast<size_t>(skin)];
-    std::vector<Eigen::Vector3d> positions;
-    std::vector<int> parents(s.joints.size(), -1);
-    for (size_t j = 0; j < s.joints.size(); ++j) {
-      positions.push_back(ToEigen(s.inverse_bind_matrices[j]).inverse().block<3, 1>(0, 3));
-      const int parent_node = scene.nodes[static_cast<size_t>(s.joints[j])].parent;
-      for (size_t k = 0; k < s.joints.size(); ++k) {
-        if (s.joints[k] == parent_node) parents[j] = static_cast<int>(k);
-      }
-    }
-    RIGCOOK_ASSIGN_OR_RETURN(joints, SkeletonJoints(shape, positions, parents, file));
+    RIGCOOK_ASSIGN_OR_RETURN(joints, SkeletonJoints(shape, scene, skin));
     placed.proportions = MeasureProportions(shape, joints);
   } else {
     placed.proportions = proportions != nullptr ? *proportions : TypicalProportions();
     joints = EstimateJoints(shape, placed.proportions);
   }
   RIGCOOK_ASSIGN_OR_RETURN(placed.landmarks, PlaceStandardLandmarks(shape.V, shape.F, joints, shape.frame,
-                                                                    kLayerDepth * shape.height, true, file));
+                                                                    kStandardLayerDepth * shape.height, true, file));
   placed.frame = shape.frame;
   placed.height = shape.height;
   placed.V = std::move(shape.V);

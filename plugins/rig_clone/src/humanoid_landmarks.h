@@ -120,14 +120,18 @@ HumanoidProportions MeasureProportions(const HumanoidShape& shape, const Humanoi
 const HumanoidProportions& TypicalProportions();
 HumanoidJoints EstimateJoints(const HumanoidShape& shape, const HumanoidProportions& proportions);
 
-// A rigged character's joints by role, found from its skeleton's topology and
-// the shape: the chains from the root to the joints nearest the head, hand and
-// foot tips; the chest where the arms' chains part, the hips where the legs'
-// do; shoulder, elbow and wrist (hip, knee, ankle) the joints of the chain's
-// two longest consecutive bones. joint_positions are the skin's bind-pose
-// joints; parents their parent skin joint (-1 for a root).
-StatusOr<HumanoidJoints> SkeletonJoints(const HumanoidShape& shape, const std::vector<Eigen::Vector3d>& joint_positions,
-                                        const std::vector<int>& parents, const std::string& file);
+// A rigged character's joints by role, found from its skin's skeleton (its
+// bind pose, each joint's nearest joint ancestor) and the shape: the chains
+// from the root to the joints nearest the head, hand and foot tips; the chest
+// where the arms' chains part, the hips where the legs' do; shoulder, elbow
+// and wrist (hip, knee, ankle) the joints of the chain's two longest
+// consecutive bones.
+StatusOr<HumanoidJoints> SkeletonJoints(const HumanoidShape& shape, const Scene& scene, int skin);
+
+// The layer depth PlaceLandmarks gives PlaceStandardLandmarks, as a fraction
+// of the body's height: layers closer than this (3 cm on a 1.7 m body) are
+// one surface to a ray's exit.
+inline constexpr double kStandardLayerDepth = 0.0175;
 
 // The whole placement. On a rigged scene (skin >= 0): its surface and
 // skeleton; the proportions measured on it are returned. On a static scene

@@ -99,6 +99,13 @@ SkeletonBind SkeletonBind::Of(const Scene& scene, int skin_index) {
   return skeleton;
 }
 
+Eigen::Matrix3d TurnedInBindSpace(const Eigen::Matrix3d& rotation, const Eigen::Matrix4d& posed_bind,
+                                  const Eigen::Matrix3d& turn) {
+  // The joint's frame before its own rotation: the turn is carried into it.
+  const Eigen::Matrix3d frame = Orthonormalize(posed_bind.topLeftCorner<3, 3>()) * rotation.transpose();
+  return Orthonormalize(frame.transpose() * turn * frame * rotation);
+}
+
 std::vector<Eigen::Matrix4d> PosedBind(const SkeletonBind& skeleton, const JointRotations& pose) {
   return ChainBind(skeleton, pose, nullptr);
 }

@@ -56,6 +56,12 @@ Eigen::Vector3d SkinPoint(const std::vector<Eigen::Matrix4d>& skinning, const In
 // normalized; the identity when no influence names a joint of `skinning`).
 Eigen::Matrix4d BlendedSkinning(const std::vector<Eigen::Matrix4d>& skinning, const Influences& influences);
 
+// A joint's rotation (an entry of a JointRotations) after a turn given in the
+// skeleton's bind space, about the joint: posed_bind is the joint's bind
+// matrix in the pose the rotation belongs to (PosedBind's entry).
+Eigen::Matrix3d TurnedInBindSpace(const Eigen::Matrix3d& rotation, const Eigen::Matrix4d& posed_bind,
+                                  const Eigen::Matrix3d& turn);
+
 // A rotation's angle, in degrees.
 double RotationDegrees(const Eigen::Matrix3d& rotation);
 

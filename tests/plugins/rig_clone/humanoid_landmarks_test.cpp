@@ -17,6 +17,8 @@
 
 #include "clone_rig.h"
 #include "humanoid_landmarks.h"
+#include "pose_reference.h"
+#include "rig_math.h"
 #include "rigcook/file_io.h"
 #include "rigcook/pipeline.h"
 #include "rigcook/procedural/humanoid.h"
@@ -144,14 +146,10 @@ TEST_F(HumanoidLandmarks, ARiggedCharacterTakesThemFromItsSkeleton) {
   std::map<std::string, Eigen::Vector3d> at;
   const Skin& s = reference.skins[*skin];
   for (size_t j = 0; j < s.joints.size(); ++j) {
-    Eigen::Matrix4d inverse_bind;
-    for (int c = 0; c < 4; ++c) {
-      for (int r = 0; r < 4; ++r) inverse_bind(r, c) = s.inverse_bind_matrices[j][4 * c + r];
-    }
-    at[reference.nodes[s.joints[j]].name] = inverse_bind.inverse().block<3, 1>(0, 3);
+    at[reference.nodes[s.joints[j]].name] = ToEigen(s.inverse_bind_matrices[j]).inverse().block<3, 1>(0, 3);
   }
   StatusOr<LandmarkSet> named = PlaceStandardLandmarks(placed->V, placed->F, JointsNamed(at), BodyFrame{},
-                                                       0.0175 * placed->height, true, "named");
+                                                       kStandardLayerDepth * placed->height, true, "named");
   ASSERT_TRUE(named.ok()) << named.status().message();
   const Distances d = Compare(placed->landmarks, *named, placed->height);
   EXPECT_LT(d.max, 1e-9) << d.worst;
@@ -169,7 +167,7 @@ TEST_F(HumanoidLandmarks, StaticVariantsLieNearTheirTrueLandmarks) {
     StatusOr<PlacedLandmarks> placed = PlaceLandmarks(target, -1, &placed_reference->proportions);
     ASSERT_TRUE(placed.ok()) << variant << ": " << placed.status().message();
     StatusOr<LandmarkSet> truth = PlaceStandardLandmarks(placed->V, placed->F, JointsNamed(TruthJoints(Truth(variant))),
-                                                         BodyFrame{}, 0.0175 * placed->height, true, "truth");
+                                                         BodyFrame{}, kStandardLayerDepth * placed->height, true, "truth");
     ASSERT_TRUE(truth.ok()) << truth.status().message();
     const Distances d = Compare(placed->landmarks, *truth, placed->height);
     std::printf("%-10s median %.2f%% max %.2f%% (%s)\n", variant.c_str(), d.median, d.max, d.worst.c_str());
@@ -220,52 +218,44 @@ TEST_F(HumanoidLandmarks, OtherRestPoses) {
   const Scene reference = Read("reference.gltf");
   StatusOr<PlacedLandmarks> placed_reference = PlaceLandmarks(reference, *ChooseSkin(reference), nullptr);
   ASSERT_TRUE(placed_reference.ok());
-  const Skin& skin = reference.skins[0];
-  std::vector<std::string> names;
-  std::vector<int> parents;
-  std::map<std::string, Eigen::Vector3d> bind;
-  for (size_t j = 0; j < skin.joints.size(); ++j) {
-    const Node& node = reference.nodes[skin.joints[j]];
-    names.push_back(node.name);
-    Eigen::Matrix4d inverse_bind;
-    for (int c = 0; c < 4; ++c) {
-      for (int r = 0; r < 4; ++r) inverse_bind(r, c) = skin.inverse_bind_matrices[j][4 * c + r];
+  const SkeletonBind skeleton = SkeletonBind::Of(reference, 0);
+  Eigen::MatrixXi F;
+  Eigen::MatrixXd unused;
+  Positions(reference, &unused, &F);
+  auto joint_named = [&](const std::string& name) {
+    const std::vector<int>& joints = reference.skins[0].joints;
+    for (size_t j = 0; j < joints.size(); ++j) {
+      if (reference.nodes[joints[j]].name == name) return static_cast<int>(j);
     }
-    bind[node.name] = inverse_bind.inverse().block<3, 1>(0, 3);
-  }
-  const Primitive& body = reference.meshes[0].primitives[0];
+    ADD_FAILURE() << "no joint " << name;
+    return 0;
+  };
   for (const double degrees : {45.0, 75.0}) {
-    // Each arm turns down about its shoulder, about the facing axis.
-    std::vector<Eigen::Affine3d> pose(skin.joints.size(), Eigen::Affine3d::Identity());
-    std::map<std::string, Eigen::Vector3d> posed = bind;
+    // Each arm turns down about its shoulder, about the facing axis, and the
+    // body is skinned so.
+    JointRotations pose(skeleton.bind.size(), Eigen::Matrix3d::Identity());
     for (int side = 0; side < 2; ++side) {
-      const std::string prefix = side == 0 ? "l_" : "r_";
-      const Eigen::Vector3d pivot = bind.at(prefix + "shoulder");
+      const int j = joint_named(side == 0 ? "l_shoulder" : "r_shoulder");
       const double angle = (side == 0 ? -1 : 1) * degrees * M_PI / 180;
-      const Eigen::Affine3d turn = Eigen::Translation3d(pivot) * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()) *
-                                   Eigen::Translation3d(-pivot);
-      for (const char* part : {"shoulder", "elbow", "wrist", "hand"}) {
-        const auto it = std::find(names.begin(), names.end(), prefix + part);
-        ASSERT_NE(it, names.end());
-        pose[static_cast<size_t>(it - names.begin())] = turn;
-        posed[prefix + part] = turn * bind.at(prefix + part);
-      }
+      pose[j] = TurnedInBindSpace(pose[j], PosedBind(skeleton, pose)[j],
+                                  Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix());
     }
+    const std::vector<Eigen::Matrix4d> posed_bind = PosedBind(skeleton, pose);
+    std::map<std::string, Eigen::Vector3d> posed;
+    for (size_t j = 0; j < posed_bind.size(); ++j) {
+      posed[reference.nodes[reference.skins[0].joints[j]].name] = posed_bind[j].block<3, 1>(0, 3);
+    }
+    const Scene posed_scene = PoseScene(reference, 0, skeleton, pose);
+    const Primitive& body = posed_scene.meshes[0].primitives[0];
     Eigen::MatrixXd V(static_cast<Eigen::Index>(body.vertex_count()), 3);
-    Eigen::MatrixXi F;
-    Eigen::MatrixXd unused;
-    Positions(reference, &unused, &F);
     for (size_t v = 0; v < body.vertex_count(); ++v) {
-      const Eigen::Vector3d p(body.positions[v][0], body.positions[v][1], body.positions[v][2]);
-      Eigen::Vector3d q = Eigen::Vector3d::Zero();
-      for (int k = 0; k < 4; ++k) q += body.weights[v][k] * (pose[body.joints[v][k]] * p);
-      V.row(static_cast<Eigen::Index>(v)) = q.transpose();
+      V.row(static_cast<Eigen::Index>(v)) << body.positions[v][0], body.positions[v][1], body.positions[v][2];
     }
     const Scene target = StaticScene(V, F, "posed.obj");
     StatusOr<PlacedLandmarks> placed = PlaceLandmarks(target, -1, &placed_reference->proportions);
     ASSERT_TRUE(placed.ok()) << degrees << ": " << placed.status().message();
     StatusOr<LandmarkSet> truth = PlaceStandardLandmarks(placed->V, placed->F, JointsNamed(posed), BodyFrame{},
-                                                         0.0175 * placed->height, true, "truth");
+                                                         kStandardLayerDepth * placed->height, true, "truth");
     ASSERT_TRUE(truth.ok()) << truth.status().message();
     const Distances d = Compare(placed->landmarks, *truth, placed->height);
     std::printf("arms %2.0f degrees down: median %.2f%% max %.2f%% (%s)\n", degrees, d.median, d.max, d.worst.c_str());

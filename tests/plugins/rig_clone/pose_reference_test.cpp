@@ -107,9 +107,8 @@ JointRotations PoseOf(const Humanoid& humanoid, const std::map<std::string, std:
     const std::string& name = humanoid.scene.nodes[humanoid.scene.skins[0].joints[j]].name;
     const auto found = turns.find(name);
     if (found == turns.end()) continue;
-    const Eigen::Matrix3d frame = Orthonormalize(PosedBind(skeleton, pose)[j].topLeftCorner<3, 3>());
     const Eigen::Matrix3d world_turn(Eigen::AngleAxisd(found->second.second * M_PI / 180, found->second.first.normalized()));
-    pose[j] = frame.transpose() * world_turn * frame;
+    pose[j] = TurnedInBindSpace(pose[j], PosedBind(skeleton, pose)[j], world_turn);
   }
   return pose;
 }
