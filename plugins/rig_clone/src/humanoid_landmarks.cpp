@@ -213,6 +213,19 @@ Eigen::Vector3d SnapToAxis(const Eigen::Vector3d& direction, double max_degrees)
   return std::acos(cosine) * 180 / M_PI <= max_degrees ? snapped : direction.normalized();
 }
 
+// Where a field linear over a triangle (value[k] at V's row corner[k])
+// crosses level t: the ends of that segment; false when it does not cross.
+bool Crossing(const Eigen::MatrixXd& V, const int corner[3], const double value[3], double t, Eigen::Vector3d ends[2]) {
+  int found = 0;
+  for (int e = 0; e < 3 && found < 2; ++e) {
+    const int i = e, j = (e + 1) % 3;
+    if ((value[i] < t) == (value[j] < t)) continue;
+    const double f = (t - value[i]) / (value[j] - value[i]);
+    ends[found++] = V.row(corner[i]).transpose() + f * (V.row(corner[j]) - V.row(corner[i])).transpose();
+  }
+  return found == 2;
+}
+
 // Level sets of a distance field: the isolines at (k + 1/2) step, traced
 // through the faces (linear interpolation along their edges, so a coarse mesh
 // gives as many samples as a fine one), with each isoline's length-weighted
@@ -243,16 +256,8 @@ Bands LevelSets(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::v
     const int first = std::max(0, static_cast<int>(std::ceil(low / step - 0.5)));
     const int last = std::min(band_count - 1, static_cast<int>(std::floor(high / step - 0.5)));
     for (int k = first; k <= last; ++k) {
-      const double t = (k + 0.5) * step;
       Eigen::Vector3d ends[2];
-      int found = 0;
-      for (int e = 0; e < 3 && found < 2; ++e) {
-        const int i = e, j = (e + 1) % 3;
-        if ((d[i] < t) == (d[j] < t)) continue;
-        const double f_ij = (t - d[i]) / (d[j] - d[i]);
-        ends[found++] = V.row(corner[i]).transpose() + f_ij * (V.row(corner[j]) - V.row(corner[i])).transpose();
-      }
-      if (found < 2) continue;
+      if (!Crossing(V, corner, d, (k + 0.5) * step, ends)) continue;
       const double length = (ends[1] - ends[0]).norm();
       if (length <= 0) continue;
       pieces.push_back({k, length, 0.5 * (ends[0] + ends[1])});
@@ -308,16 +313,8 @@ std::optional<Centre> Section(const HumanoidShape& shape, int region_a, int regi
       in = in && (r == region_a || r == region_b);
       height[k] = shape.V.row(corner[k]).dot(up);
     }
-    if (!in) continue;
     Eigen::Vector3d ends[2];
-    int found = 0;
-    for (int e = 0; e < 3 && found < 2; ++e) {
-      const int i = e, j = (e + 1) % 3;
-      if ((height[i] < h) == (height[j] < h)) continue;
-      const double t = (h - height[i]) / (height[j] - height[i]);
-      ends[found++] = shape.V.row(corner[i]).transpose() + t * (shape.V.row(corner[j]) - shape.V.row(corner[i])).transpose();
-    }
-    if (found < 2) continue;
+    if (!in || !Crossing(shape.V, corner, height, h, ends)) continue;
     const double length = (ends[1] - ends[0]).norm();
     if (length <= 0) continue;
     pieces.push_back({length, 0.5 * (ends[0] + ends[1])});
