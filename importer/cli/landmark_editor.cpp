@@ -394,7 +394,7 @@ int RunLandmarkEditor(PluginRegistry& registry, const EditorOptions& options, Re
     clone.writer_options = {{"compression", "none"}};
     clone.reader_options = options.reader_options;
     Reporter quiet;
-    if (done.ok()) done = Clone(registry, clone, quiet);
+    if (done.ok()) done = CloneScenes(registry, *other_scene, *mesh_scene, clone, quiet);
     if (!done.ok()) {
       response.status = 422;
       response.set_content(JsonError(done.message()).dump(), "application/json");

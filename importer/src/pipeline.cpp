@@ -1,12 +1,8 @@
 #include "rigcook/pipeline.h"
 
-#include <unistd.h>
-
-#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
-#include <tuple>
 
 #include "rigcook/file_io.h"
 
@@ -101,21 +97,22 @@ Status CheckCloneOutputs(PluginRegistry& registry, const CloneRequest& resolved)
   return registry.Processor("rig_clone").status();
 }
 
-}  // namespace
-
-Status Clone(PluginRegistry& registry, const CloneRequest& request, Reporter& reporter) {
-  RIGCOOK_ASSIGN_OR_RETURN(const CloneRequest resolved, ResolveLandmarks(request));
-  RIGCOOK_RETURN_IF_ERROR(CheckCloneOutputs(registry, resolved));
-  RIGCOOK_ASSIGN_OR_RETURN(Scene reference, ReadScene(registry, resolved.reference, resolved.reader_options, reporter));
-  return CloneWithReference(registry, reference, resolved, reporter);
-}
-
-Status CloneWithReference(PluginRegistry& registry, const Scene& reference, const CloneRequest& request,
-                          Reporter& reporter) {
+// The clone of a request, with the reference and the target read unless
+// given.
+Status CloneGiven(PluginRegistry& registry, const CloneRequest& request, const Scene* given_reference,
+                  const Scene* given_target, Reporter& reporter) {
   RIGCOOK_ASSIGN_OR_RETURN(const CloneRequest resolved, ResolveLandmarks(request));
   RIGCOOK_RETURN_IF_ERROR(CheckCloneOutputs(registry, resolved));
   RIGCOOK_ASSIGN_OR_RETURN(LoadedPlugin * processor, registry.Processor("rig_clone"));
-  RIGCOOK_ASSIGN_OR_RETURN(Scene target, ReadScene(registry, resolved.target, resolved.reader_options, reporter));
+  std::optional<Scene> read_reference, read_target;
+  if (given_reference == nullptr) {
+    RIGCOOK_ASSIGN_OR_RETURN(read_reference, ReadScene(registry, resolved.reference, resolved.reader_options, reporter));
+  }
+  if (given_target == nullptr) {
+    RIGCOOK_ASSIGN_OR_RETURN(read_target, ReadScene(registry, resolved.target, resolved.reader_options, reporter));
+  }
+  const Scene& reference = given_reference != nullptr ? *given_reference : *read_reference;
+  const Scene& target = given_target != nullptr ? *given_target : *read_target;
 
   Options options;
   if (!resolved.reference_landmarks.empty()) options["reference_landmarks"] = resolved.reference_landmarks;
@@ -144,19 +141,20 @@ Status CloneWithReference(PluginRegistry& registry, const Scene& reference, cons
   return status;
 }
 
-std::string AssetBesideLandmarks(PluginRegistry& registry, const std::string& landmarks) {
-  const std::string suffix = ".landmarks.json";
-  if (landmarks.size() <= suffix.size() || landmarks.compare(landmarks.size() - suffix.size(), suffix.size(), suffix) != 0) {
-    return std::string();
-  }
-  const std::string stem = landmarks.substr(0, landmarks.size() - suffix.size());
-  for (const char* extension : {".glb", ".gltf", ".obj", ".fbx", ".dae", ".x", ".blend"}) {
-    std::error_code error;
-    if (std::filesystem::exists(stem + extension, error) && registry.ReaderFor(stem + extension).ok()) {
-      return stem + extension;
-    }
-  }
-  return std::string();
+}  // namespace
+
+Status Clone(PluginRegistry& registry, const CloneRequest& request, Reporter& reporter) {
+  return CloneGiven(registry, request, nullptr, nullptr, reporter);
+}
+
+Status CloneWithReference(PluginRegistry& registry, const Scene& reference, const CloneRequest& request,
+                          Reporter& reporter) {
+  return CloneGiven(registry, request, &reference, nullptr, reporter);
+}
+
+Status CloneScenes(PluginRegistry& registry, const Scene& reference, const Scene& target, const CloneRequest& request,
+                   Reporter& reporter) {
+  return CloneGiven(registry, request, &reference, &target, reporter);
 }
 
 namespace {
@@ -166,6 +164,21 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
 }
 
 }  // namespace
+
+std::string AssetBesideLandmarks(PluginRegistry& registry, const std::string& landmarks) {
+  const std::string suffix = ".landmarks.json";
+  if (landmarks.size() <= suffix.size() || !EndsWith(landmarks, suffix)) return std::string();
+  const std::string stem = landmarks.substr(0, landmarks.size() - suffix.size());
+  // Every extension a reader plugin declares, in the registry's order.
+  for (const PluginManifest& plugin : registry.plugins()) {
+    if ((plugin.kinds & RC_KIND_READER) == 0) continue;
+    for (const std::string& extension : plugin.extensions) {
+      std::error_code error;
+      if (std::filesystem::exists(stem + extension, error)) return stem + extension;
+    }
+  }
+  return std::string();
+}
 
 StatusOr<LikeInputs> ResolveLike(PluginRegistry& registry, const std::string& like) {
   LikeInputs inputs;
@@ -188,7 +201,6 @@ Status PlaceLandmarksOn(PluginRegistry& registry, const Scene& scene, const Scen
   const std::string draft = TemporaryPathBeside(output);
   Options options = {{"operation", "place_landmarks"}, {"landmarks_out", draft}};
   if (!like_landmarks.empty()) options["like_landmarks"] = like_landmarks;
-  if (!like_landmarks.empty() && like == nullptr) options["like_names_only"] = "1";
   std::vector<const Scene*> scenes = {&scene};
   if (like != nullptr) scenes.push_back(like);
   Status status = CallProcess(*processor, scenes, options, reporter).status();

@@ -201,7 +201,9 @@ TEST_F(RoundTrip, CompressionNoneKeepsEveryVertexExactly) {
         for (size_t v = 0; v < a.weights.size(); ++v) {
           for (int k = 0; k < 4; ++k) {
             ASSERT_NEAR(a.weights[v][k], b.weights[v][k], 1e-6f) << name << " vertex " << v;
-            if (a.weights[v][k] > 0) ASSERT_EQ(a.joints[v][k], b.joints[v][k]) << name << " vertex " << v;
+            if (a.weights[v][k] > 0) {
+              ASSERT_EQ(a.joints[v][k], b.joints[v][k]) << name << " vertex " << v;
+            }
           }
         }
       }

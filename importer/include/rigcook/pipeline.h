@@ -55,9 +55,14 @@ Status Clone(PluginRegistry& registry, const CloneRequest& request, Reporter& re
 // variants); request.reference still names its file, for messages and checks.
 Status CloneWithReference(PluginRegistry& registry, const Scene& reference, const CloneRequest& request,
                           Reporter& reporter);
+// And with both read (the landmark editor's preview); request.target still
+// names the target's file.
+Status CloneScenes(PluginRegistry& registry, const Scene& reference, const Scene& target, const CloneRequest& request,
+                   Reporter& reporter);
 
 // The asset a landmarks file goes with (hero.landmarks.json -> hero.glb, or
-// any extension a reader takes); empty when there is none.
+// any extension a reader plugin declares, the first found in the registry's
+// order); empty when there is none.
 std::string AssetBesideLandmarks(PluginRegistry& registry, const std::string& landmarks);
 
 // `rigcook landmarks MESH --out FILE [--like OTHER]`: the landmarks rigcook

@@ -15,10 +15,10 @@
 // With operation=place_landmarks it takes one scene (a rigged or a static
 // character), or two (the character, then a character `like` it), and writes
 // the landmarks it places to the file named by landmarks_out:
-//   like_landmarks   a landmarks file on the second scene: its names (a user's
-//                    own layout) are placed, carried over by the standard ones
-//   like_names_only  "1": like_landmarks names only standard landmarks; place
-//                    those (no second scene is needed)
+//   like_landmarks   a landmarks file: with a second scene, a file on it whose
+//                    names (a user's own layout) are placed, carried over by the
+//                    standard ones; with none, a file of standard names, of
+//                    which those are placed, with its loops
 // The second scene, when rigged, also lends its proportions to a static one.
 // It returns the first scene unchanged.
 //
@@ -85,7 +85,6 @@ int SkinOf(const Scene& scene) {
 // layout, carried over by the standard one.
 struct CloneLandmarks {
   rigcook::clone::LandmarkSet reference, target;
-  bool reference_placed = false, target_placed = false;
 };
 
 StatusOr<CloneLandmarks> ResolveLandmarks(const Scene& reference, const Scene& target, const std::string& reference_path,
@@ -109,25 +108,19 @@ StatusOr<CloneLandmarks> ResolveLandmarks(const Scene& reference, const Scene& t
   if (!placed_target.ok()) return needs(placed_target.status(), "--target-landmarks");
   // A side without a file takes the standard layout, or the other side's
   // layout carried over when the other side has a file.
-  auto fill = [](const std::string& path, const std::string& other_path, const clone::LandmarkSet& other_file,
-                 const clone::PlacedLandmarks& other_placed, clone::PlacedLandmarks& placed, const Scene& scene,
-                 clone::LandmarkSet* landmarks, bool* placed_automatically) -> rigcook::Status {
-    if (!path.empty()) return rigcook::Status::Ok();
-    *placed_automatically = true;
-    if (other_path.empty()) {
-      *landmarks = std::move(placed.landmarks);
-    } else {
-      RIGCOOK_ASSIGN_OR_RETURN(*landmarks, clone::TransferLandmarks(other_file, other_placed.landmarks, placed,
-                                                                    scene.source.path));
-    }
-    landmarks->file = scene.source.path + " (landmarks placed automatically)";
-    return rigcook::Status::Ok();
-  };
-  // (At most one side is carried over, from the other side's file, which fill leaves as read.)
-  RIGCOOK_RETURN_IF_ERROR(fill(reference_path, target_path, result.target, *placed_target, *placed_reference, reference,
-                               &result.reference, &result.reference_placed));
-  RIGCOOK_RETURN_IF_ERROR(fill(target_path, reference_path, result.reference, *placed_reference, *placed_target, target,
-                               &result.target, &result.target_placed));
+  if (reference_path.empty() && target_path.empty()) {
+    result.reference = std::move(placed_reference->landmarks);
+    result.target = std::move(placed_target->landmarks);
+  } else if (reference_path.empty()) {
+    RIGCOOK_ASSIGN_OR_RETURN(result.reference, clone::TransferLandmarks(result.target, placed_target->landmarks,
+                                                                        *placed_reference, reference.source.path));
+  } else {
+    RIGCOOK_ASSIGN_OR_RETURN(result.target, clone::TransferLandmarks(result.reference, placed_reference->landmarks,
+                                                                     *placed_target, target.source.path));
+  }
+  const std::string placed = " (landmarks placed automatically)";
+  if (reference_path.empty()) result.reference.file = reference.source.path + placed;
+  if (target_path.empty()) result.target.file = target.source.path + placed;
   return result;
 }
 
@@ -156,16 +149,18 @@ StatusOr<Scene> PlaceLandmarksOperation(const std::vector<Scene>& inputs, const 
   if (!like_path.empty()) {
     RIGCOOK_ASSIGN_OR_RETURN(like, clone::ReadLandmarks(like_path));
   }
+  // The second scene is placed when it lends its proportions (rigged) or its
+  // standard layout (to carry like's over).
   std::optional<clone::PlacedLandmarks> other;
   const int other_skin = inputs.size() == 2 ? SkinOf(inputs[1]) : -1;
-  if (inputs.size() == 2) {
+  if (inputs.size() == 2 && (other_skin >= 0 || like)) {
     RIGCOOK_ASSIGN_OR_RETURN(other, clone::PlaceLandmarks(inputs[1], other_skin, nullptr));
   }
   const int skin = SkinOf(scene);
   const clone::HumanoidProportions* proportions = other && other_skin >= 0 ? &other->proportions : nullptr;
   RIGCOOK_ASSIGN_OR_RETURN(clone::PlacedLandmarks placed, clone::PlaceLandmarks(scene, skin, proportions));
   clone::LandmarkSet result = placed.landmarks;
-  if (like && option("like_names_only") == "1") {
+  if (like && inputs.size() == 1) {
     // A layout of standard names: those of them, and the file's loops.
     result.landmarks.clear();
     for (const clone::Landmark& landmark : like->landmarks) {
@@ -175,7 +170,6 @@ StatusOr<Scene> PlaceLandmarksOperation(const std::vector<Scene>& inputs, const 
     }
     result.cuts = like->cuts;
   } else if (like) {
-    if (!other) return rigcook::InvalidArgument("rig_clone place_landmarks: like_landmarks needs the scene it lies on");
     RIGCOOK_ASSIGN_OR_RETURN(result, clone::TransferLandmarks(*like, other->landmarks, placed, scene.source.path));
   }
   const std::string text = clone::LandmarksJson(result);
@@ -276,8 +270,8 @@ StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::O
   if (!report_path.empty()) {
     report["reference"] = inputs[0].source.path;
     report["target"] = inputs[1].source.path;
-    report["landmarks"] = {{"reference", LandmarksReport(reference_landmarks, landmarks.reference_placed)},
-                           {"target", LandmarksReport(target_landmarks, landmarks.target_placed)}};
+    report["landmarks"] = {{"reference", LandmarksReport(reference_landmarks, option("reference_landmarks").empty())},
+                           {"target", LandmarksReport(target_landmarks, option("target_landmarks").empty())}};
     const std::string text = report.dump(2) + "\n";
     RIGCOOK_RETURN_IF_ERROR(rigcook::WriteFileBytes(report_path, text.data(), text.size()));
   }
