@@ -12,10 +12,10 @@
 //    places one off and drags it home, deletes one and places it again,
 //    draws a loop, saves, and checks the saved file against the truth: every
 //    landmark within 1% of the height. Runs a preview of the clone.
-// 2. Restarted over the automatic set: one drag and one save move one
-//    landmark and leave the others as they were.
-// 3. The server refuses requests without the token or for another host, and
+// 2. The server refuses requests without the token or for another host, and
 //    stops cleanly (exit status 0) on SIGINT.
+// 3. Restarted over the automatic set: one drag and one save move one
+//    landmark and leave the others as they were.
 // Screenshots land in OUTPUT_DIR. Exit status 0 when every check passes.
 import { spawn, spawnSync } from 'node:child_process';
 import { copyFileSync, existsSync, mkdirSync, readFileSync, rmSync } from 'node:fs';
@@ -62,14 +62,13 @@ function startEditor() {
     child.on('exit', (code) => reject(new Error(`the editor exited (${code}): ${stderr}`)));
   });
   const exited = new Promise((resolve) => child.on('exit', (code, signal) => resolve({ code, signal })));
-  return { child, url, exited, stderr: () => stderr };
+  return { child, url, exited };
 }
 
 const browser = await puppeteer.launch({
   executablePath: browserPath, headless: true,
   args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
 });
-const views = ['front', 'back', 'left', 'right', 'top'];
 
 async function openPage(url) {
   const page = await browser.newPage();
@@ -80,6 +79,18 @@ async function openPage(url) {
   return page;
 }
 const editorState = (page) => page.evaluate(() => window.rigcookEditor.state());
+const landmarkNamed = (state, name) => state.landmarks.find((l) => l.name === name);
+// A drag with the left button, through `steps` even moves.
+async function drag(page, [x0, y0], [x1, y1], steps) {
+  await page.mouse.move(x0, y0);
+  await page.mouse.down();
+  for (let k = 1; k <= steps; ++k) await page.mouse.move(x0 + (x1 - x0) * k / steps, y0 + (y1 - y0) * k / steps);
+  await page.mouse.up();
+}
+async function save(page) {
+  await page.click('#save');
+  await page.waitForFunction(() => window.rigcookEditor.saves > 0, { timeout: 20000 }).catch(() => {});
+}
 // Turns the view (with the view buttons: front, then eight turns of 45
 // degrees at three tilts) until the point shows; its screen position.
 async function showPoint(page, position) {
@@ -139,26 +150,20 @@ s = await editorState(page);
 check(!s.landmarks.some((l) => l.name === moved.name) && s.next === moved.name, `Delete removes ${moved.name} and makes it the next to place`);
 await page.mouse.click(p.x, p.y - 14);
 s = await editorState(page);
-const off = s.landmarks.find((l) => l.name === moved.name);
+const off = landmarkNamed(s, moved.name);
 check(off && distance(off.position, moved.position) > 0.01 * truthHeight, `${moved.name} placed off by ${off ? (100 * distance(off.position, moved.position) / truthHeight).toFixed(1) : '?'}% of the height`);
-await page.mouse.move(p.x, p.y - 14);
-await page.mouse.down();
-for (let k = 1; k <= 7; ++k) await page.mouse.move(p.x, p.y - 14 + 2 * k);
-await page.mouse.up();
+await drag(page, [p.x, p.y - 14], [p.x, p.y], 7);
 s = await editorState(page);
-const home = s.landmarks.find((l) => l.name === moved.name);
+const home = landmarkNamed(s, moved.name);
 check(home && distance(home.position, moved.position) < 0.01 * truthHeight, `dragged home: ${(100 * distance(home.position, moved.position) / truthHeight).toFixed(2)}% of the height from the truth`);
 // Undo, then redo by hand: Ctrl+Z puts it back where it was dragged from.
 await page.keyboard.down('Control'); await page.keyboard.press('z'); await page.keyboard.up('Control');
 s = await editorState(page);
-const undone = s.landmarks.find((l) => l.name === moved.name);
+const undone = landmarkNamed(s, moved.name);
 check(undone && distance(undone.position, off.position) < 1e-6, 'Ctrl+Z undoes the drag');
-await page.mouse.move(p.x, p.y - 14);
-await page.mouse.down();
-for (let k = 1; k <= 7; ++k) await page.mouse.move(p.x, p.y - 14 + 2 * k);
-await page.mouse.up();
+await drag(page, [p.x, p.y - 14], [p.x, p.y], 7);
 s = await editorState(page);
-const again = s.landmarks.find((l) => l.name === moved.name);
+const again = landmarkNamed(s, moved.name);
 check(again && distance(again.position, moved.position) < 0.01 * truthHeight, 'dragged home again after the undo');
 // The loops shown to start from removed with their buttons, then the truth
 // file's own silhouette loop drawn by clicking its landmarks in order.
@@ -175,8 +180,7 @@ s = await editorState(page);
 check(s.cuts.length >= 1 && s.cuts[s.cuts.length - 1].length >= 3, `a loop drawn through ${s.cuts.length ? s.cuts[s.cuts.length - 1].join(', ') : 'nothing'}`);
 await page.click('#view-front');
 await page.screenshot({ path: path.join(out, '2-placed-from-truth.png') });
-await page.click('#save');
-await page.waitForFunction(() => window.rigcookEditor.saves > 0, { timeout: 20000 }).catch(() => {});
+await save(page);
 const savedPath = path.join(work, 'heavy.landmarks.json');
 check(existsSync(savedPath), 'Save writes heavy.landmarks.json beside the mesh');
 if (existsSync(savedPath)) {
@@ -201,7 +205,7 @@ check(await page.evaluate(() => window.rigcookEditor.previews > 0),
 await new Promise((r) => setTimeout(r, 1500));
 await page.screenshot({ path: path.join(out, '3-preview.png') });
 
-// ---- 3. Refusals, and a clean stop.
+// ---- 2. Refusals, and a clean stop.
 const base = new URL(url);
 const refused = await fetch(`${base.origin}/`).then((r) => r.status);
 check(refused === 403, `a request without the token is refused (${refused})`);
@@ -216,7 +220,7 @@ editor.child.kill('SIGINT');
 let ended = await editor.exited;
 check(ended.code === 0, `SIGINT stops the server cleanly (exit ${ended.code}, signal ${ended.signal})`);
 
-// ---- 2. The automatic set, one landmark fixed by one drag and one save.
+// ---- 3. The automatic set, one landmark fixed by one drag and one save.
 rmSync(savedPath);
 editor = startEditor();
 page = await openPage(await editor.url);
@@ -225,12 +229,8 @@ const before = await editorState(page);
 check(before.landmarks.length === truth.landmarks.length, `the automatic set is shown to start from (${before.landmarks.length} landmarks)`);
 const fix = before.landmarks.find((l) => l.name === 'l_knee_front') || before.landmarks[0];
 p = await showPoint(page, fix.position);
-await page.mouse.move(p.x, p.y);
-await page.mouse.down();
-for (let k = 1; k <= 4; ++k) await page.mouse.move(p.x - 3 * k, p.y);
-await page.mouse.up();
-await page.click('#save');
-await page.waitForFunction(() => window.rigcookEditor.saves > 0, { timeout: 20000 }).catch(() => {});
+await drag(page, [p.x, p.y], [p.x - 12, p.y], 4);
+await save(page);
 await page.screenshot({ path: path.join(out, '4-one-drag-fix.png') });
 const after = JSON.parse(readFileSync(savedPath, 'utf8'));
 const changed = after.landmarks.filter((l) => {

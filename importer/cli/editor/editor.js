@@ -177,13 +177,18 @@ class Viewer {
   project(point) {
     this.resize();
     this.camera.updateMatrixWorld();
+    const { x, y, inView } = this.screen(point);
+    // Shown when in view, not under another element, and the surface seen there.
+    const inside = inView && document.elementFromPoint(x, y) === this.canvas;
+    const seen = inside ? this.pick(x, y) : null;
+    return { x, y, visible: !!seen && seen.distanceTo(point) < 0.006 * this.height };
+  }
+  // Where a point is drawn (page pixels), and whether it is within the view.
+  screen(point) {
     const rect = this.canvas.getBoundingClientRect();
     const p = point.clone().project(this.camera);
     const x = rect.left + (p.x + 1) / 2 * rect.width, y = rect.top + (1 - p.y) / 2 * rect.height;
-    // Shown when in view, not under another element, and the surface seen there.
-    const inside = Math.abs(p.x) < 1 && Math.abs(p.y) < 1 && p.z < 1 && document.elementFromPoint(x, y) === this.canvas;
-    const seen = inside ? this.pick(x, y) : null;
-    return { x, y, visible: !!seen && seen.distanceTo(point) < 0.006 * this.height };
+    return { x, y, inView: Math.abs(p.x) < 1 && Math.abs(p.y) < 1 && p.z < 1 };
   }
   // The drawn radius of a marker at that point, in pixels.
   markerPixels(point) {
@@ -193,18 +198,28 @@ class Viewer {
   }
   showLandmarks(landmarks, highlight, selected) {
     this.markers.clear();
-    const radius = 0.007 * this.height;
+    // Every marker shares one of two spheres and one of three materials.
+    if (!this.markerLook) {
+      const radius = 0.007 * this.height;
+      this.markerLook = {
+        plain: new THREE.SphereGeometry(radius, 12, 8), large: new THREE.SphereGeometry(1.6 * radius, 12, 8),
+        placed: new THREE.MeshBasicMaterial({ color: 0xd03030 }), next: new THREE.MeshBasicMaterial({ color: 0xf0b400 }),
+        selected: new THREE.MeshBasicMaterial({ color: 0x1f6fd6 }),
+      };
+    }
+    const look = this.markerLook;
     for (const [name, position] of landmarks) {
-      const colour = name === selected ? 0x1f6fd6 : name === highlight ? 0xf0b400 : 0xd03030;
-      const size = name === highlight || name === selected ? 1.6 : 1;
-      const marker = new THREE.Mesh(new THREE.SphereGeometry(radius * size, 12, 8), new THREE.MeshBasicMaterial({ color: colour }));
+      const material = name === selected ? look.selected : name === highlight ? look.next : look.placed;
+      const marker = new THREE.Mesh(name === highlight || name === selected ? look.large : look.plain, material);
       marker.position.copy(position);
       marker.userData.name = name;
       this.markers.add(marker);
     }
   }
   showLoops(landmarks, loops) {
+    for (const line of this.paths.children) line.geometry.dispose();
     this.paths.clear();
+    this.lineMaterial = this.lineMaterial || new THREE.LineBasicMaterial({ color: 0x2060c0 });
     const lift = 0.002 * this.height;
     const normals = this.mesh.geometry.attributes.normal;
     const positions = this.graph.positions;
@@ -220,7 +235,7 @@ class Viewer {
         }
       }
       if (points.length > 1) {
-        this.paths.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(points), new THREE.LineBasicMaterial({ color: 0x2060c0 })));
+        this.paths.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(points), this.lineMaterial));
       }
     }
   }
@@ -247,6 +262,8 @@ if (state.other) {
 }
 document.getElementById('main-label').textContent = state.mesh.path;
 const otherLandmarks = new Map((state.other ? state.other.landmarks : []).map((l) => [l.name, vector(l.position)]));
+// The other character's loops never change: traced once.
+if (other) other.showLoops(otherLandmarks, state.other.cuts || []);
 
 // The edited state, and its history for undo.
 let landmarks = new Map(state.landmarks.map((l) => [l.name, vector(l.position)]));
@@ -278,7 +295,6 @@ function refresh() {
   main.showLoops(landmarks, drawing ? [...loops, drawing] : loops);
   if (other) {
     other.showLandmarks(otherLandmarks, selected || next, null);
-    other.showLoops(otherLandmarks, state.other.cuts || []);
   }
   const list = document.getElementById('names');
   list.replaceChildren();
@@ -319,10 +335,12 @@ function refresh() {
 function landmarkAt(x, y) {
   let best = null, bestDistance = Infinity;
   for (const [name, position] of landmarks) {
-    const p = main.project(position);
+    const p = main.screen(position);
     const d = Math.hypot(p.x - x, p.y - y);
-    if (d >= bestDistance || d > main.markerPixels(position) + 1 || !p.visible) continue;
-    if (d < bestDistance) { bestDistance = d; best = name; }
+    // The surface is ray-tested only for markers near enough.
+    if (d >= bestDistance || d > main.markerPixels(position) + 1 || !main.project(position).visible) continue;
+    bestDistance = d;
+    best = name;
   }
   return best;
 }
