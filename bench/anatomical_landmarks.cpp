@@ -1,7 +1,6 @@
 #include "anatomical_landmarks.h"
 
-#include <cmath>
-#include <limits>
+#include <algorithm>
 
 #include "bench_scene.h"
 
@@ -106,6 +105,21 @@ std::optional<clone::LandmarkSet> PlaceAnatomicalLandmarks(const Eigen::MatrixXd
     return std::nullopt;
   }
   return std::move(*set);
+}
+
+LandmarkErrors CompareLandmarks(const clone::LandmarkSet& placed, const clone::LandmarkSet& truth, double height) {
+  std::vector<double> distances;
+  LandmarkErrors errors;
+  for (const clone::Landmark& t : truth.landmarks) {
+    const int i = placed.IndexOf(t.name);
+    if (i < 0) continue;
+    const double d = 100 * (placed.landmarks[static_cast<size_t>(i)].position - t.position).norm() / height;
+    distances.push_back(d);
+    if (d > errors.max) errors.max = d, errors.worst = t.name;
+  }
+  std::sort(distances.begin(), distances.end());
+  if (!distances.empty()) errors.median = distances[distances.size() / 2];
+  return errors;
 }
 
 }  // namespace rigcook::bench

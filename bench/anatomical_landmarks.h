@@ -71,4 +71,13 @@ std::optional<clone::LandmarkSet> PlaceAnatomicalLandmarks(const Eigen::MatrixXd
                                                            const AnatomicalJoints& joints, const AnatomicalFrame& frame,
                                                            bool with_loop, const std::string& file, std::string* error);
 
+// How far placed landmarks lie from the truth's of the same names, % of the
+// height: the median, the largest and whose it is (names in only one set are
+// skipped).
+struct LandmarkErrors {
+  double median = 0, max = 0;
+  std::string worst;
+};
+LandmarkErrors CompareLandmarks(const clone::LandmarkSet& placed, const clone::LandmarkSet& truth, double height);
+
 }  // namespace rigcook::bench

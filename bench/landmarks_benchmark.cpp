@@ -42,38 +42,31 @@ namespace {
 
 namespace clone = rigcook::clone;
 
-struct Errors {
-  double median = 0, max = 0;
-  std::string worst;
-};
-
-Errors Compare(const clone::LandmarkSet& placed, const clone::LandmarkSet& truth, double height) {
-  std::vector<double> distances;
-  Errors errors;
-  for (const clone::Landmark& t : truth.landmarks) {
-    const int i = placed.IndexOf(t.name);
-    if (i < 0) continue;
-    const double d = 100 * (placed.landmarks[i].position - t.position).norm() / height;
-    distances.push_back(d);
-    if (d > errors.max) errors.max = d, errors.worst = t.name;
-  }
-  std::sort(distances.begin(), distances.end());
-  if (!distances.empty()) errors.median = distances[distances.size() / 2];
-  return errors;
-}
+using Errors = rigcook::bench::LandmarkErrors;
+constexpr auto Compare = rigcook::bench::CompareLandmarks;
 
 void PrintRow(const std::string& file, const char* what, const Errors& e) {
   std::printf("%-24s %-28s | median %6.2f  max %6.2f (%s)\n", file.c_str(), what, e.median, e.max, e.worst.c_str());
 }
 
-void PrintProportions(const std::string& file, const clone::HumanoidProportions& p) {
-  const std::pair<const char*, const clone::HumanoidProportions::Role*> roles[] = {
-      {"hips", &p.hips},         {"spine", &p.spine}, {"chest", &p.chest},         {"neck", &p.neck},
-      {"head", &p.head},         {"shoulder", &p.shoulder[0]}, {"elbow", &p.elbow[0]},   {"wrist", &p.wrist[0]},
-      {"upper_leg", &p.upper_leg[0]}, {"knee", &p.knee[0]},     {"ankle", &p.ankle[0]}};
+// Every role of a set of proportions, named: the trunk's and the left
+// side's, then the right side's.
+std::vector<std::pair<const char*, clone::HumanoidProportions::Role*>> Roles(clone::HumanoidProportions& p) {
+  return {{"hips", &p.hips},          {"spine", &p.spine},     {"chest", &p.chest},       {"neck", &p.neck},
+          {"head", &p.head},          {"shoulder", &p.shoulder[0]}, {"elbow", &p.elbow[0]}, {"wrist", &p.wrist[0]},
+          {"upper_leg", &p.upper_leg[0]}, {"knee", &p.knee[0]}, {"ankle", &p.ankle[0]},   {"shoulder", &p.shoulder[1]},
+          {"elbow", &p.elbow[1]},     {"wrist", &p.wrist[1]},  {"upper_leg", &p.upper_leg[1]}, {"knee", &p.knee[1]},
+          {"ankle", &p.ankle[1]}};
+}
+constexpr size_t kLeftRoles = 11;  // the trunk's and the left side's
+
+// The left side's proportions, as TypicalProportions() spells them.
+void PrintProportions(const std::string& file, clone::HumanoidProportions p) {
   std::printf("%s proportions (fraction, forward, outward, up):\n", file.c_str());
-  for (const auto& [name, role] : roles) {
-    std::printf("  p.%s = {%.3f, %.4f, %.4f, %.4f};\n", name, role->fraction, role->forward, role->outward, role->up);
+  const auto roles = Roles(p);
+  for (size_t r = 0; r < kLeftRoles; ++r) {
+    const clone::HumanoidProportions::Role& role = *roles[r].second;
+    std::printf("  p.%s = {%.3f, %.4f, %.4f, %.4f};\n", roles[r].first, role.fraction, role.forward, role.outward, role.up);
   }
 }
 
@@ -318,22 +311,17 @@ int main(int argc, char** argv) {
   RunProceduralPoses();
   if (!measured.empty()) {
     clone::HumanoidProportions mean = measured[0].own;
-    auto roles = [](clone::HumanoidProportions& p) {
-      return std::vector<clone::HumanoidProportions::Role*>{
-          &p.hips,        &p.spine,       &p.chest,    &p.neck,       &p.head,        &p.shoulder[0], &p.elbow[0],
-          &p.wrist[0],    &p.upper_leg[0], &p.knee[0], &p.ankle[0],   &p.shoulder[1], &p.elbow[1],    &p.wrist[1],
-          &p.upper_leg[1], &p.knee[1],    &p.ankle[1]};
-    };
-    std::vector<clone::HumanoidProportions::Role*> sum = roles(mean);
+    const auto sum = Roles(mean);
     for (size_t m = 1; m < measured.size(); ++m) {
       clone::HumanoidProportions other = measured[m].own;
-      std::vector<clone::HumanoidProportions::Role*> add = roles(other);
+      const auto add = Roles(other);
       for (size_t r = 0; r < sum.size(); ++r) {
-        sum[r]->fraction += add[r]->fraction, sum[r]->forward += add[r]->forward;
-        sum[r]->outward += add[r]->outward, sum[r]->up += add[r]->up;
+        clone::HumanoidProportions::Role& to = *sum[r].second;
+        const clone::HumanoidProportions::Role& from = *add[r].second;
+        to.fraction += from.fraction, to.forward += from.forward, to.outward += from.outward, to.up += from.up;
       }
     }
-    for (clone::HumanoidProportions::Role* r : sum) {
+    for (const auto& [name, r] : sum) {
       const double n = static_cast<double>(measured.size());
       r->fraction /= n, r->forward /= n, r->outward /= n, r->up /= n;
     }

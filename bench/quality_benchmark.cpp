@@ -115,6 +115,12 @@ struct ReferenceCharacter {
   rigcook::bench::JointRoles roles;
   rigcook::bench::AnatomicalFrame frame;
   rigcook::clone::LandmarkSet anatomical;  // PlaceAnatomicalLandmarks on its own mesh and joints, with the loop
+  // Its automatic landmarks (the "auto" layout), placed on first use.
+  mutable std::optional<rigcook::StatusOr<rigcook::clone::PlacedLandmarks>> automatic;
+  const rigcook::StatusOr<rigcook::clone::PlacedLandmarks>& Automatic() const {
+    if (!automatic) automatic = rigcook::clone::PlaceLandmarks(scene, 0, nullptr);
+    return *automatic;
+  }
 };
 
 // One target with its truth, to be cloned with every landmark layout.
@@ -611,8 +617,7 @@ std::optional<std::pair<rigcook::clone::LandmarkSet, rigcook::clone::LandmarkSet
   namespace clone = rigcook::clone;
   PlacementRow row;
   row.name = input.name;
-  const rigcook::StatusOr<int> skin = clone::ChooseSkin(input.reference->scene);
-  rigcook::StatusOr<clone::PlacedLandmarks> reference = clone::PlaceLandmarks(input.reference->scene, skin.ok() ? *skin : 0, nullptr);
+  const rigcook::StatusOr<clone::PlacedLandmarks>& reference = input.reference->Automatic();
   if (!reference.ok()) {
     std::fprintf(stderr, "quality: %s: auto: %s\n", input.name.c_str(), reference.status().message().c_str());
     return std::nullopt;
@@ -620,51 +625,24 @@ std::optional<std::pair<rigcook::clone::LandmarkSet, rigcook::clone::LandmarkSet
   const auto start = std::chrono::steady_clock::now();
   rigcook::StatusOr<clone::PlacedLandmarks> target = clone::PlaceLandmarks(input.target, -1, &reference->proportions);
   row.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  if (const char* dump = std::getenv("RIGCOOK_QUALITY_DUMP_TARGETS")) {
-    // The target as an OBJ, to try the placement on by hand.
-    const rigcook::Primitive& primitive = input.target.meshes[0].primitives[0];
-    std::ofstream obj(std::string(dump) + "/" + input.name + ".obj");
-    for (const auto& p : primitive.positions) obj << "v " << p[0] << " " << p[1] << " " << p[2] << "\n";
-    for (size_t t = 0; t < primitive.triangle_count(); ++t) {
-      obj << "f " << primitive.indices[3 * t] + 1 << " " << primitive.indices[3 * t + 1] + 1 << " " << primitive.indices[3 * t + 2] + 1 << "\n";
-    }
-  }
   if (!target.ok()) {
     row.refused = target.status().message();
     g_placement.push_back(row);
     std::fprintf(stderr, "quality: %s: auto: %s\n", input.name.c_str(), row.refused.c_str());
     return std::nullopt;
   }
-  auto compare = [&](const std::function<std::optional<Eigen::Vector3d>(const std::string&)>& truth, double* median,
-                     double* max, std::string* worst) {
-    std::vector<double> distances;
-    for (const clone::Landmark& landmark : target->landmarks.landmarks) {
-      const std::optional<Eigen::Vector3d> t = truth(landmark.name);
-      if (!t) continue;
-      const double d = 100 * (landmark.position - *t).norm() / input.truth.height;
-      distances.push_back(d);
-      if (d > *max) *max = d, *worst = landmark.name;
-    }
-    std::sort(distances.begin(), distances.end());
-    *median = distances.empty() ? 0 : distances[distances.size() / 2];
-  };
   if (const auto sparse = LayoutLandmarks("sparse", input)) {
-    compare([&](const std::string& name) -> std::optional<Eigen::Vector3d> {
-      const int i = sparse->second.IndexOf(name);
-      if (i < 0) return std::nullopt;
-      return sparse->second.landmarks[static_cast<size_t>(i)].position;
-    }, &row.median, &row.max, &row.worst);
+    const rigcook::bench::LandmarkErrors e = rigcook::bench::CompareLandmarks(target->landmarks, sparse->second, input.truth.height);
+    row.median = e.median, row.max = e.max, row.worst = e.worst;
   }
   if (input.map) {
-    row.image_max = 0;
-    compare([&](const std::string& name) -> std::optional<Eigen::Vector3d> {
-      const int i = reference->landmarks.IndexOf(name);
-      if (i < 0) return std::nullopt;
-      return input.map(reference->landmarks.landmarks[static_cast<size_t>(i)].position);
-    }, &row.image_median, &row.image_max, &row.image_worst);
+    clone::LandmarkSet images = reference->landmarks;
+    for (clone::Landmark& landmark : images.landmarks) landmark.position = input.map(landmark.position);
+    const rigcook::bench::LandmarkErrors e = rigcook::bench::CompareLandmarks(target->landmarks, images, input.truth.height);
+    row.image_median = e.median, row.image_max = e.max, row.image_worst = e.worst;
   }
   g_placement.push_back(row);
-  return std::make_pair(std::move(reference->landmarks), std::move(target->landmarks));
+  return std::make_pair(reference->landmarks, std::move(target->landmarks));
 }
 
 void PrintPlacement() {
@@ -688,11 +666,29 @@ void PrintPlacement() {
 
 // The reference's and the target's landmarks in a layout (LayoutNames());
 // nullopt, after printing why, when a landmark cannot be placed.
+std::optional<std::pair<rigcook::clone::LandmarkSet, rigcook::clone::LandmarkSet>> PlaceLayout(const std::string& layout,
+                                                                                                  const CaseInput& input);
+
 std::optional<std::pair<rigcook::clone::LandmarkSet, rigcook::clone::LandmarkSet>> LayoutLandmarks(
     const std::string& layout, const CaseInput& input) {
-  const ReferenceCharacter& reference = *input.reference;
-  if (layout == "given") return std::make_pair(reference.landmarks, input.landmarks);
+  if (layout == "given") return std::make_pair(input.reference->landmarks, input.landmarks);
   if (layout == "auto") return AutoLandmarks(input);
+  // Each case's anatomical layouts are placed once (the auto layout is
+  // scored against the sparse one).
+  static std::map<std::pair<std::string, std::string>,
+                  std::optional<std::pair<rigcook::clone::LandmarkSet, rigcook::clone::LandmarkSet>>>
+      placed;
+  const auto key = std::make_pair(layout, input.name);
+  auto found = placed.find(key);
+  if (found == placed.end()) found = placed.emplace(key, PlaceLayout(layout, input)).first;
+  return found->second;
+}
+
+// An anatomical layout ("sparse", "nocuts"): placed by the rules on the
+// target's true joints, as a person would by eye.
+std::optional<std::pair<rigcook::clone::LandmarkSet, rigcook::clone::LandmarkSet>> PlaceLayout(const std::string& layout,
+                                                                                                  const CaseInput& input) {
+  const ReferenceCharacter& reference = *input.reference;
   const rigcook::Primitive& shape = input.target.meshes[0].primitives[0];
   std::string error;
   // A posed target's landmarks are placed on its body before posing, then posed with it.
@@ -1668,8 +1664,7 @@ int main(int argc, char** argv) {
       // No landmarks given: placed on CesiumMan from its skeleton, on arnaud
       // (its rig stripped) from its shape with CesiumMan's proportions.
       if (std::find(layouts.begin(), layouts.end(), "auto") != layouts.end()) {
-        const rigcook::StatusOr<rigcook::clone::PlacedLandmarks> on_cesium =
-            rigcook::clone::PlaceLandmarks(cesium.scene, 0, nullptr);
+        const rigcook::StatusOr<rigcook::clone::PlacedLandmarks>& on_cesium = cesium.Automatic();
         const Scene arnaud_static = StaticScene("arnaud_static", PositionsOf(skinned), skinned.indices);
         const rigcook::StatusOr<rigcook::clone::PlacedLandmarks> on_arnaud =
             on_cesium.ok() ? rigcook::clone::PlaceLandmarks(arnaud_static, -1, &on_cesium->proportions)
