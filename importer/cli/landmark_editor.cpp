@@ -67,14 +67,23 @@ struct Character {
   std::string source_note;
 };
 
+// The character's surface for the page; with landmarks_out, also its
+// automatic landmarks (like: the scene and landmarks file they are placed
+// like, as rigcook landmarks --like), from the same shape analysis. Their
+// failure is the info's landmarks_error.
 Status ExportSurface(PluginRegistry& registry, const Scene& scene, const std::string& folder, const std::string& stem,
+                     const std::string& landmarks_out, const Scene* like, const std::string& like_landmarks,
                      Reporter& reporter, Character* character) {
   RIGCOOK_ASSIGN_OR_RETURN(LoadedPlugin * processor, registry.Processor("rig_clone"));
   const std::string surface = folder + "/" + stem + ".surface", info = folder + "/" + stem + ".json";
-  RIGCOOK_RETURN_IF_ERROR(CallProcess(*processor, {&scene},
-                                      {{"operation", "export_surface"}, {"surface_out", surface}, {"surface_info_out", info}},
-                                      reporter)
-                              .status());
+  Options options = {{"operation", "export_surface"}, {"surface_out", surface}, {"surface_info_out", info}};
+  std::vector<const Scene*> scenes = {&scene};
+  if (!landmarks_out.empty()) {
+    options["landmarks_out"] = landmarks_out;
+    if (!like_landmarks.empty()) options["like_landmarks"] = like_landmarks;
+    if (like != nullptr) scenes.push_back(like);
+  }
+  RIGCOOK_RETURN_IF_ERROR(CallProcess(*processor, scenes, options, reporter).status());
   RIGCOOK_ASSIGN_OR_RETURN(character->surface, ReadFileBytes(surface));
   RIGCOOK_ASSIGN_OR_RETURN(const std::vector<uint8_t> text, ReadFileBytes(info));
   character->info = json::parse(text.begin(), text.end());
@@ -229,26 +238,24 @@ int RunLandmarkEditor(PluginRegistry& registry, const EditorOptions& options, Re
   }
   // The mesh and its landmarks: the file beside it, else placed automatically.
   Character mesh;
-  Status status = ExportSurface(registry, *mesh_scene, folder, "mesh", reporter, &mesh);
-  if (!status.ok()) return fail(status);
   const std::string save_path = DefaultLandmarksPath(options.mesh);
+  const bool saved_before = fs::exists(save_path, code);
+  const std::string automatic = saved_before ? std::string() : folder + "/automatic.landmarks.json";
+  Status status = ExportSurface(registry, *mesh_scene, folder, "mesh", automatic, other_scene ? &*other_scene : nullptr,
+                                like->landmarks, reporter, &mesh);
+  if (!status.ok()) return fail(status);
   std::string error;
-  if (fs::exists(save_path, code)) {
+  if (saved_before) {
     std::optional<json> file = ReadLandmarksJson(save_path, &error);
     if (!file) return fail(InvalidInput(save_path, "landmarks", error));
     mesh.landmarks = *file;
     mesh.source_note = "landmarks from " + save_path;
+  } else if (!mesh.info.contains("landmarks_error")) {
+    std::optional<json> file = ReadLandmarksJson(automatic, &error);
+    if (file) mesh.landmarks = *file;
+    mesh.source_note = "automatic landmarks: check them, drag any that is off, then save";
   } else {
-    const std::string automatic = folder + "/automatic.landmarks.json";
-    const Status placed = PlaceLandmarksOn(registry, *mesh_scene, other_scene ? &*other_scene : nullptr, like->landmarks,
-                                           automatic, reporter);
-    if (placed.ok()) {
-      std::optional<json> file = ReadLandmarksJson(automatic, &error);
-      if (file) mesh.landmarks = *file;
-      mesh.source_note = "automatic landmarks: check them, drag any that is off, then save";
-    } else {
-      mesh.source_note = "no automatic landmarks (" + placed.message() + "): click to place them";
-    }
+    mesh.source_note = "no automatic landmarks (" + mesh.info["landmarks_error"].get<std::string>() + "): click to place them";
   }
   // The other character and its landmarks: --like's file, the file beside
   // its asset, else placed automatically.
@@ -256,12 +263,10 @@ int RunLandmarkEditor(PluginRegistry& registry, const EditorOptions& options, Re
   std::string other_landmarks = like->landmarks;
   if (other_scene) {
     other.emplace();
-    status = ExportSurface(registry, *other_scene, folder, "other", reporter, &*other);
+    const std::string other_automatic = other_landmarks.empty() ? folder + "/other.landmarks.json" : std::string();
+    status = ExportSurface(registry, *other_scene, folder, "other", other_automatic, nullptr, "", reporter, &*other);
     if (!status.ok()) return fail(status);
-    if (other_landmarks.empty()) {
-      const std::string automatic = folder + "/other.landmarks.json";
-      if (PlaceLandmarksOn(registry, *other_scene, nullptr, "", automatic, reporter).ok()) other_landmarks = automatic;
-    }
+    if (!other_automatic.empty() && !other->info.contains("landmarks_error")) other_landmarks = other_automatic;
   }
   json names = json::array();
   if (!other_landmarks.empty()) {

@@ -30,6 +30,10 @@
 //                     frame (up, forward, left), rigged, the standard
 //                     landmark names, and why the shape analysis failed
 //                     (analysis_error) when it did
+//   landmarks_out     (optional) the landmarks place_landmarks would write,
+//                     from the same analysis, with its second scene and
+//                     like_landmarks; why they could not be placed is the
+//                     info's landmarks_error (the surface is written anyway)
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -132,19 +136,17 @@ nlohmann::json LandmarksReport(const rigcook::clone::LandmarkSet& set, bool plac
   return {{"placed_automatically", placed}, {"landmarks", list}, {"cuts", set.cuts}};
 }
 
-// operation=place_landmarks (see the file comment).
-StatusOr<Scene> PlaceLandmarksOperation(const std::vector<Scene>& inputs, const rigcook::plugin::Options& options) {
+std::string OptionOf(const rigcook::plugin::Options& options, const char* key) {
+  const auto found = options.find(key);
+  return found == options.end() ? std::string() : found->second;
+}
+
+// The landmarks place_landmarks writes for inputs[0] (see the file comment);
+// placed gets its placement (frame, height, surface).
+StatusOr<rigcook::clone::LandmarkSet> LandmarksLike(const std::vector<Scene>& inputs, const std::string& like_path,
+                                                   rigcook::clone::PlacedLandmarks* placed) {
   namespace clone = rigcook::clone;
-  auto option = [&](const char* key) {
-    const auto found = options.find(key);
-    return found == options.end() ? std::string() : found->second;
-  };
-  const std::string out = option("landmarks_out");
-  if (inputs.empty() || inputs.size() > 2 || out.empty()) {
-    return rigcook::InvalidArgument("rig_clone place_landmarks takes one or two scenes and landmarks_out");
-  }
   const Scene& scene = inputs[0];
-  const std::string like_path = option("like_landmarks");
   std::optional<clone::LandmarkSet> like;
   if (!like_path.empty()) {
     RIGCOOK_ASSIGN_OR_RETURN(like, clone::ReadLandmarks(like_path));
@@ -156,33 +158,49 @@ StatusOr<Scene> PlaceLandmarksOperation(const std::vector<Scene>& inputs, const 
   if (inputs.size() == 2 && (other_skin >= 0 || like)) {
     RIGCOOK_ASSIGN_OR_RETURN(other, clone::PlaceLandmarks(inputs[1], other_skin, nullptr));
   }
-  const int skin = SkinOf(scene);
   const clone::HumanoidProportions* proportions = other && other_skin >= 0 ? &other->proportions : nullptr;
-  RIGCOOK_ASSIGN_OR_RETURN(clone::PlacedLandmarks placed, clone::PlaceLandmarks(scene, skin, proportions));
-  clone::LandmarkSet result = placed.landmarks;
-  if (like && inputs.size() == 1) {
-    // A layout of standard names: those of them, and the file's loops.
-    result.landmarks.clear();
-    for (const clone::Landmark& landmark : like->landmarks) {
-      const int i = placed.landmarks.IndexOf(landmark.name);
-      if (i < 0) return rigcook::InvalidInput(like_path, "landmark " + landmark.name, "is not a standard landmark");
-      result.landmarks.push_back(placed.landmarks.landmarks[i]);
-    }
-    result.cuts = like->cuts;
-  } else if (like) {
-    RIGCOOK_ASSIGN_OR_RETURN(result, clone::TransferLandmarks(*like, other->landmarks, placed, scene.source.path));
+  RIGCOOK_ASSIGN_OR_RETURN(*placed, clone::PlaceLandmarks(scene, SkinOf(scene), proportions));
+  if (!like) return placed->landmarks;
+  if (inputs.size() == 2) return clone::TransferLandmarks(*like, other->landmarks, *placed, scene.source.path);
+  // A layout of standard names: those of them, and the file's loops.
+  clone::LandmarkSet result;
+  result.file = placed->landmarks.file;
+  for (const clone::Landmark& landmark : like->landmarks) {
+    const int i = placed->landmarks.IndexOf(landmark.name);
+    if (i < 0) return rigcook::InvalidInput(like_path, "landmark " + landmark.name, "is not a standard landmark");
+    result.landmarks.push_back(placed->landmarks.landmarks[i]);
   }
-  const std::string text = clone::LandmarksJson(result);
-  RIGCOOK_RETURN_IF_ERROR(rigcook::WriteFileBytes(out, text.data(), text.size()));
-  return scene;
+  result.cuts = like->cuts;
+  return result;
+}
+
+rigcook::Status WriteLandmarks(const rigcook::clone::LandmarkSet& landmarks, const std::string& path) {
+  const std::string text = rigcook::clone::LandmarksJson(landmarks);
+  return rigcook::WriteFileBytes(path, text.data(), text.size());
+}
+
+// operation=place_landmarks (see the file comment).
+StatusOr<Scene> PlaceLandmarksOperation(const std::vector<Scene>& inputs, const rigcook::plugin::Options& options) {
+  const std::string out = OptionOf(options, "landmarks_out");
+  if (inputs.empty() || inputs.size() > 2 || out.empty()) {
+    return rigcook::InvalidArgument("rig_clone place_landmarks takes one or two scenes and landmarks_out");
+  }
+  rigcook::clone::PlacedLandmarks placed;
+  RIGCOOK_ASSIGN_OR_RETURN(const rigcook::clone::LandmarkSet result,
+                           LandmarksLike(inputs, OptionOf(options, "like_landmarks"), &placed));
+  RIGCOOK_RETURN_IF_ERROR(WriteLandmarks(result, out));
+  return inputs[0];
 }
 
 // operation=export_surface (see the file comment).
 StatusOr<Scene> ExportSurfaceOperation(const std::vector<Scene>& inputs, const rigcook::plugin::Options& options) {
   namespace clone = rigcook::clone;
   const auto surface_out = options.find("surface_out"), info_out = options.find("surface_info_out");
-  if (inputs.size() != 1 || surface_out == options.end() || info_out == options.end()) {
-    return rigcook::InvalidArgument("rig_clone export_surface takes one scene, surface_out and surface_info_out");
+  const std::string landmarks_out = OptionOf(options, "landmarks_out");
+  if (inputs.empty() || inputs.size() > (landmarks_out.empty() ? 1u : 2u) || surface_out == options.end() ||
+      info_out == options.end()) {
+    return rigcook::InvalidArgument(
+        "rig_clone export_surface takes one scene (two with landmarks_out), surface_out and surface_info_out");
   }
   const Scene& scene = inputs[0];
   const int skin = SkinOf(scene);
@@ -207,14 +225,30 @@ StatusOr<Scene> ExportSurfaceOperation(const std::vector<Scene>& inputs, const r
   nlohmann::json info = {{"vertex_count", V.rows()}, {"triangle_count", F.rows()}, {"rigged", skin >= 0},
                          {"standard_names", clone::StandardLandmarkNames()}};
   auto array = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
-  StatusOr<clone::HumanoidShape> shape = clone::AnalyzeHumanoid(V, F, scene.source.path);
   clone::BodyFrame frame;
   double height = V.rows() > 0 ? (V.colwise().maxCoeff() - V.colwise().minCoeff())(1) : 1.0;
-  if (shape.ok()) {
-    frame = shape->frame;
-    height = shape->height;
-  } else {
-    info["analysis_error"] = shape.status().message();
+  // The landmarks, when asked for, from the same analysis as the frame.
+  bool analysed = false;
+  if (!landmarks_out.empty()) {
+    clone::PlacedLandmarks placed;
+    StatusOr<clone::LandmarkSet> landmarks = LandmarksLike(inputs, OptionOf(options, "like_landmarks"), &placed);
+    if (landmarks.ok()) {
+      RIGCOOK_RETURN_IF_ERROR(WriteLandmarks(*landmarks, landmarks_out));
+      frame = placed.frame;
+      height = placed.height;
+      analysed = true;
+    } else {
+      info["landmarks_error"] = landmarks.status().message();
+    }
+  }
+  if (!analysed) {
+    StatusOr<clone::HumanoidShape> shape = clone::AnalyzeHumanoid(V, F, scene.source.path);
+    if (shape.ok()) {
+      frame = shape->frame;
+      height = shape->height;
+    } else {
+      info["analysis_error"] = shape.status().message();
+    }
   }
   info["height"] = height > 0 ? height : 1.0;
   info["frame"] = {{"up", array(frame.up)}, {"forward", array(frame.forward)}, {"left", array(frame.left)}};
@@ -238,10 +272,7 @@ StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::O
   if (inputs.size() != 2) {
     return rigcook::InvalidArgument("rig_clone takes two scenes: the reference, then the target");
   }
-  auto option = [&](const char* key) {
-    const auto found = options.find(key);
-    return found == options.end() ? std::string() : found->second;
-  };
+  auto option = [&](const char* key) { return OptionOf(options, key); };
   RIGCOOK_ASSIGN_OR_RETURN(CloneLandmarks landmarks, ResolveLandmarks(inputs[0], inputs[1], option("reference_landmarks"),
                                                                        option("target_landmarks")));
   rigcook::clone::LandmarkSet& reference_landmarks = landmarks.reference;
