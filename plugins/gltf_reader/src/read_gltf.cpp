@@ -84,6 +84,9 @@ StatusOr<Json> ParseJson(const uint8_t* data, size_t size, const std::string& fi
   } catch (const Json::parse_error& error) {
     return InvalidInput(file, "JSON", "syntax error at byte " + std::to_string(error.byte) + ": " +
                                           error.what());
+  } catch (const Json::exception& error) {
+    // A number too large for a double (1e999) is an out_of_range, not a parse_error.
+    return InvalidInput(file, "JSON", std::string("unreadable: ") + error.what());
   }
 }
 

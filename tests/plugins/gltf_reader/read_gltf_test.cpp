@@ -334,6 +334,21 @@ TEST(ReadGltf, RefusesAChildWithTwoParents) {
   EXPECT_NE(scene.status().message().find("child of both"), std::string::npos);
 }
 
+// A number no double holds is refused like any other unreadable JSON (the
+// fuzzer found it thrown out of the reader).
+TEST(ReadGltf, RefusesANumberTooLargeForADouble) {
+  std::string text = testing::SingleTriangleGltf().dump();
+  text.insert(text.size() - 1, ",\"extras\":1e999");
+  const std::string path = ScratchPath("too_large.gltf");
+  WriteFileBytes(path, text);
+  Warnings warnings;
+  rc_host host_abi = warnings.host();
+  plugin::Host host(&host_abi);
+  StatusOr<Scene> scene = ReadGltf(path, {}, host);
+  ASSERT_FALSE(scene.ok());
+  EXPECT_NE(scene.status().message().find("JSON"), std::string::npos) << scene.status().message();
+}
+
 TEST(ReadGltf, ReadsItsOwnDracoOutput) {
   RIGCOOK_REQUIRE_SHARED_ASSET(input, "khronos/cesium_man.gltf");
   const std::string output = ScratchPath("cesium.glb");
