@@ -9,6 +9,7 @@
 #include "read_gltf.h"
 #include "rigcook/plugin_abi.h"
 #include "support/gltf_builder.h"
+#include "support/recording_host.h"
 #include "support/test_support.h"
 #include "uri_policy.h"
 
@@ -21,33 +22,12 @@ using testing::ScratchPath;
 using testing::WriteFileBytes;
 
 // Records the warnings a read produces.
-struct Warnings {
-  std::vector<std::string> messages;
-  rc_host host() {
-    rc_host out = {};
-    out.abi_version = RIGCOOK_PLUGIN_ABI_VERSION;
-    out.context = this;
-    out.report = [](void* context, int32_t severity, const char*, const char* object, const char* message) {
-      if (severity == RC_SEVERITY_WARNING) {
-        static_cast<Warnings*>(context)->messages.push_back(std::string(object) + ": " + message);
-      }
-    };
-    return out;
-  }
-  bool Contains(const std::string& fragment) const {
-    for (const std::string& message : messages) {
-      if (message.find(fragment) != std::string::npos) return true;
-    }
-    return false;
-  }
-};
+using Warnings = testing::RecordingHost;
 
 StatusOr<Scene> Read(const json& document, Warnings* warnings, const std::string& name = "test.gltf") {
   const std::string path = ScratchPath(name);
   WriteFileBytes(path, document.dump());
-  rc_host host_abi = warnings->host();
-  plugin::Host host(&host_abi);
-  return ReadGltf(path, {}, host);
+  return ReadGltf(path, {}, warnings->host());
 }
 
 // Appends raw bytes as a new buffer (data URI) and returns its index.
@@ -102,7 +82,7 @@ TEST(ReadGltf, ReadsATriangleAndComputesMissingNormals) {
   EXPECT_EQ(primitive.vertex_count(), 3u);
   ASSERT_EQ(primitive.normals.size(), 3u);
   EXPECT_NEAR(primitive.normals[0][2], 1.0f, 1e-6f);
-  EXPECT_TRUE(warnings.Contains("no normals"));
+  EXPECT_TRUE(warnings.Warned("no normals"));
   EXPECT_EQ(scene->source.format, "glTF");
   EXPECT_FALSE(scene->source.draco_compressed);
 }
@@ -116,7 +96,7 @@ TEST(ReadGltf, NormalizesWeightsAndWarns) {
   const Primitive& primitive = scene->meshes[0].primitives[0];
   EXPECT_NEAR(primitive.weights[0][0], 0.5f, 1e-6f);
   EXPECT_NEAR(primitive.weights[1][0], 1.0f, 1e-6f);
-  EXPECT_TRUE(warnings.Contains("2 vertices had weights that did not sum to 1"));
+  EXPECT_TRUE(warnings.Warned("2 vertices had weights that did not sum to 1"));
   EXPECT_EQ(scene->nodes[2].skin, 0);
   EXPECT_EQ(scene->skins[0].inverse_bind_matrices[1][13], -1.0f);
 }
@@ -149,7 +129,7 @@ TEST(ReadGltf, KeepsTheFourLargestOfEightInfluences) {
   float sum = 0;
   for (float w : primitive.weights[0]) sum += w;
   EXPECT_NEAR(sum, 1.0f, 1e-6f);
-  EXPECT_TRUE(warnings.Contains("more than 4 influences"));
+  EXPECT_TRUE(warnings.Warned("more than 4 influences"));
 }
 
 TEST(ReadGltf, RefusesAJointOutsideTheSkin) {
@@ -223,7 +203,7 @@ TEST(ReadGltf, KeepsNodeTransformsExactlyAndNormalizesBadQuaternions) {
   ASSERT_TRUE(scene.ok()) << scene.status().message();
   EXPECT_EQ(scene->nodes[0].scale, (Float3{1, 2.5f, 0.5f}));
   EXPECT_EQ(scene->nodes[0].rotation, (Float4{0, 0, 0, 1}));
-  EXPECT_TRUE(warnings.Contains("not unit length"));
+  EXPECT_TRUE(warnings.Warned("not unit length"));
 }
 
 TEST(ReadGltf, ReadsExternalBuffersInsideTheAssetFolder) {
@@ -253,8 +233,7 @@ TEST(ReadGltf, ReadsExternalBuffersInsideTheAssetFolder) {
   const std::string path = folder + "/external.gltf";
   WriteFileBytes(path, document.dump());
   Warnings warnings;
-  rc_host host_abi = warnings.host();
-  plugin::Host host(&host_abi);
+  plugin::Host& host = warnings.host();
   StatusOr<Scene> scene = ReadGltf(path, {}, host);
   ASSERT_TRUE(scene.ok()) << scene.status().message();
   EXPECT_EQ(scene->meshes[0].primitives[0].positions[1], (Float3{1, 0, 0}));
@@ -342,8 +321,7 @@ TEST(ReadGltf, RefusesANumberTooLargeForADouble) {
   const std::string path = ScratchPath("too_large.gltf");
   WriteFileBytes(path, text);
   Warnings warnings;
-  rc_host host_abi = warnings.host();
-  plugin::Host host(&host_abi);
+  plugin::Host& host = warnings.host();
   StatusOr<Scene> scene = ReadGltf(path, {}, host);
   ASSERT_FALSE(scene.ok());
   EXPECT_NE(scene.status().message().find("JSON"), std::string::npos) << scene.status().message();
@@ -356,14 +334,13 @@ TEST(ReadGltf, ReadsItsOwnDracoOutput) {
       testing::RunCli("-q convert " + testing::ShellQuote(input) + " " + testing::ShellQuote(output));
   ASSERT_EQ(result.exit_code, 0) << result.standard_error;
   Warnings warnings;
-  rc_host host_abi = warnings.host();
-  plugin::Host host(&host_abi);
+  plugin::Host& host = warnings.host();
   StatusOr<Scene> scene = ReadGltf(output, {}, host);
   ASSERT_TRUE(scene.ok()) << scene.status().message();
   EXPECT_TRUE(scene->source.draco_compressed);
   EXPECT_EQ(scene->source.format, "GLB");
   EXPECT_EQ(scene->meshes[0].primitives[0].triangle_count(), 4672u);
-  EXPECT_TRUE(warnings.messages.empty()) << warnings.messages.front();
+  EXPECT_EQ(warnings.warning_count(), 0u) << warnings.warnings().front();
 }
 
 TEST(UriPolicy, AllowsPlainRelativePathsOnly) {

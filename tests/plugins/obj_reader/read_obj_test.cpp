@@ -13,54 +13,13 @@
 
 #include "rigcook/plugin_abi.h"
 #include "rigcook/scene.h"
+#include "support/recording_host.h"
 #include "support/test_support.h"
 
 namespace rigcook::obj {
 namespace {
 
-struct Report {
-  int32_t severity = 0;
-  std::string file;
-  std::string object;
-  std::string message;
-};
-
-// A host whose report callback records every report.
-class RecordingHost {
- public:
-  RecordingHost() : abi_{RIGCOOK_PLUGIN_ABI_VERSION, this, &RecordingHost::Record}, host_(&abi_) {}
-  RecordingHost(const RecordingHost&) = delete;
-  RecordingHost& operator=(const RecordingHost&) = delete;
-
-  plugin::Host& host() { return host_; }
-
-  // The messages of the warnings about `object`.
-  std::vector<std::string> WarningsAbout(const std::string& object) const {
-    std::vector<std::string> messages;
-    for (const Report& report : reports_) {
-      if (report.severity == RC_SEVERITY_WARNING && report.object == object) {
-        messages.push_back(report.message);
-      }
-    }
-    return messages;
-  }
-  size_t warning_count() const {
-    size_t count = 0;
-    for (const Report& report : reports_) count += report.severity == RC_SEVERITY_WARNING;
-    return count;
-  }
-
- private:
-  static void Record(void* context, int32_t severity, const char* file, const char* object,
-                     const char* message) {
-    static_cast<RecordingHost*>(context)->reports_.push_back(
-        {severity, file ? file : "", object ? object : "", message ? message : ""});
-  }
-
-  rc_host abi_;
-  plugin::Host host_;
-  std::vector<Report> reports_;
-};
+using testing::RecordingHost;
 
 // Writes text to a scratch file named file_name and reads it.
 StatusOr<Scene> ReadText(const std::string& file_name, const std::string& text, plugin::Host& host,

@@ -17,6 +17,7 @@
 #include "rigcook/pipeline.h"
 #include "rigcook/procedural/humanoid.h"
 #include "support/humanoid_files.h"
+#include "support/recording_host.h"
 #include "support/test_support.h"
 
 namespace rigcook::clone {
@@ -612,22 +613,6 @@ TEST(CloneRig, ACharacterInOverlappingPiecesIsClonedOnOneEnvelope) {
   ASSERT_TRUE(WriteSceneAtomically(loaded.registry, *from_pieces, output, {}, loaded.reporter).ok());
 }
 
-
-// A host that keeps the warnings it is given (not copyable: host points at abi).
-struct RecordingHost {
-  RecordingHost() = default;
-  RecordingHost(const RecordingHost&) = delete;
-  RecordingHost& operator=(const RecordingHost&) = delete;
-  std::vector<std::string> warnings;
-  rc_host abi = {RIGCOOK_PLUGIN_ABI_VERSION, this,
-                 [](void* context, int32_t severity, const char*, const char* object, const char* message) {
-                   if (severity == RC_SEVERITY_WARNING) {
-                     static_cast<RecordingHost*>(context)->warnings.push_back(std::string(object ? object : "") + ": " + message);
-                   }
-                 }};
-  plugin::Host host{&abi};
-};
-
 // SPEC.md's 6-anchor loop with the other silhouette landmarks left off it: the
 // ones the cut passes (shoulder tops, hip sides, outer ankles...) become
 // anchors of the loop, in order, instead of being dropped from the alignment,
@@ -643,13 +628,13 @@ TEST(CloneRig, LandmarksNextToASparseLoopBecomeItsAnchors) {
   for (const bool resolve : {false, true}) {
     CloneOptions options;
     options.correspondence.resolve_loop_landmarks = resolve;
-    RecordingHost host;
+    testing::RecordingHost host;
     json report;
-    StatusOr<Scene> cloned = CloneRig(reference, target, heavy.reference_landmarks, heavy.target_landmarks, options, host.host, &report);
+    StatusOr<Scene> cloned = CloneRig(reference, target, heavy.reference_landmarks, heavy.target_landmarks, options, host.host(), &report);
     ASSERT_TRUE(cloned.ok()) << cloned.status().message();
     const std::vector<std::string> loop = report["cut_loops"][0].get<std::vector<std::string>>();
     size_t dropped = 0;
-    for (const std::string& warning : host.warnings) dropped += warning.find("not used for alignment") != std::string::npos;
+    for (const std::string& warning : host.warnings()) dropped += warning.find("not used for alignment") != std::string::npos;
     if (!resolve) {
       EXPECT_EQ(loop, sparse_loop);
       EXPECT_GT(dropped, 0u) << "without resolution, landmarks next to the loop are dropped";
