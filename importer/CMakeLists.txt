@@ -41,8 +41,10 @@ add_custom_command(OUTPUT "${RIGCOOK_EDITOR_PAGE}"
 # package scripts/setup.sh installs to editor/three beside the executable.
 set(RIGCOOK_THREEJS_DIR "${PROJECT_SOURCE_DIR}/tools/threejs/node_modules/three" CACHE PATH
     "three.js's npm package, for the landmark editor")
-foreach(file build/three.module.js build/three.core.js examples/jsm/controls/OrbitControls.js
-             examples/jsm/loaders/GLTFLoader.js examples/jsm/utils/BufferGeometryUtils.js)
+# (The executable serves the same list: RIGCOOK_THREEJS_FILES below.)
+set(RIGCOOK_THREEJS_FILES build/three.module.js build/three.core.js examples/jsm/controls/OrbitControls.js
+    examples/jsm/loaders/GLTFLoader.js examples/jsm/utils/BufferGeometryUtils.js)
+foreach(file IN LISTS RIGCOOK_THREEJS_FILES)
   if(EXISTS "${RIGCOOK_THREEJS_DIR}/${file}")
     configure_file("${RIGCOOK_THREEJS_DIR}/${file}" "${RIGCOOK_OUTPUT_DIR}/editor/three/${file}" COPYONLY)
   else()
@@ -59,7 +61,9 @@ target_include_directories(rigcook PRIVATE cli "${CMAKE_CURRENT_BINARY_DIR}/gene
 # the landmark editor serves its page with cpp-httplib.
 target_link_libraries(rigcook PRIVATE rigcook_importer rigcook_runtime rigcook_runtime_gl CLI11::CLI11 nlohmann_json::nlohmann_json
   PkgConfig::CPP_HTTPLIB)
-target_compile_definitions(rigcook PRIVATE RIGCOOK_VERSION="${PROJECT_VERSION}")
+list(JOIN RIGCOOK_THREEJS_FILES "," RIGCOOK_THREEJS_FILE_LIST)
+target_compile_definitions(rigcook PRIVATE RIGCOOK_VERSION="${PROJECT_VERSION}"
+                                           RIGCOOK_THREEJS_FILES="${RIGCOOK_THREEJS_FILE_LIST}")
 rigcook_set_warnings(rigcook)
 
 # The engine import hook: librigcook.so, a plain C API (include/rigcook/rigcook.h).

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include <httplib.h>
@@ -31,16 +32,21 @@ constexpr size_t kMaxBodyBytes = 16u << 20;
 constexpr size_t kMaxLandmarkCount = 10000;
 constexpr size_t kMaxNameLength = 256;
 
-// three.js's files the page loads, by URL below the token, and their place
-// under the three.js folder (its npm package layout).
+// three.js's files the page loads (the build copies the same list,
+// RIGCOOK_THREEJS_FILES), by URL below the token, and their place under the
+// three.js folder (its npm package layout). The URLs follow three.js's own
+// import map: build/X is three/X, examples/jsm/X is three/addons/X.
 const std::map<std::string, std::string>& ThreeFiles() {
-  static const std::map<std::string, std::string> files = {
-      {"three/three.module.js", "build/three.module.js"},
-      {"three/three.core.js", "build/three.core.js"},
-      {"three/addons/controls/OrbitControls.js", "examples/jsm/controls/OrbitControls.js"},
-      {"three/addons/loaders/GLTFLoader.js", "examples/jsm/loaders/GLTFLoader.js"},
-      {"three/addons/utils/BufferGeometryUtils.js", "examples/jsm/utils/BufferGeometryUtils.js"},
-  };
+  static const std::map<std::string, std::string> files = [] {
+    std::map<std::string, std::string> map;
+    std::stringstream list(RIGCOOK_THREEJS_FILES);
+    for (std::string file; std::getline(list, file, ',');) {
+      const std::string build = "build/", addons = "examples/jsm/";
+      if (file.rfind(build, 0) == 0) map["three/" + file.substr(build.size())] = file;
+      if (file.rfind(addons, 0) == 0) map["three/addons/" + file.substr(addons.size())] = file;
+    }
+    return map;
+  }();
   return files;
 }
 
