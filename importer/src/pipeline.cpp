@@ -1,5 +1,6 @@
 #include "rigcook/pipeline.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -169,12 +170,22 @@ std::string AssetBesideLandmarks(PluginRegistry& registry, const std::string& la
   const std::string suffix = ".landmarks.json";
   if (landmarks.size() <= suffix.size() || !EndsWith(landmarks, suffix)) return std::string();
   const std::string stem = landmarks.substr(0, landmarks.size() - suffix.size());
-  // Every extension a reader plugin declares, in the registry's order.
+  // Every extension a reader plugin declares: the common ones first, in this
+  // order (a hero.glb beside a hero.fbx is the one meant), then the others in
+  // the registry's order.
+  std::vector<std::string> extensions = {".glb", ".gltf", ".obj", ".fbx", ".dae", ".x", ".blend"};
+  std::vector<std::string> declared;
   for (const PluginManifest& plugin : registry.plugins()) {
-    if ((plugin.kinds & RC_KIND_READER) == 0) continue;
-    for (const std::string& extension : plugin.extensions) {
-      std::error_code error;
-      if (std::filesystem::exists(stem + extension, error)) return stem + extension;
+    if ((plugin.kinds & RC_KIND_READER) != 0) declared.insert(declared.end(), plugin.extensions.begin(), plugin.extensions.end());
+  }
+  for (const std::string& extension : declared) {
+    if (std::find(extensions.begin(), extensions.end(), extension) == extensions.end()) extensions.push_back(extension);
+  }
+  for (const std::string& extension : extensions) {
+    std::error_code error;
+    if (std::find(declared.begin(), declared.end(), extension) != declared.end() &&
+        std::filesystem::exists(stem + extension, error)) {
+      return stem + extension;
     }
   }
   return std::string();

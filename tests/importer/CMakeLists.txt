@@ -23,7 +23,7 @@ target_compile_definitions(cli_test PRIVATE RIGCOOK_TEST_PLUGIN_DIR="${RIGCOOK_T
 add_dependencies(cli_test rigcook_test_wrong_abi_plugin)
 
 rigcook_add_test(NAME landmarks_cli_test SOURCES landmarks_cli_test.cpp
-  LIBRARIES rigcook_procedural nlohmann_json::nlohmann_json)
+  LIBRARIES rigcook_importer rigcook_procedural nlohmann_json::nlohmann_json)
 
 rigcook_add_test(NAME cook_test SOURCES cook_test.cpp
   LIBRARIES rigcook_importer rigcook_procedural nlohmann_json::nlohmann_json)

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rigcook/pipeline.h"
+#include "rigcook/plugin_host.h"
 #include "rigcook/procedural/humanoid.h"
 #include "support/humanoid_files.h"
 #include "support/test_support.h"
@@ -46,7 +48,7 @@ std::set<std::string> Names(const json& landmarks) {
 
 TEST(LandmarksCli, PlacesTheStandardLayoutOnAStaticAndARiggedMesh) {
   const std::string folder = Characters("landmarks_cli_place");
-  for (const std::string& mesh : {"child.obj", "reference.gltf"}) {
+  for (const std::string mesh : {"child.obj", "reference.gltf"}) {
     const std::string out = folder + "/" + mesh + ".landmarks.json";
     const CommandResult placed = RunCli("landmarks " + ShellQuote(folder + "/" + mesh) + " --out " + ShellQuote(out));
     ASSERT_EQ(placed.exit_code, 0) << placed.standard_error;
@@ -119,6 +121,26 @@ TEST(LandmarksCli, AZeroTouchCloneListsTheLandmarksItPlaced) {
   // No landmarks file was written beside the inputs.
   EXPECT_FALSE(FileExists(folder + "/heavy.landmarks.json"));
   EXPECT_FALSE(FileExists(folder + "/reference.landmarks.json"));
+}
+
+// The asset a landmarks file goes with: any format a reader plugin declares
+// (hero.3ds through Assimp), glTF before FBX when both lie there.
+TEST(LandmarksCli, TheAssetBesideALandmarksFileIsAnyReadersFormat) {
+  PluginRegistry registry = PluginRegistry::Discover({PluginDirectory()});
+  const std::string folder = OutputPath("asset_beside");
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  const std::string landmarks = folder + "/hero.landmarks.json";
+  WriteFileBytes(landmarks, "{}");
+  EXPECT_EQ(AssetBesideLandmarks(registry, landmarks), "");
+  WriteFileBytes(folder + "/hero.3ds", "");
+  EXPECT_EQ(AssetBesideLandmarks(registry, landmarks), folder + "/hero.3ds");
+  WriteFileBytes(folder + "/hero.fbx", "");
+  EXPECT_EQ(AssetBesideLandmarks(registry, landmarks), folder + "/hero.fbx");
+  WriteFileBytes(folder + "/hero.glb", "");
+  EXPECT_EQ(AssetBesideLandmarks(registry, landmarks), folder + "/hero.glb");
+  WriteFileBytes(folder + "/hero.unknown", "");
+  EXPECT_EQ(AssetBesideLandmarks(registry, folder + "/hero.json"), "");
 }
 
 TEST(LandmarksCli, AShapeThatIsNotAHumanoidIsRefusedWithOneLine) {

@@ -61,8 +61,9 @@ Status CloneScenes(PluginRegistry& registry, const Scene& reference, const Scene
                    Reporter& reporter);
 
 // The asset a landmarks file goes with (hero.landmarks.json -> hero.glb, or
-// any extension a reader plugin declares, the first found in the registry's
-// order); empty when there is none.
+// any extension a reader plugin declares: .glb, .gltf, .obj, .fbx, .dae, .x,
+// .blend first, then the others in the registry's order); empty when there
+// is none.
 std::string AssetBesideLandmarks(PluginRegistry& registry, const std::string& landmarks);
 
 // `rigcook landmarks MESH --out FILE [--like OTHER]`: the landmarks rigcook
