@@ -127,7 +127,7 @@ TEST(LandmarksCli, AZeroTouchCloneListsTheLandmarksItPlaced) {
 // (hero.3ds through Assimp), glTF before FBX when both lie there.
 TEST(LandmarksCli, TheAssetBesideALandmarksFileIsAnyReadersFormat) {
   PluginRegistry registry = PluginRegistry::Discover({PluginDirectory()});
-  const std::string folder = OutputPath("asset_beside");
+  const std::string folder = ScratchPath("asset_beside");  // empty stand-ins: not validated
   fs::remove_all(folder);
   fs::create_directories(folder);
   const std::string landmarks = folder + "/hero.landmarks.json";
