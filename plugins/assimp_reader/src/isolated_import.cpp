@@ -265,12 +265,36 @@ int RunImportHelper(const std::function<StatusOr<Scene>(plugin::Host& host)>& im
   return sent ? 0 : 3;
 }
 
+std::vector<std::string> HelperEnvironment(const char* const* parent) {
+  static constexpr char kName[] = "GLIBC_TUNABLES=";
+  static constexpr char kHugePages[] = "glibc.malloc.hugetlb=1";
+  std::vector<std::string> environment;
+  bool tuned = false;
+  for (const char* const* entry = parent; entry != nullptr && *entry != nullptr; ++entry) {
+    std::string variable = *entry;
+    if (variable.rfind(kName, 0) == 0) {
+      tuned = true;
+      const std::string value = variable.substr(sizeof(kName) - 1);
+      if (value.find("glibc.malloc.hugetlb=") == std::string::npos) {
+        variable += value.empty() ? kHugePages : std::string(":") + kHugePages;
+      }
+    }
+    environment.push_back(std::move(variable));
+  }
+  if (!tuned) environment.push_back(std::string(kName) + kHugePages);
+  return environment;
+}
+
 StatusOr<Scene> ImportIsolated(const std::string& file, const IsolationLimits& limits,
                                const std::vector<std::string>& command, plugin::Host& host) {
   if (command.empty()) return Status(StatusCode::kInternal, file + ": no import helper");
   std::vector<char*> argv;
   for (const std::string& argument : command) argv.push_back(const_cast<char*>(argument.c_str()));
   argv.push_back(nullptr);
+  const std::vector<std::string> environment = HelperEnvironment(environ);
+  std::vector<char*> envp;
+  for (const std::string& variable : environment) envp.push_back(const_cast<char*>(variable.c_str()));
+  envp.push_back(nullptr);
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) return Status(StatusCode::kIoError, file + ": cannot make a pipe: " + std::strerror(errno));
   const rlimit data = {limits.max_data_bytes, limits.max_data_bytes};
@@ -288,7 +312,7 @@ StatusOr<Scene> ImportIsolated(const std::string& file, const IsolationLimits& l
     ::signal(SIGALRM, SIG_DFL);
     ::alarm(limits.max_seconds);  // survives exec
     if (::dup2(fds[1], STDOUT_FILENO) < 0) ::_exit(126);
-    ::execv(argv[0], argv.data());
+    ::execve(argv[0], argv.data(), envp.data());
     ::_exit(127);
   }
   ::close(fds[1]);

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 
@@ -583,6 +585,33 @@ TEST(ImportIsolated, TurnsCrashesHangsAndSilentExitsIntoErrors) {
   StatusOr<Scene> missing = ImportIsolated("x.fbx", limits, {"/no/such/helper"}, host);
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.status().message().find("/no/such/helper"), std::string::npos) << missing.status().message();
+}
+
+// The helper runs with the parent's environment, its allocator asked for huge
+// pages, and a user's own tunables kept (theirs for hugetlb too).
+TEST(ImportIsolated, TheHelperKeepsTheEnvironmentAndAsksForHugePages) {
+  const char* plain[] = {"HOME=/root", "PATH=/usr/bin", nullptr};
+  EXPECT_EQ(HelperEnvironment(plain),
+            (std::vector<std::string>{"HOME=/root", "PATH=/usr/bin", "GLIBC_TUNABLES=glibc.malloc.hugetlb=1"}));
+  const char* tuned[] = {"GLIBC_TUNABLES=glibc.malloc.tcache_count=0", "HOME=/root", nullptr};
+  EXPECT_EQ(HelperEnvironment(tuned), (std::vector<std::string>{
+                                          "GLIBC_TUNABLES=glibc.malloc.tcache_count=0:glibc.malloc.hugetlb=1", "HOME=/root"}));
+  const char* chosen[] = {"GLIBC_TUNABLES=glibc.malloc.hugetlb=0", nullptr};
+  EXPECT_EQ(HelperEnvironment(chosen), (std::vector<std::string>{"GLIBC_TUNABLES=glibc.malloc.hugetlb=0"}));
+  const char* empty[] = {"GLIBC_TUNABLES=", nullptr};
+  EXPECT_EQ(HelperEnvironment(empty), (std::vector<std::string>{"GLIBC_TUNABLES=glibc.malloc.hugetlb=1"}));
+  EXPECT_EQ(HelperEnvironment(nullptr), (std::vector<std::string>{"GLIBC_TUNABLES=glibc.malloc.hugetlb=1"}));
+  // What the helper is started with.
+  const std::string written = ::testing::TempDir() + "/rigcook_helper_tunables.txt";
+  fs::remove(written);
+  plugin::Host host(nullptr);
+  StatusOr<Scene> seen = ImportIsolated("env.fbx", IsolationLimits{},
+                                        {"/bin/sh", "-c", "printf %s \"$GLIBC_TUNABLES\" > '" + written + "'"}, host);
+  EXPECT_FALSE(seen.ok());  // it wrote no result
+  std::ifstream in(written);
+  std::string value((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(value.find("glibc.malloc.hugetlb="), std::string::npos) << value;
+  fs::remove(written);
 }
 
 // Assimp's own test of a runaway allocation: refused within the data limit.
