@@ -23,6 +23,7 @@ add_library(rigcook_rig_clone_core STATIC
   src/geometry/ray_caster.cpp
   src/geometry/relax_foldovers.cpp
   src/geometry/shortest_paths.cpp
+  src/geometry/simplify_surface.cpp
   src/geometry/stitch_boundaries.cpp
   src/geometry/subdivide_midpoints.cpp
   src/geometry/surface_closest_points.cpp
@@ -32,7 +33,7 @@ add_library(rigcook_rig_clone_core STATIC
 target_include_directories(rigcook_rig_clone_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_link_libraries(rigcook_rig_clone_core
   PUBLIC rigcook_plugin_sdk Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE embree nanoflann::nanoflann Threads::Threads)
+  PRIVATE embree nanoflann::nanoflann meshoptimizer::meshoptimizer Threads::Threads)
 rigcook_set_warnings(rigcook_rig_clone_core)
 
 rigcook_add_plugin(NAME rig_clone

@@ -17,6 +17,7 @@
 #include "geometry/parallel_for.h"
 #include "geometry/point_tree.h"
 #include "geometry/ray_caster.h"
+#include "geometry/simplify_surface.h"
 #include "geometry/surface_closest_points.h"
 #include "rig_math.h"
 #include "transfer_joints.h"
@@ -297,22 +298,21 @@ std::optional<Envelope> EnvelopeFor(const CharacterSurface& surface, const std::
   return envelope;
 }
 
-// A static scene of one mesh: the envelope, for TargetSurface.
-Scene EnvelopeScene(const Envelope& envelope) {
+// A static scene of one mesh (the envelope, a simplified target), for TargetSurface.
+Scene MeshScene(const std::string& name, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   Scene scene;
   Node node;
-  node.name = "envelope";
+  node.name = name;
   node.mesh = 0;
   scene.nodes.push_back(node);
   scene.roots.push_back(0);
   Mesh mesh;
   Primitive primitive;
-  for (Eigen::Index v = 0; v < envelope.V.rows(); ++v) {
-    primitive.positions.push_back({static_cast<float>(envelope.V(v, 0)), static_cast<float>(envelope.V(v, 1)),
-                                   static_cast<float>(envelope.V(v, 2))});
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    primitive.positions.push_back({static_cast<float>(V(v, 0)), static_cast<float>(V(v, 1)), static_cast<float>(V(v, 2))});
   }
-  for (Eigen::Index f = 0; f < envelope.F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) primitive.indices.push_back(static_cast<uint32_t>(envelope.F(f, k)));
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) primitive.indices.push_back(static_cast<uint32_t>(F(f, k)));
   }
   mesh.primitives.push_back(std::move(primitive));
   scene.meshes.push_back(std::move(mesh));
@@ -533,6 +533,9 @@ struct CloneInputs {
   CharacterSurface input_surface;
   std::optional<Envelope> envelope;
   CharacterSurface target_surface;
+  // The surface the pose is fitted against (the landmark fit's surface
+  // term): the target's own, also when the clone runs on a simplified one.
+  const CharacterSurface* pose_surface = nullptr;
   double seconds = 0;
 };
 
@@ -549,12 +552,35 @@ StatusOr<CloneInputs> PrepareClone(const Scene& reference, const Scene& target, 
   }
   if (inputs.envelope) {
     plugin::Host quiet(nullptr);
-    RIGCOOK_ASSIGN_OR_RETURN(inputs.target_surface, TargetSurface(EnvelopeScene(*inputs.envelope), quiet));
+    RIGCOOK_ASSIGN_OR_RETURN(inputs.target_surface, TargetSurface(MeshScene("envelope", inputs.envelope->V, inputs.envelope->F), quiet));
   } else {
     inputs.target_surface = inputs.input_surface;
   }
   inputs.seconds = Since(start);
   return inputs;
+}
+
+// The inputs of the clones that only look for the pose: the target (or its
+// envelope) simplified to about options.pose_pass_vertices, when it has more
+// than twice as many; nullopt otherwise, or when the simplified surface does
+// not make a target.
+std::optional<CloneInputs> PoseSearchInputs(const CloneInputs& inputs, const CloneOptions& options) {
+  const WeldedSurface& welded = inputs.target_surface.welded;
+  if (options.pose_pass_vertices <= 0 || welded.V.rows() <= 2 * static_cast<Eigen::Index>(options.pose_pass_vertices)) {
+    return std::nullopt;
+  }
+  const SimplifiedSurface simplified = SimplifySurface(welded.V, welded.F, options.pose_pass_vertices);
+  plugin::Host quiet(nullptr);
+  StatusOr<CharacterSurface> surface = TargetSurface(MeshScene("simplified", simplified.V, simplified.F), quiet);
+  if (!surface.ok()) return std::nullopt;
+  CloneInputs coarse;
+  coarse.skin = inputs.skin;
+  coarse.reference_surface = inputs.reference_surface;
+  coarse.input_surface = *surface;
+  coarse.target_surface = std::move(*surface);
+  coarse.pose_surface = &inputs.target_surface;
+  coarse.seconds = inputs.seconds;
+  return coarse;
 }
 
 // A pass's warnings and notes, kept until it is known to be the last (the
@@ -599,12 +625,13 @@ class PassMessages {
 struct PassOutcome {
   std::optional<Scene> scene;
   std::optional<CloneOptions> again;
+  bool settled = false;  // a pose search's pass that would have been the last
   Json keep = Json::object();
 };
 
 StatusOr<PassOutcome> ClonePass(const CloneInputs& inputs, const Scene& given_reference, const Scene& target,
                                 const LandmarkSet& given_reference_landmarks, const LandmarkSet& target_landmarks,
-                                const CloneOptions& options, plugin::Host& host, Json* report,
+                                const CloneOptions& options, bool pose_search, plugin::Host& host, Json* report,
                                 CloneDiagnostics* diagnostics) {
   Json timings = Json::object();
   auto start = Clock::now();
@@ -616,7 +643,8 @@ StatusOr<PassOutcome> ClonePass(const CloneInputs& inputs, const Scene& given_re
   // the clone runs on it (and its landmarks, skinned along).
   RIGCOOK_ASSIGN_OR_RETURN(std::optional<PosedReference> posed,
                            ChoosePose(given_reference, skin, inputs.reference_surface, given_reference_landmarks,
-                                      target_landmarks, target_surface, options, host, report));
+                                      target_landmarks, inputs.pose_surface ? *inputs.pose_surface : target_surface,
+                                      options, host, report));
   CharacterSurface reference_surface;
   if (posed) {
     RIGCOOK_ASSIGN_OR_RETURN(reference_surface, ReferenceSurface(posed->scene, skin, host));
@@ -830,6 +858,24 @@ StatusOr<PassOutcome> ClonePass(const CloneInputs& inputs, const Scene& given_re
       return outcome;
     }
     if (report != nullptr) (*report)["reference_pose"]["rest_clone_largest_turn_degrees"] = largest;
+    if (pose_search) {
+      PassOutcome outcome;
+      outcome.settled = true;
+      outcome.keep["rest_clone_largest_turn_degrees"] = largest;
+      return outcome;
+    }
+  }
+  if (pose_search) {
+    // The pose this pass was cloned from is the one the last clone takes.
+    PassOutcome outcome;
+    outcome.settled = true;
+    outcome.again = options;
+    if (posed) {
+      outcome.again->fixed_pose = posed->pose;
+      outcome.again->fixed_pose_origin = posed->origin;
+      if (report != nullptr) outcome.keep["fit"] = (*report)["reference_pose"].value("fit", Json::object());
+    }
+    return outcome;
   }
   timings["transfer_joints"] = Since(start);
 
@@ -1053,10 +1099,38 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
   RIGCOOK_ASSIGN_OR_RETURN(const CloneInputs inputs, PrepareClone(given_reference, target, options, host));
   CloneOptions pass = options;
   Json keep = Json::object();  // the first pass's word on each field wins
+  // The pose is searched for on a simplified target, when the target is
+  // large; the last clone, from the pose found, runs on the target as given.
+  // Should the simplified target fail a pass, the search goes on with the
+  // target as given.
+  const bool may_pose = options.pose_from_cloned_bones || options.estimate_pose || !options.fixed_pose.empty();
+  std::optional<CloneInputs> search = may_pose ? PoseSearchInputs(inputs, options) : std::nullopt;
+  int search_clones = 0;
   for (;;) {
     PassMessages messages;
+    if (search) {
+      Json scratch = Json::object();
+      StatusOr<PassOutcome> result = ClonePass(*search, given_reference, target, given_reference_landmarks,
+                                               target_landmarks, pass, true, messages.host(), &scratch, nullptr);
+      if (result.ok() && (result->again || result->settled)) {
+        ++search_clones;
+        for (const auto& [key, value] : result->keep.items()) {
+          if (!keep.contains(key)) keep[key] = value;
+        }
+        if (result->again) pass = std::move(*result->again);
+        if (!result->settled) continue;
+        // The search settled: the target as given is cloned from the pose it
+        // found, as it is (the landmark fit of that pose measured against the
+        // target's own surface).
+        pass.pose_from_cloned_bones = false;
+        pass.refine_pose_by_joints = false;
+        keep["pose_search"] = {{"clones", search_clones}, {"target_vertices", search->target_surface.welded.V.rows()}};
+      }
+      search.reset();
+      continue;
+    }
     StatusOr<PassOutcome> result = ClonePass(inputs, given_reference, target, given_reference_landmarks,
-                                             target_landmarks, pass, messages.host(), report, diagnostics);
+                                             target_landmarks, pass, false, messages.host(), report, diagnostics);
     if (!result.ok() || result->scene) messages.ForwardTo(host);
     RIGCOOK_RETURN_IF_ERROR(result.status());
     PassOutcome& outcome = *result;

@@ -110,6 +110,14 @@ struct CloneOptions {
   JointRotations bones_pose;  // the pose the rest-pose clone's bones showed (pose_from_cloned_bones)
   int pose_pass = 0;
   int max_pose_passes = 3;
+  // The clones that only look for the pose (every one before the last) run
+  // on the target simplified to about this many vertices when it has more
+  // than twice as many; the last runs on the target as given, from the pose
+  // the search settled on (a landmark fit in the search is measured against
+  // the target's own surface). On a 90k-vertex posed body simplified to 10k
+  // the last clone's joints move by at most 1 mm and the whole clone takes
+  // 0.7x the time. 0: every clone on the target as given.
+  int pose_pass_vertices = 10000;
 };
 
 // What a quality measurement needs beyond the report: where each target input

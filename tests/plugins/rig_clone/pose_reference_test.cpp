@@ -248,12 +248,14 @@ TEST(PoseReference, AClipsPoseIsRecovered) {
 // clips play close to the reference posed so.
 // How the pose is found: with the landmark fit asked for, by default (the
 // rest-pose clone's bones show it, then the landmark fit is tried), and by the
-// bones alone (the landmark fit refused by an unreachable gain).
+// bones alone (the landmark fit refused by an unreachable gain), and by default
+// with the pose searched for on the target (3,610 vertices) simplified to 1,500.
 struct PoseSearch {
   const char* name;
   bool estimate_pose;
   double min_pose_gain;
   const char* expected_source;  // a prefix of the report's reference_pose.source
+  int pose_pass_vertices = CloneOptions().pose_pass_vertices;
 };
 
 class PosedTarget : public ::testing::TestWithParam<PoseSearch> {};
@@ -261,7 +263,8 @@ class PosedTarget : public ::testing::TestWithParam<PoseSearch> {};
 INSTANTIATE_TEST_SUITE_P(PoseReference, PosedTarget,
                          ::testing::Values(PoseSearch{"LandmarkFit", true, 15, "fitted to the landmarks"},
                                            PoseSearch{"Default", false, 15, ""},
-                                           PoseSearch{"ClonedBones", false, 1e9, "along the cloned bones"}),
+                                           PoseSearch{"ClonedBones", false, 1e9, "along the cloned bones"},
+                                           PoseSearch{"SimplifiedSearch", false, 15, "", 1000}),
                          [](const ::testing::TestParamInfo<PoseSearch>& param) { return std::string(param.param.name); });
 
 TEST_P(PosedTarget, IsClonedInItsPose) {
@@ -304,6 +307,7 @@ TEST_P(PosedTarget, IsClonedInItsPose) {
   CloneOptions options;
   options.estimate_pose = search.estimate_pose;
   options.min_pose_gain = search.min_pose_gain;
+  options.pose_pass_vertices = search.pose_pass_vertices;
   testing::RecordingHost recorder;
   json report;
   StatusOr<Scene> cloned =
@@ -318,6 +322,18 @@ TEST_P(PosedTarget, IsClonedInItsPose) {
   EXPECT_NE(source, "rest") << report["reference_pose"].dump();
   EXPECT_EQ(source.rfind(search.expected_source, 0), 0u) << report["reference_pose"].dump();
   EXPECT_EQ(report["foldovers"], 0);
+  // A target of more than twice the budget is searched simplified (the
+  // default budget is over twice this one's vertices); the last clone runs on
+  // it as given.
+  const bool simplified = search.pose_pass_vertices != CloneOptions().pose_pass_vertices;
+  EXPECT_EQ(report["reference_pose"].contains("pose_search"), simplified) << report["reference_pose"].dump();
+  if (simplified) {
+    const json& searched = report["reference_pose"]["pose_search"];
+    EXPECT_LE(searched["target_vertices"].get<int>(), search.pose_pass_vertices * 101 / 100) << searched.dump();
+    EXPECT_GE(searched["target_vertices"].get<int>(), search.pose_pass_vertices * 9 / 10) << searched.dump();
+    EXPECT_EQ(searched["clones"].get<int>(), report["reference_pose"]["clones"].get<int>()) << searched.dump();
+    EXPECT_GE(searched["clones"].get<int>(), 2) << searched.dump();
+  }
   ASSERT_TRUE(cloned->Validate().ok());
   double pose_worst = 0;
   std::string pose_worst_name;
@@ -376,8 +392,10 @@ TEST_P(PosedTarget, IsClonedInItsPose) {
   // benchmark's posed cases track it).
   const double animated_mean = animated_sum / static_cast<double>(animated_count);
   EXPECT_LT(animated_mean, 1.0);
-  std::printf("posed clone (%s, %s): pose worst %.2f deg (%s), joints mean %.3f%% max %.3f%%, animated mean %.3f%% of height\n",
-              search.name, source.c_str(), pose_worst, pose_worst_name.c_str(), joint_sum, joint_worst, animated_mean);
+  std::printf("posed clone of %zu vertices (%s, %s, %d clones%s): pose worst %.2f deg (%s), joints mean %.3f%% max %.3f%%, animated mean %.3f%% of height\n",
+              body.positions.size(), search.name, source.c_str(), report["reference_pose"]["clones"].get<int>(),
+              simplified ? (", searched on " + report["reference_pose"]["pose_search"].dump()).c_str() : "", pose_worst,
+              pose_worst_name.c_str(), joint_sum, joint_worst, animated_mean);
 }
 
 }  // namespace
