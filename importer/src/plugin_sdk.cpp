@@ -111,6 +111,18 @@ void Host::Report(int32_t severity, const std::string& file, const std::string& 
   host_->report(host_->context, severity, file.c_str(), object.c_str(), message.c_str());
 }
 
+ReportLog::ReportLog()
+    : sink_{RIGCOOK_PLUGIN_ABI_VERSION, &reports_,
+            [](void* context, int32_t severity, const char* file, const char* object, const char* message) {
+              static_cast<std::vector<plugin::Report>*>(context)->push_back(
+                  {severity, file ? file : "", object ? object : "", message ? message : ""});
+            }},
+      host_(&sink_) {}
+
+void ReportLog::ForwardTo(const Host& host) const {
+  for (const plugin::Report& report : reports_) host.Report(report.severity, report.file, report.object, report.message);
+}
+
 void Host::Warn(const std::string& file, const std::string& object,
                 const std::string& message) const {
   Report(RC_SEVERITY_WARNING, file, object, message);

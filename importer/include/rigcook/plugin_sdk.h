@@ -37,6 +37,8 @@ namespace rigcook::plugin {
 using Options = std::map<std::string, std::string>;
 
 // The host's reporting callback, for warnings and notes during a call.
+class ReportLog;
+
 class Host {
  public:
   explicit Host(const rc_host* host) : host_(host) {}
@@ -46,9 +48,36 @@ class Host {
   void Error(const std::string& message) const;
 
  private:
+  friend class ReportLog;  // passes reports on as they came
   void Report(int32_t severity, const std::string& file, const std::string& object,
               const std::string& message) const;
   const rc_host* host_;
+};
+
+// A report as a host received it.
+struct Report {
+  int32_t severity = 0;  // RC_SEVERITY_*
+  std::string file, object, message;
+};
+
+// A host that keeps its reports, to pass them on later or not: for work whose
+// messages count only if its result is kept (a clone pass a later one may
+// replace, an import in a helper process).
+class ReportLog {
+ public:
+  ReportLog();
+  ReportLog(const ReportLog&) = delete;
+  ReportLog& operator=(const ReportLog&) = delete;
+
+  Host& host() { return host_; }
+  const std::vector<Report>& reports() const { return reports_; }
+  // Each report to host, in order, with its severity.
+  void ForwardTo(const Host& host) const;
+
+ private:
+  std::vector<Report> reports_;
+  rc_host sink_;
+  Host host_;
 };
 
 using ReadFunction = StatusOr<Scene> (*)(const std::string& path, const Options& options,

@@ -186,11 +186,6 @@ bool TransferReports(Archive& a, ReportsT& reports) {
   });
 }
 
-void Record(void* context, int32_t severity, const char* file, const char* object, const char* message) {
-  static_cast<std::vector<Report>*>(context)->push_back(
-      {severity, file ? file : "", object ? object : "", message ? message : ""});
-}
-
 // Whether the child has exited, without reaping it.
 bool HasExited(pid_t child) {
   siginfo_t info = {};
@@ -247,18 +242,16 @@ Status DecodeResult(const std::vector<uint8_t>& bytes, StatusOr<Scene>* result, 
 }
 
 int RunImportHelper(const std::function<StatusOr<Scene>(plugin::Host& host)>& import) {
-  std::vector<Report> reports;
-  rc_host recorder = {RIGCOOK_PLUGIN_ABI_VERSION, &reports, Record};
-  plugin::Host recording(&recorder);
+  plugin::ReportLog log;
   StatusOr<Scene> result = Status(StatusCode::kInternal, "the import did not finish");
   try {
-    result = import(recording);
+    result = import(log.host());
   } catch (const std::bad_alloc&) {
     result = Status(StatusCode::kInvalidInput, "needs more memory than the import may use");
   } catch (const std::exception& error) {
     result = Status(StatusCode::kInvalidInput, std::string("the importer failed: ") + error.what());
   }
-  const std::vector<uint8_t> bytes = EncodeResult(result, reports);
+  const std::vector<uint8_t> bytes = EncodeResult(result, log.reports());
   const uint64_t size = bytes.size();
   const bool sent = WriteAll(STDOUT_FILENO, reinterpret_cast<const uint8_t*>(&size), sizeof(size)) &&
                     WriteAll(STDOUT_FILENO, bytes.data(), bytes.size());

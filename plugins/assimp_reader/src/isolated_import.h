@@ -45,10 +45,7 @@ StatusOr<Scene> ImportIsolated(const std::string& file, const IsolationLimits& l
 int RunImportHelper(const std::function<StatusOr<Scene>(plugin::Host& host)>& import);
 
 // The wire format, exposed for tests: a scene (or an error) and reports.
-struct Report {
-  int32_t severity = 0;
-  std::string file, object, message;
-};
+using Report = plugin::Report;
 std::vector<uint8_t> EncodeResult(const StatusOr<Scene>& result, const std::vector<Report>& reports);
 // Fails on any truncated, oversized or inconsistent input.
 Status DecodeResult(const std::vector<uint8_t>& bytes, StatusOr<Scene>* result, std::vector<Report>* reports);

@@ -562,11 +562,12 @@ StatusOr<CloneInputs> PrepareClone(const Scene& reference, const Scene& target, 
 
 // The inputs of the clones that only look for the pose: the target (or its
 // envelope) simplified to about options.pose_pass_vertices, when it has more
-// than twice as many; nullopt otherwise, or when the simplified surface does
-// not make a target.
+// than options.pose_search_min_vertices (and more than twice the budget);
+// nullopt otherwise, or when the simplified surface does not make a target.
 std::optional<CloneInputs> PoseSearchInputs(const CloneInputs& inputs, const CloneOptions& options) {
   const WeldedSurface& welded = inputs.target_surface.welded;
-  if (options.pose_pass_vertices <= 0 || welded.V.rows() <= 2 * static_cast<Eigen::Index>(options.pose_pass_vertices)) {
+  if (options.pose_pass_vertices <= 0 || welded.V.rows() <= options.pose_search_min_vertices ||
+      welded.V.rows() <= 2 * static_cast<Eigen::Index>(options.pose_pass_vertices)) {
     return std::nullopt;
   }
   const SimplifiedSurface simplified = SimplifySurface(welded.V, welded.F, options.pose_pass_vertices);
@@ -576,48 +577,11 @@ std::optional<CloneInputs> PoseSearchInputs(const CloneInputs& inputs, const Clo
   CloneInputs coarse;
   coarse.skin = inputs.skin;
   coarse.reference_surface = inputs.reference_surface;
-  coarse.input_surface = *surface;
-  coarse.target_surface = std::move(*surface);
+  coarse.target_surface = std::move(*surface);  // input_surface stays empty: a search pass stops at the joints
   coarse.pose_surface = &inputs.target_surface;
   coarse.seconds = inputs.seconds;
   return coarse;
 }
-
-// A pass's warnings and notes, kept until it is known to be the last (the
-// earlier passes' would repeat, or speak of a pose the clone left behind).
-class PassMessages {
- public:
-  PassMessages() : host_(&sink_) {}
-  PassMessages(const PassMessages&) = delete;
-  PassMessages& operator=(const PassMessages&) = delete;
-
-  plugin::Host& host() { return host_; }
-  void ForwardTo(const plugin::Host& host) const {
-    for (const Message& m : messages_) {
-      if (m.severity == RC_SEVERITY_WARNING) {
-        host.Warn(m.file, m.object, m.text);
-      } else if (m.severity == RC_SEVERITY_ERROR) {
-        host.Error(m.text);
-      } else {
-        host.Info(m.file, m.object, m.text);
-      }
-    }
-  }
-
- private:
-  struct Message {
-    int32_t severity;
-    std::string file, object, text;
-  };
-  static void Record(void* context, int32_t severity, const char* file, const char* object, const char* text) {
-    static_cast<std::vector<Message>*>(context)->push_back(
-        {severity, file ? file : "", object ? object : "", text ? text : ""});
-  }
-
-  std::vector<Message> messages_;
-  rc_host sink_ = {RIGCOOK_PLUGIN_ABI_VERSION, &messages_, Record};
-  plugin::Host host_;
-};
 
 // One pass's outcome: the rigged scene, or the options to clone again with
 // (the target found in another pose), with the report's reference_pose
@@ -625,7 +589,7 @@ class PassMessages {
 struct PassOutcome {
   std::optional<Scene> scene;
   std::optional<CloneOptions> again;
-  bool settled = false;  // a pose search's pass that would have been the last
+  bool settled = false;  // a pose search's pass that would have been the last (again: its pose)
   Json keep = Json::object();
 };
 
@@ -858,12 +822,6 @@ StatusOr<PassOutcome> ClonePass(const CloneInputs& inputs, const Scene& given_re
       return outcome;
     }
     if (report != nullptr) (*report)["reference_pose"]["rest_clone_largest_turn_degrees"] = largest;
-    if (pose_search) {
-      PassOutcome outcome;
-      outcome.settled = true;
-      outcome.keep["rest_clone_largest_turn_degrees"] = largest;
-      return outcome;
-    }
   }
   if (pose_search) {
     // The pose this pass was cloned from is the one the last clone takes.
@@ -1099,25 +1057,33 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
   RIGCOOK_ASSIGN_OR_RETURN(const CloneInputs inputs, PrepareClone(given_reference, target, options, host));
   CloneOptions pass = options;
   Json keep = Json::object();  // the first pass's word on each field wins
-  // The pose is searched for on a simplified target, when the target is
-  // large; the last clone, from the pose found, runs on the target as given.
-  // Should the simplified target fail a pass, the search goes on with the
-  // target as given.
-  const bool may_pose = options.pose_from_cloned_bones || options.estimate_pose || !options.fixed_pose.empty();
-  std::optional<CloneInputs> search = may_pose ? PoseSearchInputs(inputs, options) : std::nullopt;
+  // Once it shows another pose, that pose is searched for on the target
+  // simplified, when the target is large; the last clone, from the pose
+  // found, runs on the target as given. Should the simplified target fail a
+  // pass, the search goes on with the target as given.
+  // The first clone runs on the target as given, so that a target in the
+  // reference's pose (the common case) is cloned once and nothing more.
+  const auto keep_first = [&keep](const Json& fields) {
+    for (const auto& [key, value] : fields.items()) {
+      if (!keep.contains(key)) keep[key] = value;
+    }
+  };
+  std::optional<CloneInputs> search;
+  bool search_prepared = false;
   int search_clones = 0;
   for (;;) {
-    PassMessages messages;
+    // A pass's warnings and notes reach the host only when it is the last
+    // (or fails): the earlier passes' would repeat, or speak of a pose the
+    // clone left behind.
+    plugin::ReportLog messages;
     if (search) {
       Json scratch = Json::object();
       StatusOr<PassOutcome> result = ClonePass(*search, given_reference, target, given_reference_landmarks,
                                                target_landmarks, pass, true, messages.host(), &scratch, nullptr);
-      if (result.ok() && (result->again || result->settled)) {
+      if (result.ok() && result->again) {
         ++search_clones;
-        for (const auto& [key, value] : result->keep.items()) {
-          if (!keep.contains(key)) keep[key] = value;
-        }
-        if (result->again) pass = std::move(*result->again);
+        keep_first(result->keep);
+        pass = std::move(*result->again);
         if (!result->settled) continue;
         // The search settled: the target as given is cloned from the pose it
         // found, as it is (the landmark fit of that pose measured against the
@@ -1134,9 +1100,7 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
     if (!result.ok() || result->scene) messages.ForwardTo(host);
     RIGCOOK_RETURN_IF_ERROR(result.status());
     PassOutcome& outcome = *result;
-    for (const auto& [key, value] : outcome.keep.items()) {
-      if (!keep.contains(key)) keep[key] = value;
-    }
+    keep_first(outcome.keep);
     if (outcome.scene) {
       if (report != nullptr) {
         for (const auto& [key, value] : keep.items()) (*report)["reference_pose"][key] = value;
@@ -1144,6 +1108,10 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
       return std::move(*outcome.scene);
     }
     pass = std::move(*outcome.again);
+    if (!search_prepared) {
+      search_prepared = true;
+      search = PoseSearchInputs(inputs, options);
+    }
   }
 }
 

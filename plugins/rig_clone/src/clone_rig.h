@@ -110,14 +110,17 @@ struct CloneOptions {
   JointRotations bones_pose;  // the pose the rest-pose clone's bones showed (pose_from_cloned_bones)
   int pose_pass = 0;
   int max_pose_passes = 3;
-  // The clones that only look for the pose (every one before the last) run
-  // on the target simplified to about this many vertices when it has more
-  // than twice as many; the last runs on the target as given, from the pose
+  // On a target of more than pose_search_min_vertices, the clones after the
+  // first that only look for the pose run on the target simplified to about
+  // pose_pass_vertices; the last runs on the target as given, from the pose
   // the search settled on (a landmark fit in the search is measured against
-  // the target's own surface). On a 90k-vertex posed body simplified to 10k
-  // the last clone's joints move by at most 1 mm and the whole clone takes
-  // 0.7x the time. 0: every clone on the target as given.
+  // the target's own surface). A search clone costs much the same whatever
+  // the target's size (the reference is refined to its edge length and
+  // fitted to it), so it pays on large targets only: on a 90k-vertex posed
+  // body the whole clone takes 0.82x the time, its joints within 1 mm; on a
+  // 57k-vertex one it would take 1.09x. 0: every clone on the target as given.
   int pose_pass_vertices = 10000;
+  int pose_search_min_vertices = 80000;
 };
 
 // What a quality measurement needs beyond the report: where each target input

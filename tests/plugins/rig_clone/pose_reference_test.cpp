@@ -249,13 +249,14 @@ TEST(PoseReference, AClipsPoseIsRecovered) {
 // How the pose is found: with the landmark fit asked for, by default (the
 // rest-pose clone's bones show it, then the landmark fit is tried), and by the
 // bones alone (the landmark fit refused by an unreachable gain), and by default
-// with the pose searched for on the target (3,610 vertices) simplified to 1,500.
+// with the pose searched for on the target (3,610 vertices) simplified to 1,000, whatever its size.
 struct PoseSearch {
   const char* name;
   bool estimate_pose;
   double min_pose_gain;
   const char* expected_source;  // a prefix of the report's reference_pose.source
   int pose_pass_vertices = CloneOptions().pose_pass_vertices;
+  int pose_search_min_vertices = CloneOptions().pose_search_min_vertices;
 };
 
 class PosedTarget : public ::testing::TestWithParam<PoseSearch> {};
@@ -264,7 +265,7 @@ INSTANTIATE_TEST_SUITE_P(PoseReference, PosedTarget,
                          ::testing::Values(PoseSearch{"LandmarkFit", true, 15, "fitted to the landmarks"},
                                            PoseSearch{"Default", false, 15, ""},
                                            PoseSearch{"ClonedBones", false, 1e9, "along the cloned bones"},
-                                           PoseSearch{"SimplifiedSearch", false, 15, "", 1000}),
+                                           PoseSearch{"SimplifiedSearch", false, 15, "", 1000, 0}),
                          [](const ::testing::TestParamInfo<PoseSearch>& param) { return std::string(param.param.name); });
 
 TEST_P(PosedTarget, IsClonedInItsPose) {
@@ -308,6 +309,7 @@ TEST_P(PosedTarget, IsClonedInItsPose) {
   options.estimate_pose = search.estimate_pose;
   options.min_pose_gain = search.min_pose_gain;
   options.pose_pass_vertices = search.pose_pass_vertices;
+  options.pose_search_min_vertices = search.pose_search_min_vertices;
   testing::RecordingHost recorder;
   json report;
   StatusOr<Scene> cloned =
@@ -322,16 +324,16 @@ TEST_P(PosedTarget, IsClonedInItsPose) {
   EXPECT_NE(source, "rest") << report["reference_pose"].dump();
   EXPECT_EQ(source.rfind(search.expected_source, 0), 0u) << report["reference_pose"].dump();
   EXPECT_EQ(report["foldovers"], 0);
-  // A target of more than twice the budget is searched simplified (the
-  // default budget is over twice this one's vertices); the last clone runs on
-  // it as given.
-  const bool simplified = search.pose_pass_vertices != CloneOptions().pose_pass_vertices;
+  // A target over the search's size is searched simplified (by default this
+  // one is far under it); the last clone runs on it as given.
+  const bool simplified = static_cast<int>(body.positions.size()) > search.pose_search_min_vertices;
   EXPECT_EQ(report["reference_pose"].contains("pose_search"), simplified) << report["reference_pose"].dump();
   if (simplified) {
     const json& searched = report["reference_pose"]["pose_search"];
     EXPECT_LE(searched["target_vertices"].get<int>(), search.pose_pass_vertices * 101 / 100) << searched.dump();
     EXPECT_GE(searched["target_vertices"].get<int>(), search.pose_pass_vertices * 9 / 10) << searched.dump();
-    EXPECT_EQ(searched["clones"].get<int>(), report["reference_pose"]["clones"].get<int>()) << searched.dump();
+    // The first clone, which showed the pose, ran on the target as given.
+    EXPECT_EQ(searched["clones"].get<int>() + 1, report["reference_pose"]["clones"].get<int>()) << searched.dump();
     EXPECT_GE(searched["clones"].get<int>(), 2) << searched.dump();
   }
   ASSERT_TRUE(cloned->Validate().ok());
