@@ -488,6 +488,8 @@ struct CookedFiles {
   int written = 0, failed = 0;
 };
 CookedFiles g_cooked;
+// The automatic layout's target landmarks placed again on the first clone, by case.
+std::map<std::string, rigcook::clone::LandmarkSet> g_placed_on_clone;
 
 void CookAndReadBack(const std::string& name, const Scene& cloned) {
   if (!g_cooked.registry) return;
@@ -509,7 +511,8 @@ void CookAndReadBack(const std::string& name, const Scene& cloned) {
 std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceCharacter& reference, const Scene& target,
                                        const rigcook::clone::LandmarkSet& reference_landmarks,
                                        const rigcook::clone::LandmarkSet& target_landmarks, const CaseTruth& truth,
-                                       const rigcook::clone::CloneOptions& clone_options) {
+                                       const rigcook::clone::CloneOptions& clone_options,
+                                       const rigcook::clone::LandmarkSet* placed_reference = nullptr) {
   CaseResult result;
   result.name = name;
   const rigcook::Primitive& shape = target.meshes[0].primitives[0];
@@ -520,6 +523,20 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
   const auto start = std::chrono::steady_clock::now();
   rigcook::StatusOr<Scene> cloned = rigcook::clone::CloneRig(reference.scene, target, reference_landmarks, target_landmarks,
                                                              clone_options, host, &report, &diagnostics);
+  if (cloned.ok() && placed_reference != nullptr) {
+    // Zero touch, as `rigcook clone` without landmarks files: the target's
+    // landmarks placed again on the first clone's skeleton, and cloned again.
+    rigcook::StatusOr<rigcook::clone::LandmarkSet> again =
+        rigcook::clone::PlaceOnClone(*cloned, nullptr, *placed_reference, target_landmarks.file);
+    if (!again.ok()) {
+      std::fprintf(stderr, "quality: %s: not placed on the clone: %s\n", name.c_str(), again.status().message().c_str());
+    } else {
+      g_placed_on_clone[name] = *again;
+      report = Json();
+      cloned = rigcook::clone::CloneRig(reference.scene, target, reference_landmarks, *again, clone_options, host, &report,
+                                        &diagnostics);
+    }
+  }
   result.clone_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!cloned.ok()) {
     std::fprintf(stderr, "quality: %s: CloneRig failed: %s\n", name.c_str(), cloned.status().message().c_str());
@@ -601,10 +618,9 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
 // automatic ones, % of height.
 struct PlacementRow {
   std::string name;
-  double median = 0, max = 0;
-  std::string worst;
-  double image_median = -1, image_max = -1;
-  std::string image_worst;
+  double height = 0;
+  rigcook::clone::LandmarkSet placed;
+  std::optional<rigcook::clone::LandmarkSet> rules, images;  // the two truths
   double milliseconds = 0;
   std::string refused;
 };
@@ -631,36 +647,46 @@ std::optional<std::pair<rigcook::clone::LandmarkSet, rigcook::clone::LandmarkSet
     std::fprintf(stderr, "quality: %s: auto: %s\n", input.name.c_str(), row.refused.c_str());
     return std::nullopt;
   }
-  if (const auto sparse = LayoutLandmarks("sparse", input)) {
-    const rigcook::bench::LandmarkErrors e = rigcook::bench::CompareLandmarks(target->landmarks, sparse->second, input.truth.height);
-    row.median = e.median, row.max = e.max, row.worst = e.worst;
-  }
+  row.height = input.truth.height;
+  row.placed = target->landmarks;
+  if (const auto sparse = LayoutLandmarks("sparse", input)) row.rules = sparse->second;
   if (input.map) {
-    clone::LandmarkSet images = reference->landmarks;
-    for (clone::Landmark& landmark : images.landmarks) landmark.position = input.map(landmark.position);
-    const rigcook::bench::LandmarkErrors e = rigcook::bench::CompareLandmarks(target->landmarks, images, input.truth.height);
-    row.image_median = e.median, row.image_max = e.max, row.image_worst = e.worst;
+    row.images = reference->landmarks;
+    for (clone::Landmark& landmark : row.images->landmarks) landmark.position = input.map(landmark.position);
   }
   g_placement.push_back(row);
   return std::make_pair(reference->landmarks, std::move(target->landmarks));
 }
 
 void PrintPlacement() {
-  std::printf("\nautomatic landmarks (%% of height): against the anatomical rules on the true joints | against the "
-              "true images of the reference's automatic ones\n");
-  std::printf("%-27s | %7s %7s %-16s | %7s %7s %-16s | %7s\n", "case", "median", "max", "worst", "median", "max", "worst", "ms");
+  std::printf("\nautomatic landmarks (%% of height), as placed from the shape, then placed again on the first clone's skeleton "
+              "(zero touch):\nagainst the anatomical rules on the true joints | against the true images of the reference's "
+              "automatic ones\n");
+  std::printf("%-27s %-6s | %7s %7s %-16s | %7s %7s %-16s | %7s\n", "case", "", "median", "max", "worst", "median", "max",
+              "worst", "ms");
+  auto print = [](const PlacementRow& row, const char* stage, const rigcook::clone::LandmarkSet& placed) {
+    std::printf("%-27s %-6s | ", row.name.c_str(), stage);
+    for (const std::optional<rigcook::clone::LandmarkSet>& truth : {row.rules, row.images}) {
+      if (truth) {
+        const rigcook::bench::LandmarkErrors e = rigcook::bench::CompareLandmarks(placed, *truth, row.height);
+        std::printf("%7.2f %7.2f %-16s | ", e.median, e.max, e.worst.c_str());
+      } else {
+        std::printf("%7s %7s %-16s | ", "-", "-", "");
+      }
+    }
+  };
   for (const PlacementRow& row : g_placement) {
     if (!row.refused.empty()) {
       std::printf("%-27s | refused: %s\n", row.name.c_str(), row.refused.c_str());
       continue;
     }
-    std::printf("%-27s | %7.2f %7.2f %-16s | ", row.name.c_str(), row.median, row.max, row.worst.c_str());
-    if (row.image_max >= 0) {
-      std::printf("%7.2f %7.2f %-16s", row.image_median, row.image_max, row.image_worst.c_str());
-    } else {
-      std::printf("%7s %7s %-16s", "-", "-", "");
+    print(row, "shape", row.placed);
+    std::printf("%7.1f\n", row.milliseconds);
+    const auto again = g_placed_on_clone.find(row.name + ".auto");
+    if (again != g_placed_on_clone.end()) {
+      print(row, "clone", again->second);
+      std::printf("\n");
     }
-    std::printf(" | %7.1f\n", row.milliseconds);
   }
 }
 
@@ -1690,7 +1716,8 @@ int main(int argc, char** argv) {
       std::optional<CaseResult> result;
       if (landmarks) {
         result = EvaluateCase(input.name + (layout == "given" ? "" : "." + layout), *input.reference, input.target,
-                              landmarks->first, landmarks->second, input.truth, clone_options);
+                              landmarks->first, landmarks->second, input.truth, clone_options,
+                              layout == "auto" ? &landmarks->first : nullptr);
       }
       if (!result) {
         CaseResult failed;

@@ -118,6 +118,14 @@ TEST(LandmarksCli, AZeroTouchCloneListsTheLandmarksItPlaced) {
     EXPECT_TRUE(landmarks[side]["placed_automatically"].get<bool>()) << side;
     EXPECT_EQ(landmarks[side]["landmarks"].size(), 27u) << side;
   }
+  // The target's were placed again on the first clone's skeleton.
+  const json& refined = landmarks["target"]["refined"];
+  ASSERT_TRUE(refined.is_object()) << landmarks["target"].dump();
+  EXPECT_TRUE(refined["placed_on_clone"].get<bool>());
+  EXPECT_GT(refined["moved_max_distance"].get<double>(), 0.0);
+  EXPECT_LT(refined["moved_max_distance"].get<double>(), 0.1);  // metres: not a different body
+  EXPECT_LE(refined["moved_mean_distance"].get<double>(), refined["moved_max_distance"].get<double>());
+  EXPECT_FALSE(landmarks["reference"].contains("refined"));
   // No landmarks file was written beside the inputs.
   EXPECT_FALSE(FileExists(folder + "/heavy.landmarks.json"));
   EXPECT_FALSE(FileExists(folder + "/reference.landmarks.json"));

@@ -380,6 +380,17 @@ double NearestOnLine(const std::vector<Eigen::Vector3d>& line, double step, cons
 
 Eigen::Vector3d Outward(const BodyFrame& frame, int side) { return side == 0 ? frame.left : Eigen::Vector3d(-frame.left); }
 
+// The direction with its component along the limb axis taken out: a ray
+// across the limb, whichever way the limb points (a bent elbow's forearm
+// has a forward part, along which a "forward" ray would run down the hand).
+Eigen::Vector3d Across(const Eigen::Vector3d& direction, const Eigen::Vector3d& axis) {
+  const double length = axis.norm();
+  if (length == 0) return direction;
+  const Eigen::Vector3d unit = axis / length;
+  const Eigen::Vector3d across = direction - direction.dot(unit) * unit;
+  return across.norm() > 0.25 * direction.norm() ? across : direction;
+}
+
 // Where an arm meets the trunk: its level sets' radius starts to grow at this
 // rate (0 along a limb, about 1 spreading over a wide surface). On the
 // procedural variants 0.3-0.5 place every landmark within 1.3% of the
@@ -453,8 +464,10 @@ StatusOr<LandmarkSet> PlaceStandardLandmarks(const Eigen::MatrixXd& V, const Eig
     const std::string prefix = side == 0 ? "l_" : "r_";
     const Eigen::Vector3d outward = Outward(frame, side);
     add(prefix + "shoulder_top", exit(joints.shoulder[side], up));
-    add(prefix + "elbow_back", exit(joints.elbow[side], -forward));
-    add(prefix + "wrist_front", exit(joints.wrist[side], forward));
+    const Eigen::Vector3d upper_arm = (joints.elbow[side] - joints.shoulder[side]).normalized();
+    const Eigen::Vector3d lower_arm = (joints.wrist[side] - joints.elbow[side]).normalized();
+    add(prefix + "elbow_back", exit(joints.elbow[side], Across(-forward, upper_arm + lower_arm)));
+    add(prefix + "wrist_front", exit(joints.wrist[side], Across(forward, lower_arm)));
     // The hand's tip: the vertex farthest along the forearm beyond the wrist,
     // within a forearm's length of the wrist.
     const Eigen::Vector3d forearm = joints.wrist[side] - joints.elbow[side];
@@ -468,9 +481,14 @@ StatusOr<LandmarkSet> PlaceStandardLandmarks(const Eigen::MatrixXd& V, const Eig
                                  [&](const Eigen::Vector3d& p) { return (p - joints.wrist[side]).dot(along); },
                                  0.05 * forearm.norm()));
     add(prefix + "hip_side", exit(joints.upper_leg[side], outward));
-    add(prefix + "knee_cap", exit(joints.knee[side], forward));
+    const Eigen::Vector3d thigh = (joints.knee[side] - joints.upper_leg[side]).normalized();
+    const Eigen::Vector3d shin = (joints.ankle[side] - joints.knee[side]).normalized();
+    add(prefix + "knee_cap", exit(joints.knee[side], Across(forward, thigh + shin)));
     add(prefix + "ankle_outer", exit(joints.ankle[side], outward));
-    add(prefix + "heel", exit(joints.ankle[side], -forward - 0.5 * up));
+    // The heel: back and down from the ankle, turned with the shin (a bent
+    // knee lifts the foot with it).
+    const Eigen::Matrix3d shin_turn = Eigen::Quaterniond::FromTwoVectors(-up, shin).toRotationMatrix();
+    add(prefix + "heel", exit(joints.ankle[side], shin_turn * (-forward - 0.5 * up)));
     // The toe: the foremost vertex below the ankle and nearer this ankle than the other.
     const Eigen::Vector3d& ankle = joints.ankle[side];
     const Eigen::Vector3d& other_ankle = joints.ankle[1 - side];
@@ -1008,6 +1026,21 @@ StatusOr<PlacedLandmarks> PlaceLandmarks(const Scene& scene, int skin, const Hum
   placed.V = std::move(shape.V);
   placed.F = std::move(shape.F);
   return placed;
+}
+
+StatusOr<LandmarkSet> PlaceOnClone(const Scene& cloned, const LandmarkSet* reference_layout,
+                                   const LandmarkSet& reference_standard, const std::string& file) {
+  // A clone has one skin (the output contract).
+  if (cloned.skins.size() != 1) return InvalidInput(file, "landmarks", "the clone has no single skin to place them on");
+  RIGCOOK_ASSIGN_OR_RETURN(PlacedLandmarks again, PlaceLandmarks(cloned, 0, nullptr));
+  LandmarkSet result;
+  if (reference_layout != nullptr) {
+    RIGCOOK_ASSIGN_OR_RETURN(result, TransferLandmarks(*reference_layout, reference_standard, again, file));
+  } else {
+    result = std::move(again.landmarks);
+  }
+  result.file = file;
+  return result;
 }
 
 StatusOr<LandmarkSet> TransferLandmarks(const LandmarkSet& like, const LandmarkSet& like_standard,

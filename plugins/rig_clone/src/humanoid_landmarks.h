@@ -147,6 +147,16 @@ struct PlacedLandmarks {
 };
 StatusOr<PlacedLandmarks> PlaceLandmarks(const Scene& scene, int skin, const HumanoidProportions* proportions);
 
+// The target's landmarks placed again, by the rigged character's rules, on
+// the skeleton its clone was given (`cloned`, the clone's output): the joints a
+// clone transfers lie nearer the truth than those the shape alone suggests (a
+// bent elbow or knee moves the latter by several percent of the height).
+// reference_layout, when not null, is a user's layout on the reference, whose
+// standard placement is reference_standard: it is carried over to the new
+// placement (TransferLandmarks). The result names `file`.
+StatusOr<LandmarkSet> PlaceOnClone(const Scene& cloned, const LandmarkSet* reference_layout,
+                                   const LandmarkSet& reference_standard, const std::string& file);
+
 // Landmarks named like `like` (a user's own layout on another character whose
 // standard layout is like_standard) on the character placed as `placed`: each
 // of like's landmarks is carried by the thin-plate warp between the two

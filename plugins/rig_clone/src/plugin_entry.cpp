@@ -11,6 +11,11 @@
 //   reference_pose                         CLIP:SECONDS (optional): clone from the
 //                                          reference posed at that time of that clip
 //                                          (a clip name, or its index)
+//   refine_landmarks                       "0": a target placed automatically is
+//                                          cloned once, from its shape's landmarks
+//                                          (by default they are placed again on
+//                                          the first clone's skeleton, and the
+//                                          target cloned again)
 //
 // With operation=place_landmarks it takes one scene (a rigged or a static
 // character), or two (the character, then a character `like` it), and writes
@@ -34,6 +39,7 @@
 //                     from the same analysis, with its second scene and
 //                     like_landmarks; why they could not be placed is the
 //                     info's landmarks_error (the surface is written anyway)
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -89,6 +95,9 @@ int SkinOf(const Scene& scene) {
 // layout, carried over by the standard one.
 struct CloneLandmarks {
   rigcook::clone::LandmarkSet reference, target;
+  // When the target's were placed automatically: the reference's standard
+  // placement, to place the target's again on its clone.
+  std::optional<rigcook::clone::PlacedLandmarks> placed_reference;
 };
 
 StatusOr<CloneLandmarks> ResolveLandmarks(const Scene& reference, const Scene& target, const std::string& reference_path,
@@ -124,7 +133,10 @@ StatusOr<CloneLandmarks> ResolveLandmarks(const Scene& reference, const Scene& t
   }
   const std::string placed = " (landmarks placed automatically)";
   if (reference_path.empty()) result.reference.file = reference.source.path + placed;
-  if (target_path.empty()) result.target.file = target.source.path + placed;
+  if (target_path.empty()) {
+    result.target.file = target.source.path + placed;
+    result.placed_reference = std::move(*placed_reference);
+  }
   return result;
 }
 
@@ -285,8 +297,54 @@ StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::O
     clone_options.reference_pose_seconds = chosen.second;
   }
   nlohmann::json report;
-  StatusOr<Scene> cloned = rigcook::clone::CloneRig(inputs[0], inputs[1], reference_landmarks, target_landmarks,
-                                                    clone_options, host, &report);
+  // A target placed automatically is cloned twice: its landmarks are placed
+  // again on the first clone's skeleton (PlaceOnClone), and the second clone
+  // is the one kept (its reports alone reach the host).
+  const bool refine = landmarks.placed_reference.has_value() && option("refine_landmarks") != "0";
+  nlohmann::json refined;
+  StatusOr<Scene> cloned = rigcook::Status(rigcook::StatusCode::kInternal, "not cloned");
+  if (refine) {
+    rigcook::plugin::ReportLog first_log;
+    nlohmann::json first_report;
+    cloned = rigcook::clone::CloneRig(inputs[0], inputs[1], reference_landmarks, target_landmarks, clone_options,
+                                      first_log.host(), &first_report);
+    StatusOr<rigcook::clone::LandmarkSet> again =
+        cloned.ok() ? rigcook::clone::PlaceOnClone(*cloned,
+                                                   option("reference_landmarks").empty() ? nullptr : &reference_landmarks,
+                                                   landmarks.placed_reference->landmarks, target_landmarks.file)
+                    : StatusOr<rigcook::clone::LandmarkSet>(cloned.status());
+    if (cloned.ok() && !again.ok()) {
+      // Kept: the first clone, with why its landmarks were not placed again.
+      first_log.ForwardTo(host);
+      host.Warn(inputs[1].source.path, "landmarks",
+                "not placed again on the cloned skeleton (" + again.status().message() + "); the first clone is kept");
+      report = std::move(first_report);
+      refined = {{"placed_on_clone", false}, {"why", again.status().message()}};
+    } else if (cloned.ok()) {
+      double moved_max = 0, moved_sum = 0;
+      for (const rigcook::clone::Landmark& landmark : again->landmarks) {
+        const int i = target_landmarks.IndexOf(landmark.name);
+        if (i < 0) continue;
+        const double d = (landmark.position - target_landmarks.landmarks[static_cast<size_t>(i)].position).norm();
+        moved_max = std::max(moved_max, d);
+        moved_sum += d;
+      }
+      // Distances in the target's units.
+      refined = {{"placed_on_clone", true},
+                 {"moved_mean_distance", again->landmarks.empty() ? 0.0 : moved_sum / static_cast<double>(again->landmarks.size())},
+                 {"moved_max_distance", moved_max}};
+      target_landmarks = std::move(*again);
+    }
+    if (cloned.ok() && refined["placed_on_clone"].get<bool>()) {
+      cloned = rigcook::clone::CloneRig(inputs[0], inputs[1], reference_landmarks, target_landmarks, clone_options, host,
+                                        &report);
+    } else if (!cloned.ok()) {
+      first_log.ForwardTo(host);
+    }
+  } else {
+    cloned = rigcook::clone::CloneRig(inputs[0], inputs[1], reference_landmarks, target_landmarks, clone_options, host,
+                                      &report);
+  }
   if (!cloned.ok()) {
     // The inputs were checked above: an invalid argument from inside the
     // pipeline is a broken invariant of rigcook, not a usage error.
@@ -303,6 +361,7 @@ StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::O
     report["target"] = inputs[1].source.path;
     report["landmarks"] = {{"reference", LandmarksReport(reference_landmarks, option("reference_landmarks").empty())},
                            {"target", LandmarksReport(target_landmarks, option("target_landmarks").empty())}};
+    if (!refined.is_null()) report["landmarks"]["target"]["refined"] = refined;
     const std::string text = report.dump(2) + "\n";
     RIGCOOK_RETURN_IF_ERROR(rigcook::WriteFileBytes(report_path, text.data(), text.size()));
   }

@@ -264,6 +264,70 @@ TEST_F(HumanoidLandmarks, OtherRestPoses) {
   }
 }
 
+// Arms 60 degrees down and elbows bent 30 degrees forward, placed with the
+// typical proportions (not the reference's own): the shape's estimate of the
+// trunk and elbows errs by up to 5 % of the height. Placed again on the
+// skeleton a clone transfers (PlaceOnClone, as a zero-touch clone does), the
+// worst landmark is less than half as far off.
+TEST_F(HumanoidLandmarks, PlacedAgainOnTheClonesSkeleton) {
+  const Scene reference = Read("reference.gltf");
+  StatusOr<PlacedLandmarks> placed_reference = PlaceLandmarks(reference, *ChooseSkin(reference), nullptr);
+  ASSERT_TRUE(placed_reference.ok());
+  const SkeletonBind skeleton = SkeletonBind::Of(reference, 0);
+  const std::vector<int>& skin_joints = reference.skins[0].joints;
+  auto joint_named = [&](const std::string& name) {
+    for (size_t j = 0; j < skin_joints.size(); ++j) {
+      if (reference.nodes[skin_joints[j]].name == name) return static_cast<int>(j);
+    }
+    ADD_FAILURE() << "no joint " << name;
+    return 0;
+  };
+  JointRotations pose(skeleton.bind.size(), Eigen::Matrix3d::Identity());
+  for (int side = 0; side < 2; ++side) {
+    const std::string prefix = side == 0 ? "l_" : "r_";
+    const int shoulder = joint_named(prefix + "shoulder"), elbow = joint_named(prefix + "elbow");
+    const int wrist = joint_named(prefix + "wrist");
+    pose[shoulder] = TurnedInBindSpace(pose[shoulder], PosedBind(skeleton, pose)[shoulder],
+                                       Eigen::AngleAxisd((side == 0 ? -1 : 1) * M_PI / 3, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+    // Forward about the axis across the forearm and the facing direction (+Z).
+    const std::vector<Eigen::Matrix4d> bind = PosedBind(skeleton, pose);
+    const Eigen::Vector3d forearm = bind[wrist].block<3, 1>(0, 3) - bind[elbow].block<3, 1>(0, 3);
+    const Eigen::Vector3d axis = forearm.cross(Eigen::Vector3d::UnitZ()).normalized();
+    pose[elbow] = TurnedInBindSpace(pose[elbow], bind[elbow], Eigen::AngleAxisd(M_PI / 6, axis).toRotationMatrix());
+  }
+  const std::vector<Eigen::Matrix4d> posed_bind = PosedBind(skeleton, pose);
+  std::map<std::string, Eigen::Vector3d> posed;
+  for (size_t j = 0; j < posed_bind.size(); ++j) posed[reference.nodes[skin_joints[j]].name] = posed_bind[j].block<3, 1>(0, 3);
+  const Scene posed_scene = PoseScene(reference, 0, skeleton, pose);
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  Positions(posed_scene, &V, &F);
+  const Scene target = StaticScene(V, F, "bent_arms.obj");
+  StatusOr<PlacedLandmarks> placed = PlaceLandmarks(target, -1, nullptr);
+  ASSERT_TRUE(placed.ok()) << placed.status().message();
+  StatusOr<LandmarkSet> truth = PlaceStandardLandmarks(placed->V, placed->F, JointsNamed(posed), BodyFrame{},
+                                                       kStandardLayerDepth * placed->height, true, "truth");
+  ASSERT_TRUE(truth.ok()) << truth.status().message();
+  const Distances from_shape = Compare(placed->landmarks, *truth, placed->height);
+
+  plugin::Host host(nullptr);
+  StatusOr<Scene> cloned = CloneRig(reference, target, placed_reference->landmarks, placed->landmarks, CloneOptions{}, host,
+                                    nullptr, nullptr);
+  ASSERT_TRUE(cloned.ok()) << cloned.status().message();
+  StatusOr<LandmarkSet> again = PlaceOnClone(*cloned, nullptr, placed_reference->landmarks, "bent_arms.obj");
+  ASSERT_TRUE(again.ok()) << again.status().message();
+  EXPECT_EQ(again->file, "bent_arms.obj");
+  EXPECT_EQ(again->landmarks.size(), placed->landmarks.landmarks.size());
+  EXPECT_EQ(again->cuts, placed->landmarks.cuts);
+  const Distances on_clone = Compare(*again, *truth, placed->height);
+  std::printf("bent arms: from the shape median %.2f%% max %.2f%% (%s); on the clone median %.2f%% max %.2f%% (%s)\n",
+              from_shape.median, from_shape.max, from_shape.worst.c_str(), on_clone.median, on_clone.max,
+              on_clone.worst.c_str());
+  EXPECT_GT(from_shape.max, 2.0) << "the case no longer tests what the shape alone misses";
+  EXPECT_LT(on_clone.max, 0.5 * from_shape.max) << on_clone.worst;
+  EXPECT_LT(on_clone.median, 0.75 * from_shape.median);
+}
+
 // Closed boxes: a grid of n by n quads on each face of [lo, hi].
 void AddBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int n, std::vector<Eigen::Vector3d>* V,
             std::vector<Eigen::Vector3i>* F) {
