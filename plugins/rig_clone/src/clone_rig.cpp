@@ -467,21 +467,31 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
               .position.transpose();
       carried.push_back(influences[i]);
     }
-    // The surface term: each reference segment's own vertices against the target's surface.
-    const SurfaceClosestPoints target_closest(target_surface.V, target_surface.F, target_surface.fill_face_begin);
-    PoseSurfaces surfaces;
-    surfaces.reference_V = &reference_surface.V;
-    surfaces.reference_influences = &vertex_influences;
-    surfaces.target = &target_closest;
-    const PoseFit fit = FitPoseToLandmarks(skeleton, from, carried, to, options.pose_fit, &surfaces);
+    // First to the landmarks alone (a few milliseconds): the surface term
+    // only pulls the fit away from them, so a pose that cannot fit the
+    // landmarks well enough alone cannot with it, and the surface fit (about
+    // half a second on a 90k-vertex target) is not run for a pose it would
+    // not use.
+    PoseFit fit = FitPoseToLandmarks(skeleton, from, carried, to, options.pose_fit, nullptr);
+    const bool can_fit = fit.posed_residual * options.min_pose_gain <= fit.rest_residual;
+    if (can_fit) {
+      // The surface term: each reference segment's own vertices against the target's surface.
+      const SurfaceClosestPoints target_closest(target_surface.V, target_surface.F, target_surface.fill_face_begin);
+      PoseSurfaces surfaces;
+      surfaces.reference_V = &reference_surface.V;
+      surfaces.reference_influences = &vertex_influences;
+      surfaces.target = &target_closest;
+      fit = FitPoseToLandmarks(skeleton, from, carried, to, options.pose_fit, &surfaces);
+    }
     const std::vector<double> degrees = PoseDegrees(fit.pose);
     const double largest = degrees.empty() ? 0.0 : *std::max_element(degrees.begin(), degrees.end());
-    const bool used = largest >= options.min_pose_degrees &&
+    const bool used = can_fit && largest >= options.min_pose_degrees &&
                       fit.posed_residual * options.min_pose_gain <= fit.rest_residual;
     fitted = {{"largest_turn_degrees", largest},
               {"landmark_misfit_at_rest", fit.rest_residual},
               {"landmark_misfit_posed", fit.posed_residual},
               {"sweeps", fit.sweeps},
+              {"surface_term", can_fit},
               {"used", used}};
     if (used) {
       pose = fit.pose;

@@ -164,6 +164,44 @@ TEST(PoseReference, FitsAKnownPoseFromLandmarksWhateverTheTargetsPlaceAndScale) 
               worst, worst_name.c_str(), worst_turn, fit.rest_residual, fit.posed_residual, fit.sweeps);
 }
 
+// The surface term only pulls a fit away from the landmarks: with it, the
+// landmarks fit no better than by themselves. ChoosePose relies on this to
+// skip the surface fit for a pose the landmarks alone cannot make fit well
+// enough. The target: the posed reference made 1.25x wider, its landmarks
+// moved by up to 1 cm, so that neither fit is exact.
+TEST(PoseReference, TheSurfaceTermFitsTheLandmarksNoBetter) {
+  Humanoid humanoid;
+  ASSERT_TRUE(humanoid.Read());
+  const SkeletonBind& skeleton = humanoid.skeleton;
+  const JointRotations truth = PoseOf(humanoid, ArmsDownBentKnee());
+  plugin::Host host(nullptr);
+  const CharacterSurface rest = *ReferenceSurface(humanoid.scene, 0, host);
+  const std::vector<Influences> rest_influences = ReferenceInfluences(humanoid.scene, rest);
+  const Scene posed = PoseScene(humanoid.scene, 0, skeleton, truth);
+  CharacterSurface target = *ReferenceSurface(posed, 0, host);
+  Eigen::Matrix4d widened = Eigen::Matrix4d::Identity();
+  widened(0, 0) = 1.25;
+  for (Eigen::Index v = 0; v < target.V.rows(); ++v) {
+    target.V.row(v) = (widened * target.V.row(v).transpose().homogeneous()).head<3>().transpose();
+  }
+  Eigen::MatrixXd landmarks = humanoid.PosedLandmarks(SkinningMatrices(skeleton, truth), widened);
+  for (Eigen::Index i = 0; i < landmarks.rows(); ++i) {
+    landmarks.row(i) += 0.01 * Eigen::RowVector3d(std::sin(3.0 * i), std::cos(5.0 * i), std::sin(7.0 * i + 1));
+  }
+  const SurfaceClosestPoints target_closest(target.V, target.F, target.fill_face_begin);
+  PoseSurfaces surfaces;
+  surfaces.reference_V = &rest.V;
+  surfaces.reference_influences = &rest_influences;
+  surfaces.target = &target_closest;
+  const PoseFit alone = FitPoseToLandmarks(skeleton, humanoid.points, humanoid.influences, landmarks);
+  const PoseFit with_surface = FitPoseToLandmarks(skeleton, humanoid.points, humanoid.influences, landmarks, PoseFitOptions{},
+                                                  &surfaces);
+  std::printf("landmark misfit: at rest %.4g, fitted alone %.4g, with the surface %.4g\n", alone.rest_residual,
+              alone.posed_residual, with_surface.posed_residual);
+  EXPECT_LT(alone.posed_residual, 0.5 * alone.rest_residual);
+  EXPECT_GE(with_surface.posed_residual, alone.posed_residual * (1 - 1e-6));
+}
+
 TEST(PoseReference, TheRestPoseFitsAsRest) {
   Humanoid humanoid;
   ASSERT_TRUE(humanoid.Read());
