@@ -9,7 +9,7 @@
 //                                   [--warp-reference 0|1] [--warp-stiffness S] [--guide-cut 0|1] [--project-boundary 0|1]
 //                                   [--layouts given,sparse,nocuts,auto] [--cesium-cases remesh,tall_thin,...]
 //                                   [--resolve-loops 0|1] [--refine-closest 0|1] [--refine-radius R] [--fit-reference 0|1] [--base-fit-max-edge F] [--fit-follow 0|1] [--fit-rounds N] [--fit-initial-stiffness S] [--fit-final-stiffness S]
-//                                   [--posed-cases tpose,apose,...|all] [--estimate-pose 0|1] [--min-pose-gain G] [--min-pose-degrees D] [--pose-from-bones 0|1] [--min-pose-bone F] [--min-bone-pose-degrees D] [--pose-pass-vertices N] [--pose-search-min-vertices N] [--pose-surface-weight W] [--pose-prior P] [--pose-samples N] [--pose-sweeps N]
+//                                   [--posed-cases tpose,apose,...|all] [--estimate-pose 0|1] [--min-pose-gain G] [--min-pose-degrees D] [--pose-from-bones 0|1] [--min-pose-bone F] [--min-bone-pose-degrees D] [--pose-pass-vertices N] [--pose-search-min-vertices N] [--pose-search-from-landmarks 0|1] [--pose-surface-weight W] [--pose-prior P] [--pose-samples N] [--pose-sweeps N]
 //
 // The flags after --out set CloneOptions for trying settings; with the
 // environment variable RIGCOOK_QUALITY_DEBUG set, per-joint offsets and the
@@ -1510,6 +1510,8 @@ int main(int argc, char** argv) {
   clone_options.min_bone_pose_degrees =
       std::stod(Argument(argc, argv, "--min-bone-pose-degrees", std::to_string(clone_options.min_bone_pose_degrees)));
   clone_options.pose_from_cloned_bones = Argument(argc, argv, "--pose-from-bones", clone_options.pose_from_cloned_bones ? "1" : "0") == "1";
+  clone_options.pose_search_from_landmarks =
+      Argument(argc, argv, "--pose-search-from-landmarks", clone_options.pose_search_from_landmarks ? "1" : "0") == "1";
   clone_options.pose_pass_vertices =
       std::stoi(Argument(argc, argv, "--pose-pass-vertices", std::to_string(clone_options.pose_pass_vertices)));
   clone_options.pose_search_min_vertices = std::stoi(

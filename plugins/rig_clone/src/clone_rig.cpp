@@ -220,6 +220,11 @@ constexpr double kOnSurfaceFraction = 0.01;
 // Midpoint subdivisions of either surface at most (each quadruples its faces).
 constexpr int kMaxRefinements = 3;
 
+// LandmarksShowAnotherPose: how much better the landmarks must fit posed
+// than at rest (CesiumMan's landmarks on arnaud, a T-pose: 3.8; on CesiumMan
+// posed: 30-130; a remesh in the same pose: about 1).
+constexpr double kPosedLandmarkGain = 2.5;
+
 // Mean distance from the rows of a point set to the nearest vertex of a
 // surface, over every stride-th point, at most kDistanceSamples of them (the
 // mean only decides whether the reference lies on the target).
@@ -417,6 +422,44 @@ std::string PoseSource(PoseOrigin origin, bool refined) {
 // The pose to clone from: the user's (a clip at a time), or the one fitted to
 // the landmarks when it matters (CloneOptions::estimate_pose); nullopt keeps
 // the reference as it is. The report gets what was fitted and chosen.
+// The reference's landmarks as the pose fit takes them: their positions and
+// influences (those of their closest reference points), and the landmarks
+// both characters have, on each side.
+struct PoseLandmarks {
+  Eigen::MatrixXd reference_points;  // every reference landmark, bind space
+  std::vector<Influences> influences;
+  Eigen::MatrixXd from, to;          // the shared ones: reference, target
+  std::vector<Influences> carried;
+};
+
+PoseLandmarks PairPoseLandmarks(const CharacterSurface& reference_surface,
+                                const std::vector<Influences>& vertex_influences, const LandmarkSet& reference_landmarks,
+                                const LandmarkSet& target_landmarks) {
+  PoseLandmarks result;
+  std::vector<int> shared;  // reference landmarks the target has too
+  for (size_t i = 0; i < reference_landmarks.landmarks.size(); ++i) {
+    if (target_landmarks.IndexOf(reference_landmarks.landmarks[i].name) >= 0) shared.push_back(static_cast<int>(i));
+  }
+  result.reference_points.resize(static_cast<Eigen::Index>(reference_landmarks.landmarks.size()), 3);
+  for (size_t i = 0; i < reference_landmarks.landmarks.size(); ++i) {
+    result.reference_points.row(static_cast<Eigen::Index>(i)) = reference_landmarks.landmarks[i].position.transpose();
+  }
+  std::vector<int> nearest_vertex;
+  result.influences = InfluencesAtClosestPoints(result.reference_points, reference_surface.V, reference_surface.F,
+                                                vertex_influences, &nearest_vertex);
+  result.from.resize(static_cast<Eigen::Index>(shared.size()), 3);
+  result.to.resize(result.from.rows(), 3);
+  for (size_t k = 0; k < shared.size(); ++k) {
+    const size_t i = static_cast<size_t>(shared[k]);
+    result.from.row(static_cast<Eigen::Index>(k)) = result.reference_points.row(static_cast<Eigen::Index>(i));
+    result.to.row(static_cast<Eigen::Index>(k)) =
+        target_landmarks.landmarks[static_cast<size_t>(target_landmarks.IndexOf(reference_landmarks.landmarks[i].name))]
+            .position.transpose();
+    result.carried.push_back(result.influences[i]);
+  }
+  return result;
+}
+
 StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int skin,
                                                    const CharacterSurface& reference_surface,
                                                    const LandmarkSet& reference_landmarks,
@@ -428,18 +471,11 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
     return std::optional<PosedReference>();
   }
   const SkeletonBind skeleton = SkeletonBind::Of(reference, skin);
-  std::vector<int> shared;  // reference landmarks the target has too
-  for (size_t i = 0; i < reference_landmarks.landmarks.size(); ++i) {
-    if (target_landmarks.IndexOf(reference_landmarks.landmarks[i].name) >= 0) shared.push_back(static_cast<int>(i));
-  }
-  Eigen::MatrixXd reference_points(static_cast<Eigen::Index>(reference_landmarks.landmarks.size()), 3);
-  for (size_t i = 0; i < reference_landmarks.landmarks.size(); ++i) {
-    reference_points.row(static_cast<Eigen::Index>(i)) = reference_landmarks.landmarks[i].position.transpose();
-  }
-  std::vector<int> nearest_vertex;
   const std::vector<Influences> vertex_influences = ReferenceInfluences(reference, reference_surface);
-  const std::vector<Influences> influences =
-      InfluencesAtClosestPoints(reference_points, reference_surface.V, reference_surface.F, vertex_influences, &nearest_vertex);
+  const PoseLandmarks paired =
+      PairPoseLandmarks(reference_surface, vertex_influences, reference_landmarks, target_landmarks);
+  const Eigen::MatrixXd& reference_points = paired.reference_points;
+  const std::vector<Influences>& influences = paired.influences;
   JointRotations pose;
   std::string source;
   Json fitted = Json::object();
@@ -456,17 +492,10 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
     const Animation& clip = reference.animations[static_cast<size_t>(options.reference_pose_clip)];
     pose = PoseOfClip(reference, skin, skeleton, clip, options.reference_pose_seconds);
     source = "clip '" + clip.name + "' at " + std::to_string(options.reference_pose_seconds) + " s";
-  } else if (options.estimate_pose && static_cast<int>(shared.size()) >= std::max(4, options.min_pose_landmarks)) {
-    Eigen::MatrixXd from(static_cast<Eigen::Index>(shared.size()), 3), to(from.rows(), 3);
-    std::vector<Influences> carried;
-    for (size_t k = 0; k < shared.size(); ++k) {
-      const size_t i = static_cast<size_t>(shared[k]);
-      from.row(static_cast<Eigen::Index>(k)) = reference_points.row(static_cast<Eigen::Index>(i));
-      to.row(static_cast<Eigen::Index>(k)) =
-          target_landmarks.landmarks[static_cast<size_t>(target_landmarks.IndexOf(reference_landmarks.landmarks[i].name))]
-              .position.transpose();
-      carried.push_back(influences[i]);
-    }
+  } else if (options.estimate_pose && paired.from.rows() >= std::max(4, options.min_pose_landmarks)) {
+    const Eigen::MatrixXd& from = paired.from;
+    const Eigen::MatrixXd& to = paired.to;
+    const std::vector<Influences>& carried = paired.carried;
     // First to the landmarks alone (a few milliseconds): the surface term
     // only pulls the fit away from them, so a pose that cannot fit the
     // landmarks well enough alone cannot with it, and the surface fit (about
@@ -574,12 +603,16 @@ StatusOr<CloneInputs> PrepareClone(const Scene& reference, const Scene& target, 
 // envelope) simplified to about options.pose_pass_vertices, when it has more
 // than options.pose_search_min_vertices (and more than twice the budget);
 // nullopt otherwise, or when the simplified surface does not make a target.
+// Whether a pose search on the target simplified pays (CloneOptions::pose_pass_vertices).
+bool SearchesPoseSimplified(const CloneInputs& inputs, const CloneOptions& options) {
+  const Eigen::Index vertices = inputs.target_surface.welded.V.rows();
+  return options.pose_pass_vertices > 0 && vertices > options.pose_search_min_vertices &&
+         vertices > 2 * static_cast<Eigen::Index>(options.pose_pass_vertices);
+}
+
 std::optional<CloneInputs> PoseSearchInputs(const CloneInputs& inputs, const CloneOptions& options) {
   const WeldedSurface& welded = inputs.target_surface.welded;
-  if (options.pose_pass_vertices <= 0 || welded.V.rows() <= options.pose_search_min_vertices ||
-      welded.V.rows() <= 2 * static_cast<Eigen::Index>(options.pose_pass_vertices)) {
-    return std::nullopt;
-  }
+  if (!SearchesPoseSimplified(inputs, options)) return std::nullopt;
   const SimplifiedSurface simplified = SimplifySurface(welded.V, welded.F, options.pose_pass_vertices);
   plugin::Host quiet(nullptr);
   StatusOr<CharacterSurface> surface = TargetSurface(MeshScene("simplified", simplified.V, simplified.F), quiet);
@@ -591,6 +624,31 @@ std::optional<CloneInputs> PoseSearchInputs(const CloneInputs& inputs, const Clo
   coarse.pose_surface = &inputs.target_surface;
   coarse.seconds = inputs.seconds;
   return coarse;
+}
+
+// Whether the landmarks alone show the target in another pose, before any
+// clone: fitted by themselves (milliseconds), they fit kPosedLandmarkGain
+// times better posed than at rest, and some long bone turns by
+// min_bone_pose_degrees or more. (A reshape the fit takes for a pose says
+// yes too: a heavier body's first clone shows its bones turned as well.)
+bool LandmarksShowAnotherPose(const Scene& reference, const CloneInputs& inputs, const LandmarkSet& reference_landmarks,
+                              const LandmarkSet& target_landmarks, const CloneOptions& options) {
+  const SkeletonBind skeleton = SkeletonBind::Of(reference, inputs.skin);
+  const std::vector<Influences> vertex_influences = ReferenceInfluences(reference, inputs.reference_surface);
+  const PoseLandmarks paired =
+      PairPoseLandmarks(inputs.reference_surface, vertex_influences, reference_landmarks, target_landmarks);
+  if (paired.from.rows() < std::max(4, options.min_pose_landmarks)) return false;
+  const PoseFit fit = FitPoseToLandmarks(skeleton, paired.from, paired.carried, paired.to, options.pose_fit, nullptr);
+  if (fit.posed_residual * kPosedLandmarkGain > fit.rest_residual) return false;
+  const double long_bone = LongBone(skeleton, options);
+  const std::vector<double> degrees = PoseDegrees(fit.pose);
+  for (size_t k = 0; k < skeleton.bind.size(); ++k) {
+    const int j = skeleton.parent[k];
+    if (j < 0 || skeleton.parent[static_cast<size_t>(j)] < 0) continue;
+    const double bone = (skeleton.bind[k].block<3, 1>(0, 3) - skeleton.bind[static_cast<size_t>(j)].block<3, 1>(0, 3)).norm();
+    if (bone >= long_bone && degrees[static_cast<size_t>(j)] >= options.min_bone_pose_degrees) return true;
+  }
+  return false;
 }
 
 // One pass's outcome: the rigged scene, or the options to clone again with
@@ -1081,6 +1139,17 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
   std::optional<CloneInputs> search;
   bool search_prepared = false;
   int search_clones = 0;
+  // A large target whose landmarks alone show another pose is searched for
+  // it on itself simplified from the start: its first clone on the target as
+  // given would only show the same (CloneOptions::pose_search_from_landmarks).
+  if (options.pose_search_from_landmarks && options.pose_from_cloned_bones && options.fixed_pose.empty() &&
+      options.reference_pose_clip < 0 &&
+      !options.estimate_pose && options.bones_pose.empty() && SearchesPoseSimplified(inputs, options) &&
+      LandmarksShowAnotherPose(given_reference, inputs, given_reference_landmarks, target_landmarks, options)) {
+    search_prepared = true;
+    search = PoseSearchInputs(inputs, options);
+    if (search) keep["pose_search_from_landmarks"] = true;
+  }
   for (;;) {
     // A pass's warnings and notes reach the host only when it is the last
     // (or fails): the earlier passes' would repeat, or speak of a pose the

@@ -121,6 +121,13 @@ struct CloneOptions {
   // 57k-vertex one it would take 1.09x. 0: every clone on the target as given.
   int pose_pass_vertices = 10000;
   int pose_search_min_vertices = 80000;
+  // On such a target, when the landmarks fitted by themselves already show
+  // another pose (they fit 2.5x better posed, a long bone turned
+  // min_bone_pose_degrees or more), the search starts from the rest pose on
+  // the simplified target, without the first clone on the target as given:
+  // the 90k-vertex real-like body in a T-pose 4.23 -> 3.63 s, an 89k-vertex
+  // CesiumMan remesh in its own pose unchanged (the landmarks show no pose).
+  bool pose_search_from_landmarks = true;
 };
 
 // What a quality measurement needs beyond the report: where each target input

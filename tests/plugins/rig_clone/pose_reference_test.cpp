@@ -295,6 +295,7 @@ struct PoseSearch {
   const char* expected_source;  // a prefix of the report's reference_pose.source
   int pose_pass_vertices = CloneOptions().pose_pass_vertices;
   int pose_search_min_vertices = CloneOptions().pose_search_min_vertices;
+  bool search_from_landmarks = CloneOptions().pose_search_from_landmarks;
 };
 
 class PosedTarget : public ::testing::TestWithParam<PoseSearch> {};
@@ -303,8 +304,59 @@ INSTANTIATE_TEST_SUITE_P(PoseReference, PosedTarget,
                          ::testing::Values(PoseSearch{"LandmarkFit", true, 15, "fitted to the landmarks"},
                                            PoseSearch{"Default", false, 15, ""},
                                            PoseSearch{"ClonedBones", false, 1e9, "along the cloned bones"},
-                                           PoseSearch{"SimplifiedSearch", false, 15, "", 1000, 0}),
+                                           PoseSearch{"SimplifiedSearch", false, 15, "", 1000, 0},
+                                           PoseSearch{"SimplifiedSearchAfterFirstClone", false, 15, "", 1000, 0, false}),
                          [](const ::testing::TestParamInfo<PoseSearch>& param) { return std::string(param.param.name); });
+
+// The target: `posed` (the reference posed by `pose`) as a static body in
+// world space, and its landmarks posed with it.
+void StaticTarget(const Humanoid& humanoid, const Scene& posed, const JointRotations& pose, Scene* target,
+                  LandmarkSet* landmarks) {
+  const Eigen::Matrix4d bind_to_world = humanoid.BindToWorld();
+  Primitive body = posed.meshes[posed.nodes[SkinnedNode(posed)].mesh].primitives[0];
+  body.joints.clear();
+  body.weights.clear();
+  for (Float3& p : body.positions) {
+    const Eigen::Vector3d world = (bind_to_world * Eigen::Vector4d(p[0], p[1], p[2], 1)).head<3>();
+    p = {static_cast<float>(world.x()), static_cast<float>(world.y()), static_cast<float>(world.z())};
+  }
+  body.normals.clear();
+  body.material = -1;
+  target->meshes.push_back(Mesh{"posed", {body}});
+  Node node;
+  node.name = "posed";
+  node.mesh = 0;
+  target->nodes.push_back(node);
+  target->roots = {0};
+  target->source.path = "posed.obj";
+  const Eigen::MatrixXd posed_points = humanoid.PosedLandmarks(SkinningMatrices(humanoid.skeleton, pose), bind_to_world);
+  *landmarks = humanoid.landmarks;
+  landmarks->file = "posed.landmarks.json";
+  for (size_t i = 0; i < landmarks->landmarks.size(); ++i) {
+    landmarks->landmarks[i].position = posed_points.row(static_cast<Eigen::Index>(i)).transpose();
+  }
+}
+
+// A target in the reference's own pose, over the search's size: its landmarks
+// show no other pose, so no search starts from them, and it is cloned once.
+TEST(PoseReference, ATargetInTheReferencesPoseIsClonedOnce) {
+  Humanoid humanoid;
+  ASSERT_TRUE(humanoid.Read());
+  const JointRotations rest(humanoid.skeleton.bind.size(), Eigen::Matrix3d::Identity());
+  Scene target;
+  LandmarkSet target_landmarks;
+  StaticTarget(humanoid, PoseScene(humanoid.scene, 0, humanoid.skeleton, rest), rest, &target, &target_landmarks);
+  CloneOptions options;
+  options.pose_pass_vertices = 1000;
+  options.pose_search_min_vertices = 0;
+  plugin::Host host(nullptr);
+  json report;
+  StatusOr<Scene> cloned = CloneRig(humanoid.scene, target, humanoid.landmarks, target_landmarks, options, host, &report);
+  ASSERT_TRUE(cloned.ok()) << cloned.status().message();
+  EXPECT_EQ(report["reference_pose"]["source"], "rest") << report["reference_pose"].dump();
+  EXPECT_FALSE(report["reference_pose"].contains("pose_search")) << report["reference_pose"].dump();
+  EXPECT_FALSE(report["reference_pose"].contains("pose_search_from_landmarks")) << report["reference_pose"].dump();
+}
 
 TEST_P(PosedTarget, IsClonedInItsPose) {
   const PoseSearch search = GetParam();
@@ -317,37 +369,17 @@ TEST_P(PosedTarget, IsClonedInItsPose) {
   ASSERT_GE(mesh_node, 0);
   const Skin& skin = humanoid.scene.skins[0];
   const Eigen::Matrix4d bind_to_world = humanoid.BindToWorld();
-  // The target: the posed body, static, in world space.
   Scene target;
-  Primitive body = truth.meshes[truth.nodes[mesh_node].mesh].primitives[0];
-  body.joints.clear();
-  body.weights.clear();
-  for (Float3& p : body.positions) {
-    const Eigen::Vector3d world = (bind_to_world * Eigen::Vector4d(p[0], p[1], p[2], 1)).head<3>();
-    p = {static_cast<float>(world.x()), static_cast<float>(world.y()), static_cast<float>(world.z())};
-  }
-  body.normals.clear();
-  body.material = -1;
-  target.meshes.push_back(Mesh{"posed", {body}});
-  Node node;
-  node.name = "posed";
-  node.mesh = 0;
-  target.nodes.push_back(node);
-  target.roots = {0};
-  target.source.path = "posed.obj";
+  LandmarkSet target_landmarks;
+  StaticTarget(humanoid, truth, pose, &target, &target_landmarks);
   ASSERT_TRUE(target.Validate().ok());
-  // Its landmarks, posed with it.
-  const Eigen::MatrixXd posed_points = humanoid.PosedLandmarks(SkinningMatrices(skeleton, pose), bind_to_world);
-  LandmarkSet target_landmarks = humanoid.landmarks;
-  target_landmarks.file = "posed.landmarks.json";
-  for (size_t i = 0; i < target_landmarks.landmarks.size(); ++i) {
-    target_landmarks.landmarks[i].position = posed_points.row(static_cast<Eigen::Index>(i)).transpose();
-  }
+  const Primitive& body = target.meshes[0].primitives[0];
   CloneOptions options;
   options.estimate_pose = search.estimate_pose;
   options.min_pose_gain = search.min_pose_gain;
   options.pose_pass_vertices = search.pose_pass_vertices;
   options.pose_search_min_vertices = search.pose_search_min_vertices;
+  options.pose_search_from_landmarks = search.search_from_landmarks;
   testing::RecordingHost recorder;
   json report;
   StatusOr<Scene> cloned =
@@ -370,8 +402,13 @@ TEST_P(PosedTarget, IsClonedInItsPose) {
     const json& searched = report["reference_pose"]["pose_search"];
     EXPECT_LE(searched["target_vertices"].get<int>(), search.pose_pass_vertices * 101 / 100) << searched.dump();
     EXPECT_GE(searched["target_vertices"].get<int>(), search.pose_pass_vertices * 9 / 10) << searched.dump();
-    // The first clone, which showed the pose, ran on the target as given.
-    EXPECT_EQ(searched["clones"].get<int>() + 1, report["reference_pose"]["clones"].get<int>()) << searched.dump();
+    // The landmarks alone show this pose: by default every clone before the
+    // last is a search clone; otherwise the first, which showed the pose,
+    // ran on the target as given.
+    const bool from_landmarks = report["reference_pose"].value("pose_search_from_landmarks", false);
+    EXPECT_EQ(from_landmarks, search.search_from_landmarks) << report["reference_pose"].dump();
+    EXPECT_EQ(searched["clones"].get<int>() + (from_landmarks ? 0 : 1), report["reference_pose"]["clones"].get<int>())
+        << searched.dump();
     EXPECT_GE(searched["clones"].get<int>(), 2) << searched.dump();
   }
   ASSERT_TRUE(cloned->Validate().ok());
