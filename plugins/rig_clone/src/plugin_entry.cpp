@@ -269,6 +269,61 @@ StatusOr<Scene> ExportSurfaceOperation(const std::vector<Scene>& inputs, const r
   return scene;
 }
 
+// A target whose landmarks were placed automatically is cloned twice: its
+// landmarks are placed again on the first clone's skeleton (PlaceOnClone),
+// and the second clone is the one kept, its reports alone reaching the host.
+// Should the new placement or the second clone fail, the first clone is kept,
+// with a warning saying why. target_landmarks gets the landmarks of the clone
+// kept; refined what became of the placement, for the report.
+StatusOr<Scene> CloneTwice(const std::vector<Scene>& inputs, const rigcook::clone::PlacedLandmarks& placed_reference,
+                           bool reference_from_file, const rigcook::clone::LandmarkSet& reference_landmarks,
+                           const rigcook::clone::CloneOptions& options, rigcook::plugin::Host& host,
+                           rigcook::clone::LandmarkSet* target_landmarks, nlohmann::json* report, nlohmann::json* refined) {
+  namespace clone = rigcook::clone;
+  rigcook::plugin::ReportLog first_log;
+  nlohmann::json first_report;
+  StatusOr<Scene> first =
+      clone::CloneRig(inputs[0], inputs[1], reference_landmarks, *target_landmarks, options, first_log.host(), &first_report);
+  if (!first.ok()) {
+    first_log.ForwardTo(host);
+    return first;
+  }
+  auto keep_first = [&](const std::string& why) {
+    first_log.ForwardTo(host);
+    host.Warn(inputs[1].source.path, "landmarks", why + "; the first clone is kept");
+    *report = std::move(first_report);
+    *refined = {{"placed_on_clone", false}, {"why", why}};
+    return std::move(first);
+  };
+  StatusOr<clone::LandmarkSet> again = clone::PlaceOnClone(*first, reference_from_file ? &reference_landmarks : nullptr,
+                                                           placed_reference.landmarks, target_landmarks->file);
+  if (!again.ok()) return keep_first("not placed again on the cloned skeleton (" + again.status().message() + ")");
+  rigcook::plugin::ReportLog second_log;
+  nlohmann::json second_report;
+  StatusOr<Scene> second =
+      clone::CloneRig(inputs[0], inputs[1], reference_landmarks, *again, options, second_log.host(), &second_report);
+  if (!second.ok()) {
+    return keep_first("the clone from the landmarks placed again on the first one failed (" + second.status().message() +
+                      ")");
+  }
+  second_log.ForwardTo(host);
+  double moved_max = 0, moved_sum = 0;
+  for (const clone::Landmark& landmark : again->landmarks) {
+    const int i = target_landmarks->IndexOf(landmark.name);
+    if (i < 0) continue;
+    const double d = (landmark.position - target_landmarks->landmarks[static_cast<size_t>(i)].position).norm();
+    moved_max = std::max(moved_max, d);
+    moved_sum += d;
+  }
+  // Distances in the target's units.
+  *refined = {{"placed_on_clone", true},
+              {"moved_mean_distance", again->landmarks.empty() ? 0.0 : moved_sum / static_cast<double>(again->landmarks.size())},
+              {"moved_max_distance", moved_max}};
+  *report = std::move(second_report);
+  *target_landmarks = std::move(*again);
+  return second;
+}
+
 StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::Options& options,
                       rigcook::plugin::Host& host) {
   {
@@ -297,54 +352,14 @@ StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::O
     clone_options.reference_pose_seconds = chosen.second;
   }
   nlohmann::json report;
-  // A target placed automatically is cloned twice: its landmarks are placed
-  // again on the first clone's skeleton (PlaceOnClone), and the second clone
-  // is the one kept (its reports alone reach the host).
+  // A target placed automatically is cloned twice (CloneTwice).
   const bool refine = landmarks.placed_reference.has_value() && option("refine_landmarks") != "0";
   nlohmann::json refined;
-  StatusOr<Scene> cloned = rigcook::Status(rigcook::StatusCode::kInternal, "not cloned");
-  if (refine) {
-    rigcook::plugin::ReportLog first_log;
-    nlohmann::json first_report;
-    cloned = rigcook::clone::CloneRig(inputs[0], inputs[1], reference_landmarks, target_landmarks, clone_options,
-                                      first_log.host(), &first_report);
-    StatusOr<rigcook::clone::LandmarkSet> again =
-        cloned.ok() ? rigcook::clone::PlaceOnClone(*cloned,
-                                                   option("reference_landmarks").empty() ? nullptr : &reference_landmarks,
-                                                   landmarks.placed_reference->landmarks, target_landmarks.file)
-                    : StatusOr<rigcook::clone::LandmarkSet>(cloned.status());
-    if (cloned.ok() && !again.ok()) {
-      // Kept: the first clone, with why its landmarks were not placed again.
-      first_log.ForwardTo(host);
-      host.Warn(inputs[1].source.path, "landmarks",
-                "not placed again on the cloned skeleton (" + again.status().message() + "); the first clone is kept");
-      report = std::move(first_report);
-      refined = {{"placed_on_clone", false}, {"why", again.status().message()}};
-    } else if (cloned.ok()) {
-      double moved_max = 0, moved_sum = 0;
-      for (const rigcook::clone::Landmark& landmark : again->landmarks) {
-        const int i = target_landmarks.IndexOf(landmark.name);
-        if (i < 0) continue;
-        const double d = (landmark.position - target_landmarks.landmarks[static_cast<size_t>(i)].position).norm();
-        moved_max = std::max(moved_max, d);
-        moved_sum += d;
-      }
-      // Distances in the target's units.
-      refined = {{"placed_on_clone", true},
-                 {"moved_mean_distance", again->landmarks.empty() ? 0.0 : moved_sum / static_cast<double>(again->landmarks.size())},
-                 {"moved_max_distance", moved_max}};
-      target_landmarks = std::move(*again);
-    }
-    if (cloned.ok() && refined["placed_on_clone"].get<bool>()) {
-      cloned = rigcook::clone::CloneRig(inputs[0], inputs[1], reference_landmarks, target_landmarks, clone_options, host,
+  StatusOr<Scene> cloned =
+      refine ? CloneTwice(inputs, *landmarks.placed_reference, !option("reference_landmarks").empty(), reference_landmarks,
+                          clone_options, host, &target_landmarks, &report, &refined)
+             : rigcook::clone::CloneRig(inputs[0], inputs[1], reference_landmarks, target_landmarks, clone_options, host,
                                         &report);
-    } else if (!cloned.ok()) {
-      first_log.ForwardTo(host);
-    }
-  } else {
-    cloned = rigcook::clone::CloneRig(inputs[0], inputs[1], reference_landmarks, target_landmarks, clone_options, host,
-                                      &report);
-  }
   if (!cloned.ok()) {
     // The inputs were checked above: an invalid argument from inside the
     // pipeline is a broken invariant of rigcook, not a usage error.
