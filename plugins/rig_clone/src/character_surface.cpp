@@ -81,6 +81,82 @@ int DropNonManifoldFaces(WeldedSurface* welded) {
   return dropped;
 }
 
+// Vertices where the surface touches itself at a point (their faces form two
+// or more fans, joined through no edge: a bowtie, or a boundary passing
+// through the vertex twice, as where faces on non-manifold edges were left
+// out) are split, one copy per fan after the first (by face index), appended
+// to welded->V (and welded->split_from). Input vertices keep the first fan's
+// copy. Returns how many vertices were split.
+int SplitPinchedVertices(WeldedSurface* welded) {
+  const Eigen::Index vertex_count = welded->V.rows();
+  std::vector<int> start(static_cast<size_t>(vertex_count) + 1, 0);
+  for (Eigen::Index f = 0; f < welded->F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) ++start[static_cast<size_t>(welded->F(f, k)) + 1];
+  }
+  for (size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
+  std::vector<int> faces(static_cast<size_t>(start.back()));
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (Eigen::Index f = 0; f < welded->F.rows(); ++f) {
+      for (int k = 0; k < 3; ++k) faces[static_cast<size_t>(fill[static_cast<size_t>(welded->F(f, k))]++)] = static_cast<int>(f);
+    }
+  }
+  std::vector<Eigen::RowVector3d> added;
+  int split = 0;
+  std::vector<int> fan;  // per face around the vertex: its fan (union-find root)
+  for (Eigen::Index v = 0; v < vertex_count; ++v) {
+    const int begin = start[static_cast<size_t>(v)], end = start[static_cast<size_t>(v) + 1];
+    const int count = end - begin;
+    if (count < 2) continue;
+    fan.resize(static_cast<size_t>(count));
+    for (int i = 0; i < count; ++i) fan[static_cast<size_t>(i)] = i;
+    auto root = [&](int i) {
+      while (fan[static_cast<size_t>(i)] != i) i = fan[static_cast<size_t>(i)] = fan[static_cast<size_t>(fan[static_cast<size_t>(i)])];
+      return i;
+    };
+    // Two faces around v are in one fan when they share an edge from v: another corner.
+    for (int i = 0; i < count; ++i) {
+      const int fi = faces[static_cast<size_t>(begin + i)];
+      for (int j = i + 1; j < count; ++j) {
+        const int fj = faces[static_cast<size_t>(begin + j)];
+        bool shared = false;
+        for (int a = 0; a < 3 && !shared; ++a) {
+          const int u = welded->F(fi, a);
+          if (u == v) continue;
+          for (int b = 0; b < 3; ++b) shared |= welded->F(fj, b) == u;
+        }
+        if (shared) fan[static_cast<size_t>(root(j))] = root(i);
+      }
+    }
+    // Faces are listed by index, so the first face's fan keeps v.
+    std::vector<std::pair<int, int>> copy_of_fan;  // (fan root, new vertex)
+    const int first = root(0);
+    for (int i = 0; i < count; ++i) {
+      const int r = root(i);
+      if (r == first) continue;
+      int copy = -1;
+      for (const auto& [fan_root, vertex] : copy_of_fan) {
+        if (fan_root == r) copy = vertex;
+      }
+      if (copy < 0) {
+        copy = static_cast<int>(vertex_count + static_cast<Eigen::Index>(added.size()));
+        added.push_back(welded->V.row(v));
+        welded->split_from.push_back(static_cast<int>(v));
+        copy_of_fan.emplace_back(r, copy);
+      }
+      const int f = faces[static_cast<size_t>(begin + i)];
+      for (int k = 0; k < 3; ++k) {
+        if (welded->F(f, k) == v) welded->F(f, k) = copy;
+      }
+    }
+    if (!copy_of_fan.empty()) ++split;
+  }
+  if (added.empty()) return 0;
+  welded->V.conservativeResize(vertex_count + static_cast<Eigen::Index>(added.size()), 3);
+  for (size_t i = 0; i < added.size(); ++i) welded->V.row(vertex_count + static_cast<Eigen::Index>(i)) = added[i];
+  return split;
+}
+
 // Welds, finds the main part and closes its holes.
 Status Finish(const std::vector<Eigen::Vector3d>& positions,
               const std::vector<Eigen::Vector3i>& triangles, const std::string& file,
@@ -101,7 +177,6 @@ Status Finish(const std::vector<Eigen::Vector3d>& positions,
                                 std::to_string(welded.duplicate_triangles) +
                                 " duplicate triangles ignored for cloning");
   }
-  const int welded_count = static_cast<int>(welded.V.rows());
   // An edge shared by three or more faces cannot lie on a surface that maps to
   // the plane: keep its first two faces and leave the others out of the
   // cloning surface (their vertices are still weighted, by the body's result).
@@ -111,6 +186,13 @@ Status Finish(const std::vector<Eigen::Vector3d>& positions,
                                 " faces on non-manifold edges (edges of 3 or more faces) left out of the cloning "
                                 "surface; their vertices take the weights of the body around them");
   }
+  // Nor can a vertex where the surface touches itself at a point.
+  const int split = SplitPinchedVertices(&surface->welded);
+  if (split > 0) {
+    host.Warn(file, "mesh", std::to_string(split) +
+                                " vertices where the surface touches itself at a point (pinched) split for cloning");
+  }
+  const int welded_count = static_cast<int>(welded.V.rows());
   const MeshConnectivity connectivity(welded_count, welded.F);
   if (connectivity.non_manifold_edge_count() > 0) {
     return Internal(file + ": mesh: non-manifold edges remain after their extra faces were left out");

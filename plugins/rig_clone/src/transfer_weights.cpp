@@ -57,8 +57,13 @@ std::vector<Influences> ReferenceInfluences(const Scene& scene, const CharacterS
       influences[welded] = {primitive.joints[v], primitive.weights[v]};
     }
   }
-  // Fill centres, from their holes' rims.
+  // Copies of vertices split where the surface touched itself: the vertex's.
   const int welded_count = static_cast<int>(reference.welded.V.rows());
+  const std::vector<int>& split_from = reference.welded.split_from;
+  for (size_t i = 0; i < split_from.size(); ++i) {
+    influences[static_cast<size_t>(welded_count) - split_from.size() + i] = influences[static_cast<size_t>(split_from[i])];
+  }
+  // Fill centres, from their holes' rims.
   for (size_t h = 0; h < reference.hole_rims.size(); ++h) {
     InfluenceBlend blend;
     for (int v : reference.hole_rims[h]) blend.Add(influences[v], 1.0);

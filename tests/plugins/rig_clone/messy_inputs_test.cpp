@@ -2,6 +2,7 @@
 // broken ones are refused with a clear error and leave no output.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -99,6 +100,35 @@ const Messy kMessy[] = {
        obj.AddFace(a, b, obj.AddVertex(0.5, 0.9, 0.6));
      },
      "non-manifold"},
+    {"pinched_vertex",
+     [](ObjEditor& obj) {
+       // Two faces around one vertex that share no edge taken out: the two
+       // holes meet at that vertex, whose boundary passes through it twice.
+       std::vector<std::pair<size_t, std::vector<int>>> faces;  // line start, corners
+       for (size_t at = obj.text.find("\nf "); at != std::string::npos; at = obj.text.find("\nf ", at + 1)) {
+         std::istringstream line(obj.text.substr(at + 3, obj.text.find('\n', at + 1) - at - 3));
+         std::vector<int> corners;
+         for (std::string corner; line >> corner;) corners.push_back(std::stoi(corner.substr(0, corner.find('/'))));
+         faces.emplace_back(at + 1, corners);
+       }
+       const int pinch = faces.front().second.front();
+       std::vector<size_t> around;
+       for (size_t f = 0; f < faces.size(); ++f) {
+         if (std::count(faces[f].second.begin(), faces[f].second.end(), pinch) > 0) around.push_back(f);
+       }
+       size_t second = 0;
+       for (size_t k = 1; k < around.size() && second == 0; ++k) {
+         int shared = 0;
+         for (int c : faces[around[k]].second) shared += std::count(faces[around[0]].second.begin(), faces[around[0]].second.end(), c) > 0;
+         if (shared == 1) second = around[k];
+       }
+       ASSERT_GT(second, 0u) << "no face around the vertex shares it alone";
+       for (const size_t f : {second, around[0]}) {  // the later line first
+         const size_t at = faces[f].first;
+         obj.text.erase(at, obj.text.find('\n', at) - at + 1);
+       }
+     },
+     "pinched"},
 };
 
 void PrintTo(const Messy& messy, std::ostream* out) { *out << messy.name; }

@@ -20,6 +20,9 @@ struct WeldedSurface {
   Eigen::MatrixXi F;                 // G by 3, G <= input triangles
   std::vector<int> welded_of_input;  // input vertex -> welded vertex (V_in entries)
   std::vector<int> input_face;       // welded face -> input face (G entries)
+  // Vertices split where the surface touches itself at a point (one copy per
+  // extra fan, appended after the welded vertices): the vertex each copies.
+  std::vector<int> split_from;
   int collapsed_triangles = 0;
   int duplicate_triangles = 0;
 };
