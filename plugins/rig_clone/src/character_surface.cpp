@@ -274,6 +274,18 @@ Status Finish(const std::vector<Eigen::Vector3d>& positions,
   surface->F.resize(static_cast<Eigen::Index>(main_faces.size() + fill.size()), 3);
   surface->F.topRows(main_F.rows()) = main_F;
   for (size_t f = 0; f < fill.size(); ++f) surface->F.row(main_F.rows() + static_cast<Eigen::Index>(f)) = fill[f];
+  // Closed, the body should be a sphere; a handle (a limb fused to the body
+  // where it touched it, a loop of a belt or a strap) keeps the cut loops from
+  // cutting it into disks, and the clone then stops there.
+  const int euler = EulerCharacteristic(MeshConnectivity(static_cast<int>(surface->V.rows()), surface->F), surface->F);
+  if (euler < 2) {
+    const int handles = (2 - euler) / 2;
+    host.Warn(file, "mesh",
+              "the main body, holes closed, has " + std::to_string(handles) + (handles == 1 ? " handle" : " handles") +
+                  " (Euler characteristic " + std::to_string(euler) +
+                  ", a sphere has 2): a limb fused to the body where it touches it, or a loop such as a strap; the "
+                  "cut loops may not cut it into disks");
+  }
   return Status::Ok();
 }
 

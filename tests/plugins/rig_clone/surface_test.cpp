@@ -4,12 +4,14 @@
 
 #include <cmath>
 
+#include "character_surface.h"
 #include "geometry/cut_along_loops.h"
 #include "geometry/mesh_connectivity.h"
 #include "geometry/shortest_paths.h"
 #include "geometry/surface_topology.h"
 #include "geometry/weld_vertices.h"
 #include "rigcook/pipeline.h"
+#include "support/recording_host.h"
 #include "support/test_support.h"
 
 namespace rigcook::clone {
@@ -165,6 +167,58 @@ TEST(CutAlongLoops, RefusesAPatchThatIsNotADisk) {
   ASSERT_FALSE(patches.ok());
   EXPECT_NE(patches.status().message().find("not a topological disk"), std::string::npos)
       << patches.status().message();
+}
+
+// A static scene of one mesh node.
+Scene MeshOnlyScene(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  Scene scene;
+  scene.source.path = "shape.obj";
+  Primitive primitive;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    primitive.positions.push_back({static_cast<float>(V(v, 0)), static_cast<float>(V(v, 1)), static_cast<float>(V(v, 2))});
+  }
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) primitive.indices.push_back(static_cast<uint32_t>(F(f, k)));
+  }
+  scene.meshes.push_back(Mesh{"shape", {primitive}});
+  Node node;
+  node.mesh = 0;
+  scene.nodes.push_back(node);
+  scene.roots = {0};
+  return scene;
+}
+
+// A body with a handle (a limb fused to the trunk where it touched it) cannot
+// be cut into disks by the loops; the surface says so before the cut does.
+TEST(TargetSurface, WarnsOfHandles) {
+  // A torus: one handle.
+  const int rings = 24, segments = 12;
+  Eigen::MatrixXd torus(rings * segments, 3);
+  for (int i = 0; i < rings; ++i) {
+    for (int j = 0; j < segments; ++j) {
+      const double u = 2 * M_PI * i / rings, w = 2 * M_PI * j / segments;
+      torus.row(i * segments + j) << (1 + 0.3 * std::cos(w)) * std::cos(u), 0.3 * std::sin(w), (1 + 0.3 * std::cos(w)) * std::sin(u);
+    }
+  }
+  Eigen::MatrixXi torus_F(2 * rings * segments, 3);
+  for (int i = 0; i < rings; ++i) {
+    for (int j = 0; j < segments; ++j) {
+      const int a = i * segments + j, b = ((i + 1) % rings) * segments + j;
+      const int c = ((i + 1) % rings) * segments + (j + 1) % segments, d = i * segments + (j + 1) % segments;
+      torus_F.row(2 * (i * segments + j)) << a, d, c;
+      torus_F.row(2 * (i * segments + j) + 1) << a, c, b;
+    }
+  }
+  testing::RecordingHost torus_host;
+  ASSERT_TRUE(TargetSurface(MeshOnlyScene(torus, torus_F), torus_host.host()).ok());
+  EXPECT_TRUE(torus_host.Warned("1 handle (Euler characteristic 0")) << ::testing::PrintToString(torus_host.lines());
+  // A sphere: none.
+  Eigen::MatrixXd sphere;
+  Eigen::MatrixXi sphere_F;
+  UvSphere(12, 16, &sphere, &sphere_F);
+  testing::RecordingHost sphere_host;
+  ASSERT_TRUE(TargetSurface(MeshOnlyScene(sphere, sphere_F), sphere_host.host()).ok());
+  EXPECT_FALSE(sphere_host.Warned("handle")) << ::testing::PrintToString(sphere_host.lines());
 }
 
 TEST(CesiumMan, WeldsToItsDistinctPositions) {
