@@ -521,21 +521,22 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
   Json report;
   rigcook::clone::CloneDiagnostics diagnostics;
   const auto start = std::chrono::steady_clock::now();
-  rigcook::StatusOr<Scene> cloned = rigcook::clone::CloneRig(reference.scene, target, reference_landmarks, target_landmarks,
-                                                             clone_options, host, &report, &diagnostics);
-  if (cloned.ok() && placed_reference != nullptr) {
+  rigcook::StatusOr<Scene> cloned = rigcook::Status(rigcook::StatusCode::kInternal, "not cloned");
+  if (placed_reference != nullptr) {
     // Zero touch, as `rigcook clone` without landmarks files: the target's
     // landmarks placed again on the first clone's skeleton, and cloned again.
-    rigcook::StatusOr<rigcook::clone::LandmarkSet> again =
-        rigcook::clone::PlaceOnClone(*cloned, nullptr, *placed_reference, target_landmarks.file);
-    if (!again.ok()) {
-      std::fprintf(stderr, "quality: %s: not placed on the clone: %s\n", name.c_str(), again.status().message().c_str());
-    } else {
-      g_placed_on_clone[name] = *again;
-      report = Json();
-      cloned = rigcook::clone::CloneRig(reference.scene, target, reference_landmarks, *again, clone_options, host, &report,
-                                        &diagnostics);
+    rigcook::clone::LandmarkSet landmarks = target_landmarks;
+    rigcook::clone::PlacedAgain again;
+    cloned = rigcook::clone::CloneTwice(reference.scene, target, reference_landmarks, false, *placed_reference, clone_options,
+                                        host, &landmarks, &report, &diagnostics, &again);
+    if (again.placed_on_clone) {
+      g_placed_on_clone[name] = std::move(landmarks);
+    } else if (cloned.ok()) {
+      std::fprintf(stderr, "quality: %s: %s\n", name.c_str(), again.why.c_str());
     }
+  } else {
+    cloned = rigcook::clone::CloneRig(reference.scene, target, reference_landmarks, target_landmarks, clone_options, host,
+                                      &report, &diagnostics);
   }
   result.clone_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!cloned.ok()) {

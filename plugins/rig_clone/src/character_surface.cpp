@@ -1,6 +1,7 @@
 #include "character_surface.h"
 
 #include <algorithm>
+#include <array>
 #include <tuple>
 
 #include "geometry/mesh_connectivity.h"
@@ -84,69 +85,55 @@ int DropNonManifoldFaces(WeldedSurface* welded) {
 // Vertices where the surface touches itself at a point (their faces form two
 // or more fans, joined through no edge: a bowtie, or a boundary passing
 // through the vertex twice, as where faces on non-manifold edges were left
-// out) are split, one copy per fan after the first (by face index), appended
-// to welded->V (and welded->split_from). Input vertices keep the first fan's
-// copy. Returns how many vertices were split.
-int SplitPinchedVertices(WeldedSurface* welded) {
-  const Eigen::Index vertex_count = welded->V.rows();
-  std::vector<int> start(static_cast<size_t>(vertex_count) + 1, 0);
-  for (Eigen::Index f = 0; f < welded->F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) ++start[static_cast<size_t>(welded->F(f, k)) + 1];
-  }
-  for (size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
-  std::vector<int> faces(static_cast<size_t>(start.back()));
-  {
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (Eigen::Index f = 0; f < welded->F.rows(); ++f) {
-      for (int k = 0; k < 3; ++k) faces[static_cast<size_t>(fill[static_cast<size_t>(welded->F(f, k))]++)] = static_cast<int>(f);
-    }
-  }
+// out) are split, one copy per fan after the first face's, appended to
+// welded->V (and welded->split_from). connectivity: of welded->F, without
+// non-manifold edges. Input vertices keep the first fan's copy. Returns how
+// many vertices were split.
+int SplitPinchedVertices(const MeshConnectivity& connectivity, WeldedSurface* welded) {
+  const int vertex_count = static_cast<int>(welded->V.rows());
   std::vector<Eigen::RowVector3d> added;
   int split = 0;
-  std::vector<int> fan;  // per face around the vertex: its fan (union-find root)
-  for (Eigen::Index v = 0; v < vertex_count; ++v) {
-    const int begin = start[static_cast<size_t>(v)], end = start[static_cast<size_t>(v) + 1];
-    const int count = end - begin;
-    if (count < 2) continue;
-    fan.resize(static_cast<size_t>(count));
-    for (int i = 0; i < count; ++i) fan[static_cast<size_t>(i)] = i;
+  std::vector<int> around, fan;  // faces around the vertex, ascending; each one's fan (union-find)
+  for (int v = 0; v < vertex_count; ++v) {
+    const int degree = static_cast<int>(connectivity.neighbours_end(v) - connectivity.neighbours_begin(v));
+    around.clear();
+    for (int slot = 0; slot < degree; ++slot) {
+      for (int f : connectivity.edge_faces(connectivity.neighbour_edge(v, slot))) {
+        if (f >= 0) around.push_back(f);
+      }
+    }
+    std::sort(around.begin(), around.end());
+    around.erase(std::unique(around.begin(), around.end()), around.end());
+    if (around.size() < 2) continue;
+    fan.resize(around.size());
+    for (size_t i = 0; i < fan.size(); ++i) fan[i] = static_cast<int>(i);
     auto root = [&](int i) {
       while (fan[static_cast<size_t>(i)] != i) i = fan[static_cast<size_t>(i)] = fan[static_cast<size_t>(fan[static_cast<size_t>(i)])];
       return i;
     };
-    // Two faces around v are in one fan when they share an edge from v: another corner.
-    for (int i = 0; i < count; ++i) {
-      const int fi = faces[static_cast<size_t>(begin + i)];
-      for (int j = i + 1; j < count; ++j) {
-        const int fj = faces[static_cast<size_t>(begin + j)];
-        bool shared = false;
-        for (int a = 0; a < 3 && !shared; ++a) {
-          const int u = welded->F(fi, a);
-          if (u == v) continue;
-          for (int b = 0; b < 3; ++b) shared |= welded->F(fj, b) == u;
-        }
-        if (shared) fan[static_cast<size_t>(root(j))] = root(i);
-      }
+    auto local = [&](int f) { return static_cast<int>(std::lower_bound(around.begin(), around.end(), f) - around.begin()); };
+    // The two faces of each edge from v are in one fan.
+    for (int slot = 0; slot < degree; ++slot) {
+      const std::array<int, 2>& faces = connectivity.edge_faces(connectivity.neighbour_edge(v, slot));
+      if (faces[1] >= 0) fan[static_cast<size_t>(root(local(faces[1])))] = root(local(faces[0]));
     }
-    // Faces are listed by index, so the first face's fan keeps v.
     std::vector<std::pair<int, int>> copy_of_fan;  // (fan root, new vertex)
     const int first = root(0);
-    for (int i = 0; i < count; ++i) {
-      const int r = root(i);
+    for (size_t i = 0; i < around.size(); ++i) {
+      const int r = root(static_cast<int>(i));
       if (r == first) continue;
       int copy = -1;
       for (const auto& [fan_root, vertex] : copy_of_fan) {
         if (fan_root == r) copy = vertex;
       }
       if (copy < 0) {
-        copy = static_cast<int>(vertex_count + static_cast<Eigen::Index>(added.size()));
+        copy = vertex_count + static_cast<int>(added.size());
         added.push_back(welded->V.row(v));
-        welded->split_from.push_back(static_cast<int>(v));
+        welded->split_from.push_back(v);
         copy_of_fan.emplace_back(r, copy);
       }
-      const int f = faces[static_cast<size_t>(begin + i)];
       for (int k = 0; k < 3; ++k) {
-        if (welded->F(f, k) == v) welded->F(f, k) = copy;
+        if (welded->F(around[i], k) == v) welded->F(around[i], k) = copy;
       }
     }
     if (!copy_of_fan.empty()) ++split;
@@ -186,17 +173,18 @@ Status Finish(const std::vector<Eigen::Vector3d>& positions,
                                 " faces on non-manifold edges (edges of 3 or more faces) left out of the cloning "
                                 "surface; their vertices take the weights of the body around them");
   }
-  // Nor can a vertex where the surface touches itself at a point.
-  const int split = SplitPinchedVertices(&surface->welded);
-  if (split > 0) {
-    host.Warn(file, "mesh", std::to_string(split) +
-                                " vertices where the surface touches itself at a point (pinched) split for cloning");
-  }
-  const int welded_count = static_cast<int>(welded.V.rows());
-  const MeshConnectivity connectivity(welded_count, welded.F);
+  MeshConnectivity connectivity(static_cast<int>(welded.V.rows()), welded.F);
   if (connectivity.non_manifold_edge_count() > 0) {
     return Internal(file + ": mesh: non-manifold edges remain after their extra faces were left out");
   }
+  // Nor can a vertex where the surface touches itself at a point.
+  const int split = SplitPinchedVertices(connectivity, &surface->welded);
+  if (split > 0) {
+    host.Warn(file, "mesh", std::to_string(split) +
+                                " vertices where the surface touches itself at a point (pinched) split for cloning");
+    connectivity = MeshConnectivity(static_cast<int>(welded.V.rows()), welded.F);
+  }
+  const int welded_count = static_cast<int>(welded.V.rows());
   // Parts whose open boundaries lie against each other become one surface
   // through bridge strips (temporary fill, like the hole fans below).
   int input_parts = 0;
@@ -277,7 +265,8 @@ Status Finish(const std::vector<Eigen::Vector3d>& positions,
   // Closed, the body should be a sphere; a handle (a limb fused to the body
   // where it touched it, a loop of a belt or a strap) keeps the cut loops from
   // cutting it into disks, and the clone then stops there.
-  const int euler = EulerCharacteristic(MeshConnectivity(static_cast<int>(surface->V.rows()), surface->F), surface->F);
+  // (Each fan closing a hole adds a vertex, and as many edges as faces.)
+  const int euler = EulerCharacteristic(main_connectivity, main_F) + static_cast<int>(holes.size());
   if (euler < 2) {
     const int handles = (2 - euler) / 2;
     host.Warn(file, "mesh",
@@ -324,6 +313,26 @@ StatusOr<CharacterSurface> ReferenceSurface(const Scene& scene, int skin, plugin
   RIGCOOK_RETURN_IF_ERROR(Gather(scene, skin, &positions, &triangles, &surface.primitives));
   RIGCOOK_RETURN_IF_ERROR(Finish(positions, triangles, scene.source.path, host, &surface));
   return surface;
+}
+
+Scene MeshScene(const std::string& name, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  Scene scene;
+  Node node;
+  node.name = name;
+  node.mesh = 0;
+  scene.nodes.push_back(node);
+  scene.roots.push_back(0);
+  Mesh mesh;
+  Primitive primitive;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    primitive.positions.push_back({static_cast<float>(V(v, 0)), static_cast<float>(V(v, 1)), static_cast<float>(V(v, 2))});
+  }
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) primitive.indices.push_back(static_cast<uint32_t>(F(f, k)));
+  }
+  mesh.primitives.push_back(std::move(primitive));
+  scene.meshes.push_back(std::move(mesh));
+  return scene;
 }
 
 StatusOr<CharacterSurface> TargetSurface(const Scene& scene, plugin::Host& host) {

@@ -58,6 +58,10 @@ StatusOr<CharacterSurface> ReferenceSurface(const Scene& scene, int skin, plugin
 // Every primitive of every mesh node, with node transforms applied.
 StatusOr<CharacterSurface> TargetSurface(const Scene& scene, plugin::Host& host);
 
+// A static scene of one mesh node named `name` (an envelope, a simplified
+// target), for TargetSurface.
+Scene MeshScene(const std::string& name, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
+
 // The welded surface alone (the first steps of the two above: no stitching,
 // no hole filling), for placing landmarks on a mesh the clone may refuse.
 // skin >= 0: that skin's skinned primitives; skin < 0: every mesh node's.

@@ -303,27 +303,6 @@ std::optional<Envelope> EnvelopeFor(const CharacterSurface& surface, const std::
   return envelope;
 }
 
-// A static scene of one mesh (the envelope, a simplified target), for TargetSurface.
-Scene MeshScene(const std::string& name, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
-  Scene scene;
-  Node node;
-  node.name = name;
-  node.mesh = 0;
-  scene.nodes.push_back(node);
-  scene.roots.push_back(0);
-  Mesh mesh;
-  Primitive primitive;
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
-    primitive.positions.push_back({static_cast<float>(V(v, 0)), static_cast<float>(V(v, 1)), static_cast<float>(V(v, 2))});
-  }
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) primitive.indices.push_back(static_cast<uint32_t>(F(f, k)));
-  }
-  mesh.primitives.push_back(std::move(primitive));
-  scene.meshes.push_back(std::move(mesh));
-  return scene;
-}
-
 }  // namespace
 
 StatusOr<int> ChooseSkin(const Scene& scene) {
@@ -419,9 +398,6 @@ std::string PoseSource(PoseOrigin origin, bool refined) {
   return "given";
 }
 
-// The pose to clone from: the user's (a clip at a time), or the one fitted to
-// the landmarks when it matters (CloneOptions::estimate_pose); nullopt keeps
-// the reference as it is. The report gets what was fitted and chosen.
 // The reference's landmarks as the pose fit takes them: their positions and
 // influences (those of their closest reference points), and the landmarks
 // both characters have, on each side.
@@ -460,13 +436,22 @@ PoseLandmarks PairPoseLandmarks(const CharacterSurface& reference_surface,
   return result;
 }
 
+// Whether a pass clones from the reference as it is, with no pose to choose:
+// none given (a clip's, a fixed one, the bones') and none to fit.
+bool ClonesFromRest(const CloneOptions& options) {
+  return options.fixed_pose.empty() && options.reference_pose_clip < 0 && !options.estimate_pose && options.bones_pose.empty();
+}
+
+// The pose to clone from: the user's (a clip at a time), or the one fitted to
+// the landmarks when it matters (CloneOptions::estimate_pose); nullopt keeps
+// the reference as it is. The report gets what was fitted and chosen.
 StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int skin,
                                                    const CharacterSurface& reference_surface,
                                                    const LandmarkSet& reference_landmarks,
                                                    const LandmarkSet& target_landmarks,
                                                    const CharacterSurface& target_surface, const CloneOptions& options,
                                                    plugin::Host& host, Json* report) {
-  if (options.fixed_pose.empty() && options.reference_pose_clip < 0 && !options.estimate_pose && options.bones_pose.empty()) {
+  if (ClonesFromRest(options)) {
     if (report != nullptr) (*report)["reference_pose"] = {{"source", "rest"}, {"fit", Json::object()}};
     return std::optional<PosedReference>();
   }
@@ -599,17 +584,19 @@ StatusOr<CloneInputs> PrepareClone(const Scene& reference, const Scene& target, 
   return inputs;
 }
 
-// The inputs of the clones that only look for the pose: the target (or its
-// envelope) simplified to about options.pose_pass_vertices, when it has more
-// than options.pose_search_min_vertices (and more than twice the budget);
-// nullopt otherwise, or when the simplified surface does not make a target.
-// Whether a pose search on the target simplified pays (CloneOptions::pose_pass_vertices).
+// Whether the pose is searched for on the target simplified: it has more
+// than options.pose_search_min_vertices, and more than twice the budget
+// (options.pose_pass_vertices).
 bool SearchesPoseSimplified(const CloneInputs& inputs, const CloneOptions& options) {
   const Eigen::Index vertices = inputs.target_surface.welded.V.rows();
   return options.pose_pass_vertices > 0 && vertices > options.pose_search_min_vertices &&
          vertices > 2 * static_cast<Eigen::Index>(options.pose_pass_vertices);
 }
 
+// The inputs of the clones that only look for the pose: the target (or its
+// envelope) simplified to about options.pose_pass_vertices, when
+// SearchesPoseSimplified; nullopt otherwise, or when the simplified surface
+// does not make a target.
 std::optional<CloneInputs> PoseSearchInputs(const CloneInputs& inputs, const CloneOptions& options) {
   const WeldedSurface& welded = inputs.target_surface.welded;
   if (!SearchesPoseSimplified(inputs, options)) return std::nullopt;
@@ -1130,7 +1117,8 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
   // found, runs on the target as given. Should the simplified target fail a
   // pass, the search goes on with the target as given.
   // The first clone runs on the target as given, so that a target in the
-  // reference's pose (the common case) is cloned once and nothing more.
+  // reference's pose (the common case) is cloned once and nothing more;
+  // unless its landmarks alone already show another pose (below).
   const auto keep_first = [&keep](const Json& fields) {
     for (const auto& [key, value] : fields.items()) {
       if (!keep.contains(key)) keep[key] = value;
@@ -1142,9 +1130,8 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
   // A large target whose landmarks alone show another pose is searched for
   // it on itself simplified from the start: its first clone on the target as
   // given would only show the same (CloneOptions::pose_search_from_landmarks).
-  if (options.pose_search_from_landmarks && options.pose_from_cloned_bones && options.fixed_pose.empty() &&
-      options.reference_pose_clip < 0 &&
-      !options.estimate_pose && options.bones_pose.empty() && SearchesPoseSimplified(inputs, options) &&
+  if (options.pose_search_from_landmarks && options.pose_from_cloned_bones && ClonesFromRest(options) &&
+      SearchesPoseSimplified(inputs, options) &&
       LandmarksShowAnotherPose(given_reference, inputs, given_reference_landmarks, target_landmarks, options)) {
     search_prepared = true;
     search = PoseSearchInputs(inputs, options);

@@ -465,13 +465,12 @@ StatusOr<LandmarkSet> PlaceStandardLandmarks(const Eigen::MatrixXd& V, const Eig
     const Eigen::Vector3d outward = Outward(frame, side);
     add(prefix + "shoulder_top", exit(joints.shoulder[side], up));
     const Eigen::Vector3d upper_arm = (joints.elbow[side] - joints.shoulder[side]).normalized();
-    const Eigen::Vector3d lower_arm = (joints.wrist[side] - joints.elbow[side]).normalized();
-    add(prefix + "elbow_back", exit(joints.elbow[side], Across(-forward, upper_arm + lower_arm)));
-    add(prefix + "wrist_front", exit(joints.wrist[side], Across(forward, lower_arm)));
-    // The hand's tip: the vertex farthest along the forearm beyond the wrist,
-    // within a forearm's length of the wrist.
     const Eigen::Vector3d forearm = joints.wrist[side] - joints.elbow[side];
     const Eigen::Vector3d along = forearm.normalized();
+    add(prefix + "elbow_back", exit(joints.elbow[side], Across(-forward, upper_arm + along)));
+    add(prefix + "wrist_front", exit(joints.wrist[side], Across(forward, along)));
+    // The hand's tip: the vertex farthest along the forearm beyond the wrist,
+    // within a forearm's length of the wrist.
     add(prefix + "hand_tip", Tip(
                                  V,
                                  [&](const Eigen::Vector3d& p) {
@@ -1041,6 +1040,54 @@ StatusOr<LandmarkSet> PlaceOnClone(const Scene& cloned, const LandmarkSet* refer
   }
   result.file = file;
   return result;
+}
+
+StatusOr<Scene> CloneTwice(const Scene& reference, const Scene& target, const LandmarkSet& reference_landmarks,
+                           bool reference_from_file, const LandmarkSet& reference_standard, const CloneOptions& options,
+                           plugin::Host& host, LandmarkSet* target_landmarks, nlohmann::json* report,
+                           CloneDiagnostics* diagnostics, PlacedAgain* placed_again) {
+  plugin::ReportLog first_log;
+  nlohmann::json first_report;
+  CloneDiagnostics first_diagnostics;
+  StatusOr<Scene> first = CloneRig(reference, target, reference_landmarks, *target_landmarks, options, first_log.host(),
+                                   &first_report, &first_diagnostics);
+  auto keep_first = [&](const std::string& why) {
+    first_log.ForwardTo(host);
+    if (!why.empty()) host.Warn(target.source.path, "landmarks", why + "; the first clone is kept");
+    if (report != nullptr) *report = std::move(first_report);
+    if (diagnostics != nullptr) *diagnostics = std::move(first_diagnostics);
+    *placed_again = PlacedAgain{false, why};
+    return std::move(first);
+  };
+  if (!first.ok()) return keep_first("");
+  StatusOr<LandmarkSet> again = PlaceOnClone(*first, reference_from_file ? &reference_landmarks : nullptr,
+                                             reference_standard, target_landmarks->file);
+  if (!again.ok()) return keep_first("not placed again on the cloned skeleton (" + again.status().message() + ")");
+  plugin::ReportLog second_log;
+  nlohmann::json second_report;
+  CloneDiagnostics second_diagnostics;
+  StatusOr<Scene> second = CloneRig(reference, target, reference_landmarks, *again, options, second_log.host(),
+                                    &second_report, &second_diagnostics);
+  if (!second.ok()) {
+    return keep_first("the clone from the landmarks placed again on the first one failed (" + second.status().message() +
+                      ")");
+  }
+  second_log.ForwardTo(host);
+  PlacedAgain moved;
+  moved.placed_on_clone = true;
+  for (const Landmark& landmark : again->landmarks) {
+    const int i = target_landmarks->IndexOf(landmark.name);
+    if (i < 0) continue;
+    const double d = (landmark.position - target_landmarks->landmarks[static_cast<size_t>(i)].position).norm();
+    moved.moved_max_distance = std::max(moved.moved_max_distance, d);
+    moved.moved_mean_distance += d;
+  }
+  if (!again->landmarks.empty()) moved.moved_mean_distance /= static_cast<double>(again->landmarks.size());
+  *placed_again = moved;
+  if (report != nullptr) *report = std::move(second_report);
+  if (diagnostics != nullptr) *diagnostics = std::move(second_diagnostics);
+  *target_landmarks = std::move(*again);
+  return second;
 }
 
 StatusOr<LandmarkSet> TransferLandmarks(const LandmarkSet& like, const LandmarkSet& like_standard,

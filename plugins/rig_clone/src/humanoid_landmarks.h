@@ -39,6 +39,7 @@
 
 #include <Eigen/Core>
 
+#include "clone_rig.h"
 #include "landmarks.h"
 #include "rigcook/plugin_sdk.h"
 #include "rigcook/scene.h"
@@ -156,6 +157,27 @@ StatusOr<PlacedLandmarks> PlaceLandmarks(const Scene& scene, int skin, const Hum
 // placement (TransferLandmarks). The result names `file`.
 StatusOr<LandmarkSet> PlaceOnClone(const Scene& cloned, const LandmarkSet* reference_layout,
                                    const LandmarkSet& reference_standard, const std::string& file);
+
+// What became of a twice-cloned target's landmarks placed again (CloneTwice).
+struct PlacedAgain {
+  bool placed_on_clone = false;
+  std::string why;                                           // when not
+  double moved_mean_distance = 0, moved_max_distance = 0;  // the target's units
+};
+
+// A target whose landmarks were placed automatically, cloned twice: its
+// landmarks are placed again on the first clone's skeleton (PlaceOnClone),
+// and the second clone is the one kept, its reports alone reaching the host.
+// Should the new placement or the second clone fail, the first clone is kept,
+// with a warning saying why. reference_from_file: reference_landmarks are a
+// user's layout, carried over by reference_standard (the reference's standard
+// placement); otherwise they are that placement. target_landmarks gets the
+// landmarks of the clone kept; report and diagnostics (either may be null)
+// those of the clone kept.
+StatusOr<Scene> CloneTwice(const Scene& reference, const Scene& target, const LandmarkSet& reference_landmarks,
+                           bool reference_from_file, const LandmarkSet& reference_standard, const CloneOptions& options,
+                           plugin::Host& host, LandmarkSet* target_landmarks, nlohmann::json* report,
+                           CloneDiagnostics* diagnostics, PlacedAgain* placed_again);
 
 // Landmarks named like `like` (a user's own layout on another character whose
 // standard layout is like_standard) on the character placed as `placed`: each

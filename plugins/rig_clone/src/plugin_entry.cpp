@@ -39,7 +39,6 @@
 //                     from the same analysis, with its second scene and
 //                     like_landmarks; why they could not be placed is the
 //                     info's landmarks_error (the surface is written anyway)
-#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -96,8 +95,8 @@ int SkinOf(const Scene& scene) {
 struct CloneLandmarks {
   rigcook::clone::LandmarkSet reference, target;
   // When the target's were placed automatically: the reference's standard
-  // placement, to place the target's again on its clone.
-  std::optional<rigcook::clone::PlacedLandmarks> placed_reference;
+  // landmarks, to place the target's again on its clone.
+  std::optional<rigcook::clone::LandmarkSet> reference_standard;
 };
 
 StatusOr<CloneLandmarks> ResolveLandmarks(const Scene& reference, const Scene& target, const std::string& reference_path,
@@ -135,7 +134,7 @@ StatusOr<CloneLandmarks> ResolveLandmarks(const Scene& reference, const Scene& t
   if (reference_path.empty()) result.reference.file = reference.source.path + placed;
   if (target_path.empty()) {
     result.target.file = target.source.path + placed;
-    result.placed_reference = std::move(*placed_reference);
+    result.reference_standard = std::move(placed_reference->landmarks);
   }
   return result;
 }
@@ -269,61 +268,6 @@ StatusOr<Scene> ExportSurfaceOperation(const std::vector<Scene>& inputs, const r
   return scene;
 }
 
-// A target whose landmarks were placed automatically is cloned twice: its
-// landmarks are placed again on the first clone's skeleton (PlaceOnClone),
-// and the second clone is the one kept, its reports alone reaching the host.
-// Should the new placement or the second clone fail, the first clone is kept,
-// with a warning saying why. target_landmarks gets the landmarks of the clone
-// kept; refined what became of the placement, for the report.
-StatusOr<Scene> CloneTwice(const std::vector<Scene>& inputs, const rigcook::clone::PlacedLandmarks& placed_reference,
-                           bool reference_from_file, const rigcook::clone::LandmarkSet& reference_landmarks,
-                           const rigcook::clone::CloneOptions& options, rigcook::plugin::Host& host,
-                           rigcook::clone::LandmarkSet* target_landmarks, nlohmann::json* report, nlohmann::json* refined) {
-  namespace clone = rigcook::clone;
-  rigcook::plugin::ReportLog first_log;
-  nlohmann::json first_report;
-  StatusOr<Scene> first =
-      clone::CloneRig(inputs[0], inputs[1], reference_landmarks, *target_landmarks, options, first_log.host(), &first_report);
-  if (!first.ok()) {
-    first_log.ForwardTo(host);
-    return first;
-  }
-  auto keep_first = [&](const std::string& why) {
-    first_log.ForwardTo(host);
-    host.Warn(inputs[1].source.path, "landmarks", why + "; the first clone is kept");
-    *report = std::move(first_report);
-    *refined = {{"placed_on_clone", false}, {"why", why}};
-    return std::move(first);
-  };
-  StatusOr<clone::LandmarkSet> again = clone::PlaceOnClone(*first, reference_from_file ? &reference_landmarks : nullptr,
-                                                           placed_reference.landmarks, target_landmarks->file);
-  if (!again.ok()) return keep_first("not placed again on the cloned skeleton (" + again.status().message() + ")");
-  rigcook::plugin::ReportLog second_log;
-  nlohmann::json second_report;
-  StatusOr<Scene> second =
-      clone::CloneRig(inputs[0], inputs[1], reference_landmarks, *again, options, second_log.host(), &second_report);
-  if (!second.ok()) {
-    return keep_first("the clone from the landmarks placed again on the first one failed (" + second.status().message() +
-                      ")");
-  }
-  second_log.ForwardTo(host);
-  double moved_max = 0, moved_sum = 0;
-  for (const clone::Landmark& landmark : again->landmarks) {
-    const int i = target_landmarks->IndexOf(landmark.name);
-    if (i < 0) continue;
-    const double d = (landmark.position - target_landmarks->landmarks[static_cast<size_t>(i)].position).norm();
-    moved_max = std::max(moved_max, d);
-    moved_sum += d;
-  }
-  // Distances in the target's units.
-  *refined = {{"placed_on_clone", true},
-              {"moved_mean_distance", again->landmarks.empty() ? 0.0 : moved_sum / static_cast<double>(again->landmarks.size())},
-              {"moved_max_distance", moved_max}};
-  *report = std::move(second_report);
-  *target_landmarks = std::move(*again);
-  return second;
-}
-
 StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::Options& options,
                       rigcook::plugin::Host& host) {
   {
@@ -353,11 +297,12 @@ StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::O
   }
   nlohmann::json report;
   // A target placed automatically is cloned twice (CloneTwice).
-  const bool refine = landmarks.placed_reference.has_value() && option("refine_landmarks") != "0";
-  nlohmann::json refined;
+  const bool refine = landmarks.reference_standard.has_value() && option("refine_landmarks") != "0";
+  rigcook::clone::PlacedAgain placed_again;
   StatusOr<Scene> cloned =
-      refine ? CloneTwice(inputs, *landmarks.placed_reference, !option("reference_landmarks").empty(), reference_landmarks,
-                          clone_options, host, &target_landmarks, &report, &refined)
+      refine ? rigcook::clone::CloneTwice(inputs[0], inputs[1], reference_landmarks, !option("reference_landmarks").empty(),
+                                          *landmarks.reference_standard, clone_options, host, &target_landmarks, &report,
+                                          nullptr, &placed_again)
              : rigcook::clone::CloneRig(inputs[0], inputs[1], reference_landmarks, target_landmarks, clone_options, host,
                                         &report);
   if (!cloned.ok()) {
@@ -376,7 +321,15 @@ StatusOr<Scene> Clone(const std::vector<Scene>& inputs, const rigcook::plugin::O
     report["target"] = inputs[1].source.path;
     report["landmarks"] = {{"reference", LandmarksReport(reference_landmarks, option("reference_landmarks").empty())},
                            {"target", LandmarksReport(target_landmarks, option("target_landmarks").empty())}};
-    if (!refined.is_null()) report["landmarks"]["target"]["refined"] = refined;
+    if (refine) {
+      // Distances in the target's units.
+      report["landmarks"]["target"]["refined"] =
+          placed_again.placed_on_clone
+              ? nlohmann::json{{"placed_on_clone", true},
+                               {"moved_mean_distance", placed_again.moved_mean_distance},
+                               {"moved_max_distance", placed_again.moved_max_distance}}
+              : nlohmann::json{{"placed_on_clone", false}, {"why", placed_again.why}};
+    }
     const std::string text = report.dump(2) + "\n";
     RIGCOOK_RETURN_IF_ERROR(rigcook::WriteFileBytes(report_path, text.data(), text.size()));
   }

@@ -138,27 +138,35 @@ TEST(CutAlongLoops, SplitsASphereIntoTwoDisksWithAnchorsInOppositeOrder) {
   EXPECT_TRUE((first == forward && second == backward) || (first == backward && second == forward));
 }
 
-TEST(CutAlongLoops, RefusesAPatchThatIsNotADisk) {
-  // A loop that only cuts a disk out of a sphere's cap leaves... two disks;
-  // a torus cut once stays an annulus: build a torus.
-  const int around = 16, tube = 8;
-  Eigen::MatrixXd V(around * tube, 3);
+// A torus of `around` by `tube` quads, radii 2 and 1, around the Y axis;
+// vertex i * tube + j is the j-th of the i-th ring around the tube.
+void Torus(int around, int tube, Eigen::MatrixXd* V, Eigen::MatrixXi* F) {
+  V->resize(around * tube, 3);
   for (int i = 0; i < around; ++i) {
     for (int j = 0; j < tube; ++j) {
       const double u = 2 * M_PI * i / around, w = 2 * M_PI * j / tube;
-      V.row(i * tube + j) << (2 + std::cos(w)) * std::cos(u), std::sin(w), (2 + std::cos(w)) * std::sin(u);
+      V->row(i * tube + j) << (2 + std::cos(w)) * std::cos(u), std::sin(w), (2 + std::cos(w)) * std::sin(u);
     }
   }
-  Eigen::MatrixXi F(around * tube * 2, 3);
+  F->resize(around * tube * 2, 3);
   int f = 0;
   for (int i = 0; i < around; ++i) {
     for (int j = 0; j < tube; ++j) {
       const int a = i * tube + j, b = ((i + 1) % around) * tube + j, c = i * tube + (j + 1) % tube,
                 d = ((i + 1) % around) * tube + (j + 1) % tube;
-      F.row(f++) << a, c, d;
-      F.row(f++) << a, d, b;
+      F->row(f++) << a, c, d;
+      F->row(f++) << a, d, b;
     }
   }
+}
+
+TEST(CutAlongLoops, RefusesAPatchThatIsNotADisk) {
+  // A loop that only cuts a disk out of a sphere's cap leaves... two disks;
+  // a torus cut once stays an annulus: build a torus.
+  const int tube = 8;
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  Torus(16, tube, &V, &F);
   const MeshConnectivity connectivity(static_cast<int>(V.rows()), F);
   EXPECT_EQ(EulerCharacteristic(connectivity, F), 0);
   std::vector<int> meridian;
@@ -169,55 +177,22 @@ TEST(CutAlongLoops, RefusesAPatchThatIsNotADisk) {
       << patches.status().message();
 }
 
-// A static scene of one mesh node.
-Scene MeshOnlyScene(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
-  Scene scene;
-  scene.source.path = "shape.obj";
-  Primitive primitive;
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
-    primitive.positions.push_back({static_cast<float>(V(v, 0)), static_cast<float>(V(v, 1)), static_cast<float>(V(v, 2))});
-  }
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) primitive.indices.push_back(static_cast<uint32_t>(F(f, k)));
-  }
-  scene.meshes.push_back(Mesh{"shape", {primitive}});
-  Node node;
-  node.mesh = 0;
-  scene.nodes.push_back(node);
-  scene.roots = {0};
-  return scene;
-}
-
 // A body with a handle (a limb fused to the trunk where it touched it) cannot
 // be cut into disks by the loops; the surface says so before the cut does.
 TEST(TargetSurface, WarnsOfHandles) {
   // A torus: one handle.
-  const int rings = 24, segments = 12;
-  Eigen::MatrixXd torus(rings * segments, 3);
-  for (int i = 0; i < rings; ++i) {
-    for (int j = 0; j < segments; ++j) {
-      const double u = 2 * M_PI * i / rings, w = 2 * M_PI * j / segments;
-      torus.row(i * segments + j) << (1 + 0.3 * std::cos(w)) * std::cos(u), 0.3 * std::sin(w), (1 + 0.3 * std::cos(w)) * std::sin(u);
-    }
-  }
-  Eigen::MatrixXi torus_F(2 * rings * segments, 3);
-  for (int i = 0; i < rings; ++i) {
-    for (int j = 0; j < segments; ++j) {
-      const int a = i * segments + j, b = ((i + 1) % rings) * segments + j;
-      const int c = ((i + 1) % rings) * segments + (j + 1) % segments, d = i * segments + (j + 1) % segments;
-      torus_F.row(2 * (i * segments + j)) << a, d, c;
-      torus_F.row(2 * (i * segments + j) + 1) << a, c, b;
-    }
-  }
+  Eigen::MatrixXd torus;
+  Eigen::MatrixXi torus_F;
+  Torus(24, 12, &torus, &torus_F);
   testing::RecordingHost torus_host;
-  ASSERT_TRUE(TargetSurface(MeshOnlyScene(torus, torus_F), torus_host.host()).ok());
+  ASSERT_TRUE(TargetSurface(MeshScene("torus", torus, torus_F), torus_host.host()).ok());
   EXPECT_TRUE(torus_host.Warned("1 handle (Euler characteristic 0")) << ::testing::PrintToString(torus_host.lines());
   // A sphere: none.
   Eigen::MatrixXd sphere;
   Eigen::MatrixXi sphere_F;
   UvSphere(12, 16, &sphere, &sphere_F);
   testing::RecordingHost sphere_host;
-  ASSERT_TRUE(TargetSurface(MeshOnlyScene(sphere, sphere_F), sphere_host.host()).ok());
+  ASSERT_TRUE(TargetSurface(MeshScene("sphere", sphere, sphere_F), sphere_host.host()).ok());
   EXPECT_FALSE(sphere_host.Warned("handle")) << ::testing::PrintToString(sphere_host.lines());
 }
 
