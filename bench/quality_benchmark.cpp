@@ -7,7 +7,7 @@
 //                                   [--cesium-cell-size M] [--no-real-assets] [--plane-weight W]
 //                                   [--refine-ratio R] [--refine-floor F] [--cesium-silhouette-only] [--landmark-fit-sigma S] [--landmark-fit-count K] [--exact-landmarks 0|1]
 //                                   [--warp-reference 0|1] [--warp-stiffness S] [--guide-cut 0|1] [--project-boundary 0|1]
-//                                   [--layouts given,sparse,nocuts,auto] [--cesium-cases remesh,tall_thin,...]
+//                                   [--layouts given,sparse,nocuts,auto] [--cesium-cases remesh,tall_thin,...|none]
 //                                   [--resolve-loops 0|1] [--refine-closest 0|1] [--refine-radius R] [--fit-reference 0|1] [--base-fit-max-edge F] [--fit-follow 0|1] [--fit-rounds N] [--fit-initial-stiffness S] [--fit-final-stiffness S]
 //                                   [--posed-cases tpose,apose,...|all] [--estimate-pose 0|1] [--min-pose-gain G] [--min-pose-degrees D] [--pose-from-bones 0|1] [--min-pose-bone F] [--min-bone-pose-degrees D] [--pose-pass-vertices N] [--pose-search-min-vertices N] [--pose-search-from-landmarks 0|1] [--pose-surface-weight W] [--pose-prior P] [--pose-samples N] [--pose-sweeps N]
 //
@@ -1647,7 +1647,14 @@ int main(int argc, char** argv) {
     std::vector<std::string> cesium_cases;
     {
       std::stringstream list(Argument(argc, argv, "--cesium-cases", "remesh,tall_thin,heavy,child,heavier,young"));
-      for (std::string name; std::getline(list, name, ',');) cesium_cases.push_back(name);
+      for (std::string name; std::getline(list, name, ',');) {
+        if (name == "none") continue;
+        if (!procedural::MakeBodyWarp(name)) {
+          std::fprintf(stderr, "quality: unknown CesiumMan case '%s' (a body warp preset, or none)\n", name.c_str());
+          return 2;
+        }
+        cesium_cases.push_back(name);
+      }
     }
     for (const std::string& warp_name : cesium_cases) {
       procedural::BodyWarp warp = *procedural::MakeBodyWarp(warp_name);
