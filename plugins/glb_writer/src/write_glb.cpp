@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <set>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -94,9 +96,23 @@ class GlbBuilder {
     materials_ = SanitizeMaterials(scene_);
     for (const auto& [object, what] : materials_.repairs) host_.Warn(scene_.source.path, object, what);
     WriteNodes();
-    RIGCOOK_RETURN_IF_ERROR(WriteMeshes());
+    // The clips are compacted (every skinned vertex posed at every key) while
+    // the meshes are Draco-encoded: the two only read the scene, and what each
+    // adds to the file is still added in the same order.
+    std::optional<StatusOr<std::vector<CompactClip>>> clips;
+    auto compact = [&] { clips.emplace(CompactClips(scene_, clip_options_)); };
+    Status meshes = Status::Ok();
+    if (!scene_.animations.empty() && std::thread::hardware_concurrency() > 1) {
+      std::thread compacting(compact);
+      meshes = WriteMeshes();
+      compacting.join();
+    } else {
+      meshes = WriteMeshes();
+      compact();
+    }
+    RIGCOOK_RETURN_IF_ERROR(meshes);
     WriteSkins();
-    RIGCOOK_RETURN_IF_ERROR(WriteAnimations());
+    RIGCOOK_RETURN_IF_ERROR(WriteAnimations(std::move(*clips)));
     WriteMaterials();
     WriteImages();
     std::set<std::string> used = extensions_used_;
@@ -325,8 +341,8 @@ class GlbBuilder {
 
   // Every clip compacted (see compact_clips.h), all of its keys in one buffer
   // view; tracks with the same key times share one input accessor.
-  Status WriteAnimations() {
-    RIGCOOK_ASSIGN_OR_RETURN(const std::vector<CompactClip> clips, CompactClips(scene_, clip_options_));
+  Status WriteAnimations(StatusOr<std::vector<CompactClip>> compacted) {
+    RIGCOOK_ASSIGN_OR_RETURN(const std::vector<CompactClip> clips, std::move(compacted));
     // Every clip's keys go in one view, added last: its index is the next one.
     const int view = static_cast<int>(binary_.views().size());
     std::vector<uint8_t> bytes;

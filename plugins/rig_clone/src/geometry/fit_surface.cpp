@@ -112,7 +112,11 @@ SurfaceFitResult FitSurface(const SurfaceClosestPoints& target, const Eigen::Mat
     for (Eigen::Index v = 0; v < n; ++v) A.coeffRef(v, v) += diagonal[v];
     solver.compute(A);
     rhs = stiffness * shape + data_weight.asDiagonal() * closest + pin_weight.asDiagonal() * pin_target + kAnchorWeight * *V;
-    const Eigen::MatrixXd solved = solver.solveWithGuess(rhs, *V);
+    // The three coordinates are independent solves, side by side.
+    Eigen::MatrixXd solved(n, 3);
+    ParallelFor(3, 1, [&](int64_t begin, int64_t end) {
+      for (int64_t k = begin; k < end; ++k) solved.col(k) = solver.solveWithGuess(rhs.col(k), V->col(k));
+    });
     if (!solved.allFinite()) break;
     *V = solved;
     if (options.follow_fitted_shape) shape = L * *V;
