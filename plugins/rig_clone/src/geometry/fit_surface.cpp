@@ -1,6 +1,7 @@
 #include "fit_surface.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -76,9 +77,14 @@ SurfaceFitResult FitSurface(const SurfaceClosestPoints& target, const Eigen::Mat
   // well conditioned (the data and pin weights sit on its diagonal) and each
   // round starts close to its solution, so a few dozen iterations beat a
   // factorization per round.
-  Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper> solver;
-  solver.setTolerance(kSolverTolerance);
-  solver.setMaxIterations(kSolverIterations);
+  // One solver per coordinate: a solve records its iterations and error in
+  // the solver, so the three that run side by side must not share one.
+  using Solver = Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper>;
+  std::array<Solver, 3> solvers;
+  for (Solver& solver : solvers) {
+    solver.setTolerance(kSolverTolerance);
+    solver.setMaxIterations(kSolverIterations);
+  }
   SparseMatrix A = L;
   Eigen::MatrixXd closest(n, 3);
   Eigen::VectorXd data_weight(n);
@@ -110,12 +116,12 @@ SurfaceFitResult FitSurface(const SurfaceClosestPoints& target, const Eigen::Mat
     A = stiffness * L;
     const Eigen::VectorXd diagonal = data_weight + pin_weight + Eigen::VectorXd::Constant(n, kAnchorWeight);
     for (Eigen::Index v = 0; v < n; ++v) A.coeffRef(v, v) += diagonal[v];
-    solver.compute(A);
+    for (Solver& solver : solvers) solver.compute(A);
     rhs = stiffness * shape + data_weight.asDiagonal() * closest + pin_weight.asDiagonal() * pin_target + kAnchorWeight * *V;
     // The three coordinates are independent solves, side by side.
     Eigen::MatrixXd solved(n, 3);
     ParallelFor(3, 1, [&](int64_t begin, int64_t end) {
-      for (int64_t k = begin; k < end; ++k) solved.col(k) = solver.solveWithGuess(rhs.col(k), V->col(k));
+      for (int64_t k = begin; k < end; ++k) solved.col(k) = solvers[static_cast<size_t>(k)].solveWithGuess(rhs.col(k), V->col(k));
     });
     if (!solved.allFinite()) break;
     *V = solved;
