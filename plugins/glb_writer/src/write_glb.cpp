@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <map>
 #include <optional>
 #include <set>
@@ -99,17 +100,31 @@ class GlbBuilder {
     // The clips are compacted (every skinned vertex posed at every key) while
     // the meshes are Draco-encoded: the two only read the scene, and what each
     // adds to the file is still added in the same order.
+    // An exception on either side reaches the plugin boundary as it would
+    // without the thread: the compaction's is carried back, and the thread is
+    // joined however WriteMeshes leaves.
     std::optional<StatusOr<std::vector<CompactClip>>> clips;
-    auto compact = [&] { clips.emplace(CompactClips(scene_, clip_options_)); };
+    std::exception_ptr compact_failure;
+    auto compact = [&] {
+      try {
+        clips.emplace(CompactClips(scene_, clip_options_));
+      } catch (...) {
+        compact_failure = std::current_exception();
+      }
+    };
     Status meshes = Status::Ok();
     if (!scene_.animations.empty() && std::thread::hardware_concurrency() > 1) {
       std::thread compacting(compact);
+      struct Joined {
+        std::thread& thread;
+        ~Joined() { thread.join(); }
+      } joined{compacting};
       meshes = WriteMeshes();
-      compacting.join();
     } else {
       meshes = WriteMeshes();
       compact();
     }
+    if (compact_failure) std::rethrow_exception(compact_failure);
     RIGCOOK_RETURN_IF_ERROR(meshes);
     WriteSkins();
     RIGCOOK_RETURN_IF_ERROR(WriteAnimations(std::move(*clips)));
