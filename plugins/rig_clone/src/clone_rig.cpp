@@ -1126,7 +1126,7 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
   };
   std::optional<CloneInputs> search;
   bool search_prepared = false;
-  int search_clones = 0;
+  int search_clones = 0, full_clones = 0;
   // A large target whose landmarks alone show another pose is searched for
   // it on itself simplified from the start: its first clone on the target as
   // given would only show the same (CloneOptions::pose_search_from_landmarks).
@@ -1143,11 +1143,24 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
     // clone left behind.
     plugin::ReportLog messages;
     if (search) {
-      Json scratch = Json::object();
-      StatusOr<PassOutcome> result = ClonePass(*search, given_reference, target, given_reference_landmarks,
-                                               target_landmarks, pass, true, messages.host(), &scratch, nullptr);
+      // A search clone from a pose it may no longer straighten (the last
+      // pass) would only settle on that pose: the search settles on it
+      // without cloning.
+      const bool settles = !pass.fixed_pose.empty() &&
+                           !(pass.fixed_pose_origin != PoseOrigin::kGiven && pass.pose_pass < pass.max_pose_passes &&
+                             pass.refine_pose_by_joints);
+      StatusOr<PassOutcome> result = PassOutcome{};
+      if (settles) {
+        result->settled = true;
+        result->again = pass;
+        result->keep["fit"] = Json::object();  // what such a clone reports of a pose it was given
+      } else {
+        Json scratch = Json::object();
+        result = ClonePass(*search, given_reference, target, given_reference_landmarks, target_landmarks, pass, true,
+                           messages.host(), &scratch, nullptr);
+      }
       if (result.ok() && result->again) {
-        ++search_clones;
+        if (!settles) ++search_clones;
         keep_first(result->keep);
         pass = std::move(*result->again);
         if (!result->settled) continue;
@@ -1163,6 +1176,7 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
     }
     StatusOr<PassOutcome> result = ClonePass(inputs, given_reference, target, given_reference_landmarks,
                                              target_landmarks, pass, false, messages.host(), report, diagnostics);
+    ++full_clones;
     if (!result.ok() || result->scene) messages.ForwardTo(host);
     RIGCOOK_RETURN_IF_ERROR(result.status());
     PassOutcome& outcome = *result;
@@ -1170,6 +1184,9 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
     if (outcome.scene) {
       if (report != nullptr) {
         for (const auto& [key, value] : keep.items()) (*report)["reference_pose"][key] = value;
+        // Every clone run, the search's on the simplified target included.
+        Json& reference_pose = (*report)["reference_pose"];
+        if (reference_pose.contains("clones")) reference_pose["clones"] = search_clones + full_clones;
       }
       return std::move(*outcome.scene);
     }

@@ -404,10 +404,10 @@ TEST_P(PosedTarget, IsClonedInItsPose) {
     EXPECT_GE(searched["target_vertices"].get<int>(), search.pose_pass_vertices * 9 / 10) << searched.dump();
     // The landmarks alone show this pose: by default every clone before the
     // last is a search clone; otherwise the first, which showed the pose,
-    // ran on the target as given.
+    // ran on the target as given. `clones` counts them all.
     const bool from_landmarks = report["reference_pose"].value("pose_search_from_landmarks", false);
     EXPECT_EQ(from_landmarks, search.search_from_landmarks) << report["reference_pose"].dump();
-    EXPECT_EQ(searched["clones"].get<int>() + (from_landmarks ? 0 : 1), report["reference_pose"]["clones"].get<int>())
+    EXPECT_EQ(searched["clones"].get<int>() + (from_landmarks ? 1 : 2), report["reference_pose"]["clones"].get<int>())
         << searched.dump();
     EXPECT_GE(searched["clones"].get<int>(), 2) << searched.dump();
   }
