@@ -10,9 +10,16 @@
 #include <Eigen/Geometry>
 
 #include "closest_point.h"
+#include "geometry/parallel_for.h"
 #include "geometry/point_tree.h"
 
 namespace rigcook::clone {
+namespace {
+
+// Edges a thread at least for the per-edge costs (each edge's cost is its own).
+constexpr int64_t kMinEdgesPerThread = 16384;
+
+}  // namespace
 
 StatusOr<std::vector<int>> ShortestEdgePath(const MeshConnectivity& connectivity,
                                             const std::vector<double>& edge_costs, int source,
@@ -62,24 +69,26 @@ std::vector<double> SilhouetteEdgeCosts(const MeshConnectivity& connectivity,
     const double length = n.norm();
     return length > 0 ? Eigen::Vector3d(n / length) : Eigen::Vector3d::Zero();
   };
-  for (int e = 0; e < connectivity.edge_count(); ++e) {
-    const auto& ends = connectivity.edge_vertices(e);
-    const double length = (V.row(ends[0]) - V.row(ends[1])).norm();
-    double facing = 0;
-    if (view_length > 0) {
-      const auto& faces = connectivity.edge_faces(e);
-      Eigen::Vector3d n = face_normal(faces[0]);
-      if (faces[1] >= 0) n += face_normal(faces[1]);
-      const double n_length = n.norm();
-      if (n_length > 0) facing = std::fabs(n.dot(view)) / (n_length * view_length);
+  ParallelFor(connectivity.edge_count(), kMinEdgesPerThread, [&](int64_t begin, int64_t end) {
+    for (int e = static_cast<int>(begin); e < static_cast<int>(end); ++e) {
+      const auto& ends = connectivity.edge_vertices(e);
+      const double length = (V.row(ends[0]) - V.row(ends[1])).norm();
+      double facing = 0;
+      if (view_length > 0) {
+        const auto& faces = connectivity.edge_faces(e);
+        Eigen::Vector3d n = face_normal(faces[0]);
+        if (faces[1] >= 0) n += face_normal(faces[1]);
+        const double n_length = n.norm();
+        if (n_length > 0) facing = std::fabs(n.dot(view)) / (n_length * view_length);
+      }
+      double off_plane = 0;
+      if (view_length > 0 && plane.weight > 0) {
+        const Eigen::Vector3d middle = 0.5 * (V.row(ends[0]) + V.row(ends[1])).transpose();
+        off_plane = plane.weight * std::fabs((middle - plane.point).dot(view) / view_length) / plane.scale;
+      }
+      costs[e] = length * (floor + facing + off_plane);
     }
-    double off_plane = 0;
-    if (view_length > 0 && plane.weight > 0) {
-      const Eigen::Vector3d middle = 0.5 * (V.row(ends[0]) + V.row(ends[1])).transpose();
-      off_plane = plane.weight * std::fabs((middle - plane.point).dot(view) / view_length) / plane.scale;
-    }
-    costs[e] = length * (floor + facing + off_plane);
-  }
+  });
   return costs;
 }
 
@@ -126,35 +135,37 @@ std::vector<double> GuidedEdgeCosts(const MeshConnectivity& connectivity, const 
   const PointTree tree(middles);
   constexpr size_t kCandidates = 8;
   constexpr double kFarSegments = 4;
-  Eigen::Index found[kCandidates];
-  double found_distances[kCandidates];
-  for (int e = 0; e < connectivity.edge_count(); ++e) {
-    const auto& ends = connectivity.edge_vertices(e);
-    const Eigen::Vector3d a = V.row(ends[0]).transpose(), b = V.row(ends[1]).transpose();
-    const Eigen::Vector3d middle = 0.5 * (a + b);
-    double nearest = 0;
-    if (!tree.empty()) {
-      // Far from the guide the nearest midpoint's distance is close enough
-      // (within half a segment): such edges are never on the path.
-      tree.Nearest(middle.data(), 1, found, found_distances);
-      nearest = std::sqrt(found_distances[0]);
-      if (nearest > kFarSegments * scale) {
-        const double d = nearest / scale;
-        costs[static_cast<size_t>(e)] = (a - b).norm() * (floor + d * d);
-        continue;
+  ParallelFor(connectivity.edge_count(), kMinEdgesPerThread, [&](int64_t begin, int64_t end) {
+    Eigen::Index found[kCandidates];
+    double found_distances[kCandidates];
+    for (int e = static_cast<int>(begin); e < static_cast<int>(end); ++e) {
+      const auto& ends = connectivity.edge_vertices(e);
+      const Eigen::Vector3d a = V.row(ends[0]).transpose(), b = V.row(ends[1]).transpose();
+      const Eigen::Vector3d middle = 0.5 * (a + b);
+      double nearest = 0;
+      if (!tree.empty()) {
+        // Far from the guide the nearest midpoint's distance is close enough
+        // (within half a segment): such edges are never on the path.
+        tree.Nearest(middle.data(), 1, found, found_distances);
+        nearest = std::sqrt(found_distances[0]);
+        if (nearest > kFarSegments * scale) {
+          const double d = nearest / scale;
+          costs[static_cast<size_t>(e)] = (a - b).norm() * (floor + d * d);
+          continue;
+        }
+        const size_t count = std::min(kCandidates, guide.size());
+        tree.Nearest(middle.data(), count, found, found_distances);
+        nearest = std::numeric_limits<double>::max();
+        for (size_t k = 0; k < count; ++k) {
+          const auto& [p, q] = guide[static_cast<size_t>(found[k])];
+          const double t = ClosestSegmentParameter(middle, p, q);
+          nearest = std::min(nearest, (p + t * (q - p) - middle).norm());
+        }
       }
-      const size_t count = std::min(kCandidates, guide.size());
-      tree.Nearest(middle.data(), count, found, found_distances);
-      nearest = std::numeric_limits<double>::max();
-      for (size_t k = 0; k < count; ++k) {
-        const auto& [p, q] = guide[static_cast<size_t>(found[k])];
-        const double t = ClosestSegmentParameter(middle, p, q);
-        nearest = std::min(nearest, (p + t * (q - p) - middle).norm());
-      }
+      const double d = nearest / scale;
+      costs[static_cast<size_t>(e)] = (a - b).norm() * (floor + d * d);
     }
-    const double d = nearest / scale;
-    costs[static_cast<size_t>(e)] = (a - b).norm() * (floor + d * d);
-  }
+  });
   return costs;
 }
 
