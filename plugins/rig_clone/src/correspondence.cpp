@@ -662,10 +662,18 @@ StatusOr<std::unique_ptr<SurfaceCorrespondence>> SurfaceCorrespondence::Build(
     for (size_t f = 0; f < pair.reference.mesh_face.size(); ++f) {
       impl.reference_face_home[pair.reference.mesh_face[f]] = {pair_index, static_cast<int>(f)};
     }
+    // Each vertex located on its own, on both cores, then placed in order.
+    std::vector<PointLocation> located(pair.target.mesh_vertex.size());
+    ParallelFor(static_cast<int64_t>(located.size()), 4096, [&](int64_t begin, int64_t end) {
+      for (int64_t v = begin; v < end; ++v) {
+        if (impl.target_on_reference[pair.target.mesh_vertex[static_cast<size_t>(v)]].face >= 0) continue;
+        located[static_cast<size_t>(v)] = pair.reference_locator->Locate(pair.target_uv.row(static_cast<Eigen::Index>(v)).transpose());
+      }
+    });
     for (size_t v = 0; v < pair.target.mesh_vertex.size(); ++v) {
       SurfacePoint& out = impl.target_on_reference[pair.target.mesh_vertex[v]];
       if (out.face >= 0) continue;  // a cut vertex, already placed from its first patch
-      const PointLocation location = pair.reference_locator->Locate(pair.target_uv.row(static_cast<Eigen::Index>(v)).transpose());
+      const PointLocation& location = located[v];
       if (location.triangle < 0) continue;
       out.face = pair.reference.mesh_face[location.triangle];
       out.barycentric = location.barycentric;
