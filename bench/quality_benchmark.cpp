@@ -1644,23 +1644,23 @@ int main(int argc, char** argv) {
     const double scale = 1.75 / BoxHeight(cesium_positions, cesium.up_axis);
     const auto to_humanoid = [scale](const Eigen::Vector3d& p) { return Eigen::Vector3d(scale * p.y(), scale * p.z(), scale * p.x()); };
     const auto from_humanoid = [scale](const Eigen::Vector3d& q) { return Eigen::Vector3d(q.z() / scale, q.x() / scale, q.y() / scale); };
-    std::vector<std::string> cesium_cases;
+    std::vector<procedural::BodyWarp> cesium_warps;
     {
       std::stringstream list(Argument(argc, argv, "--cesium-cases", "remesh,tall_thin,heavy,child,heavier,young"));
       for (std::string name; std::getline(list, name, ',');) {
         if (name == "none") continue;
-        if (!procedural::MakeBodyWarp(name)) {
+        std::optional<procedural::BodyWarp> warp = procedural::MakeBodyWarp(name);
+        if (!warp) {
           std::fprintf(stderr, "quality: unknown CesiumMan case '%s' (a body warp preset, or none)\n", name.c_str());
           return 2;
         }
-        cesium_cases.push_back(name);
+        cesium_warps.push_back(std::move(*warp));
       }
     }
-    for (const std::string& warp_name : cesium_cases) {
-      procedural::BodyWarp warp = *procedural::MakeBodyWarp(warp_name);
+    for (procedural::BodyWarp warp : cesium_warps) {  // a copy: its arm stage is dropped
       if (warp.stages.size() == 2) warp.stages.erase(warp.stages.begin());  // arm stage, then trunk stage
       const PointMap map = [warp, to_humanoid, from_humanoid](const Eigen::Vector3d& p) { return from_humanoid(warp.Apply(to_humanoid(p))); };
-      if (std::optional<CaseInput> input = CesiumCase(warp_name, marked, map, cesium_cell_size_m)) inputs.push_back(std::move(*input));
+      if (std::optional<CaseInput> input = CesiumCase(warp.name, marked, map, cesium_cell_size_m)) inputs.push_back(std::move(*input));
     }
     // Targets in other rest poses, alone and with the reshapes.
     std::vector<std::string> posed_names;

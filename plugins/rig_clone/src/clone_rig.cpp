@@ -324,7 +324,7 @@ struct PosedReference {
   SkeletonBind skeleton;  // the reference's, unposed
   JointRotations pose;
   PoseOrigin origin = PoseOrigin::kGiven;
-  bool refine = false;  // found here (not given), with clones to spare: straightened along the cloned bones
+  bool refine = false;  // StraightensPose: straightened along the cloned bones, and cloned again if it turns
 };
 
 // The pose turned, joint by joint from the root, so that each posed bone (to
@@ -442,6 +442,12 @@ bool ClonesFromRest(const CloneOptions& options) {
   return options.fixed_pose.empty() && options.reference_pose_clip < 0 && !options.estimate_pose && options.bones_pose.empty();
 }
 
+// Whether a pass straightens a pose it clones from along the bones it clones:
+// one found here (not given), with clones to spare.
+bool StraightensPose(PoseOrigin origin, const CloneOptions& options) {
+  return origin != PoseOrigin::kGiven && options.pose_pass < options.max_pose_passes && options.refine_pose_by_joints;
+}
+
 // The pose to clone from: the user's (a clip at a time), or the one fitted to
 // the landmarks when it matters (CloneOptions::estimate_pose); nullopt keeps
 // the reference as it is. The report gets what was fitted and chosen.
@@ -528,7 +534,7 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
   posed.skeleton = skeleton;
   posed.pose = pose;
   posed.origin = origin;
-  posed.refine = origin != PoseOrigin::kGiven && options.pose_pass < options.max_pose_passes;
+  posed.refine = StraightensPose(origin, options);
   const std::vector<Eigen::Matrix4d> skinning = SkinningMatrices(skeleton, pose);
   for (size_t i = 0; i < posed.landmarks.landmarks.size(); ++i) {
     posed.landmarks.landmarks[i].position = SkinPoint(skinning, influences[i], reference_points.row(static_cast<Eigen::Index>(i)).transpose());
@@ -543,7 +549,7 @@ StatusOr<std::optional<PosedReference>> ChoosePose(const Scene& reference, int s
                       {"rotation", {q.x(), q.y(), q.z(), q.w()}}});
   }
   if (report != nullptr) (*report)["reference_pose"] = {
-      {"source", source}, {"fit", fitted}, {"clones", options.pose_pass + 1}, {"joints", joints}};
+      {"source", source}, {"fit", fitted}, {"joints", joints}};
   host.Info(reference.source.path, "pose", "cloned from the reference posed like the target (" + source + ")");
   return std::optional<PosedReference>(std::move(posed));
 }
@@ -834,7 +840,7 @@ StatusOr<PassOutcome> ClonePass(const CloneInputs& inputs, const Scene& given_re
   const Eigen::Matrix3d frame_rotation = Orthonormalize(similarity.topLeftCorner<3, 3>());
   Eigen::MatrixXd cloned(static_cast<Eigen::Index>(joints.size()), 3);
   for (size_t j = 0; j < joints.size(); ++j) cloned.row(static_cast<Eigen::Index>(j)) = joints[j].position.transpose();
-  if (posed && posed->refine && options.refine_pose_by_joints) {
+  if (posed && posed->refine) {
     // The fitted pose, straightened along the bones the clone found; cloned
     // again from it when that turns some joint by more than a degree. A pose
     // from the bones alone turns long bones only (short ones, a hand or a
@@ -1146,26 +1152,22 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
       // A search clone from a pose it may no longer straighten (the last
       // pass) would only settle on that pose: the search settles on it
       // without cloning.
-      const bool settles = !pass.fixed_pose.empty() &&
-                           !(pass.fixed_pose_origin != PoseOrigin::kGiven && pass.pose_pass < pass.max_pose_passes &&
-                             pass.refine_pose_by_joints);
-      StatusOr<PassOutcome> result = PassOutcome{};
-      if (settles) {
-        result->settled = true;
-        result->again = pass;
-        result->keep["fit"] = Json::object();  // what such a clone reports of a pose it was given
-      } else {
+      bool settled = !pass.fixed_pose.empty() && !StraightensPose(pass.fixed_pose_origin, pass);
+      if (!settled) {
         Json scratch = Json::object();
-        result = ClonePass(*search, given_reference, target, given_reference_landmarks, target_landmarks, pass, true,
-                           messages.host(), &scratch, nullptr);
+        StatusOr<PassOutcome> result = ClonePass(*search, given_reference, target, given_reference_landmarks,
+                                                 target_landmarks, pass, true, messages.host(), &scratch, nullptr);
+        if (result.ok() && result->again) {
+          ++search_clones;
+          keep_first(result->keep);
+          pass = std::move(*result->again);
+          if (!result->settled) continue;
+          settled = true;
+        }
       }
-      if (result.ok() && result->again) {
-        if (!settles) ++search_clones;
-        keep_first(result->keep);
-        pass = std::move(*result->again);
-        if (!result->settled) continue;
-        // The search settled: the target as given is cloned from the pose it
-        // found, as it is (the landmark fit of that pose measured against the
+      if (settled) {
+        // The target as given is cloned from the pose the search settled on,
+        // as it is (the landmark fit of that pose measured against the
         // target's own surface).
         pass.pose_from_cloned_bones = false;
         pass.refine_pose_by_joints = false;
@@ -1184,9 +1186,9 @@ StatusOr<Scene> CloneRig(const Scene& given_reference, const Scene& target,
     if (outcome.scene) {
       if (report != nullptr) {
         for (const auto& [key, value] : keep.items()) (*report)["reference_pose"][key] = value;
-        // Every clone run, the search's on the simplified target included.
+        // A posed clone: every clone run, the search's on the simplified target included.
         Json& reference_pose = (*report)["reference_pose"];
-        if (reference_pose.contains("clones")) reference_pose["clones"] = search_clones + full_clones;
+        if (reference_pose.value("source", "rest") != "rest") reference_pose["clones"] = search_clones + full_clones;
       }
       return std::move(*outcome.scene);
     }

@@ -180,20 +180,18 @@ TEST(CutAlongLoops, RefusesAPatchThatIsNotADisk) {
 // A body with a handle (a limb fused to the trunk where it touched it) cannot
 // be cut into disks by the loops; the surface says so before the cut does.
 TEST(TargetSurface, WarnsOfHandles) {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
   // A torus: one handle.
-  Eigen::MatrixXd torus;
-  Eigen::MatrixXi torus_F;
-  Torus(24, 12, &torus, &torus_F);
-  testing::RecordingHost torus_host;
-  ASSERT_TRUE(TargetSurface(MeshScene("torus", torus, torus_F), torus_host.host()).ok());
-  EXPECT_TRUE(torus_host.Warned("1 handle (Euler characteristic 0")) << ::testing::PrintToString(torus_host.lines());
+  Torus(24, 12, &V, &F);
+  testing::RecordingHost torus;
+  ASSERT_TRUE(TargetSurface(MeshScene("torus", V, F), torus.host()).ok());
+  EXPECT_TRUE(torus.Warned("1 handle (Euler characteristic 0")) << ::testing::PrintToString(torus.lines());
   // A sphere: none.
-  Eigen::MatrixXd sphere;
-  Eigen::MatrixXi sphere_F;
-  UvSphere(12, 16, &sphere, &sphere_F);
-  testing::RecordingHost sphere_host;
-  ASSERT_TRUE(TargetSurface(MeshScene("sphere", sphere, sphere_F), sphere_host.host()).ok());
-  EXPECT_FALSE(sphere_host.Warned("handle")) << ::testing::PrintToString(sphere_host.lines());
+  UvSphere(12, 16, &V, &F);
+  testing::RecordingHost sphere;
+  ASSERT_TRUE(TargetSurface(MeshScene("sphere", V, F), sphere.host()).ok());
+  EXPECT_FALSE(sphere.Warned("handle")) << ::testing::PrintToString(sphere.lines());
 }
 
 TEST(CesiumMan, WeldsToItsDistinctPositions) {
