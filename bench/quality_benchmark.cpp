@@ -22,7 +22,9 @@
 // an affine fit of the landmarks and takes each target vertex's weights from
 // the closest point of the aligned reference surface, and the joints from the
 // same fit. Both rigs are animated with the same retargeted clips and compared
-// with the true rig animated the same way.
+// with the true rig animated the same way. A last table splits off the root
+// joint's share of the animated error (SPEC.md measures each side against its
+// own root, so the root's bind error shifts every vertex by that much).
 //
 // Two real-asset cases follow when ../shared/assets is present: CesiumMan
 // remeshed by surface nets (the identity map, scored like the humanoid cases),
@@ -159,6 +161,12 @@ struct Scores {
   double joint_mean = 0, joint_max = 0;  // % of height
   double weight_mean = 0;
   double animated_mean = 0, animated_p95 = 0, animated_max = 0;  // % of height
+  // A diagnostic, not a target: the animated mean with the cloned root
+  // joint's bind offset from the true root taken out. SPEC.md measures each
+  // side against its own root, so a misplaced root shifts every vertex by
+  // its offset; the difference between the two means is the root's share.
+  double animated_mean_true_root = 0;
+  double root_error = 0;  // the root joint's bind error, % of height
 };
 
 struct CaseResult {
@@ -247,6 +255,7 @@ Scores Score(const Scene& rigged, const Scene& truth_scene, const CaseTruth& tru
                    joint_errors.back(), p.x() - expected.x(), p.y() - expected.y(), p.z() - expected.z());
     }
   }
+  if (!joint_errors.empty()) scores.root_error = joint_errors[0];
   for (double e : joint_errors) {
     scores.joint_mean += e / joint_errors.size();
     scores.joint_max = std::max(scores.joint_max, e);
@@ -269,7 +278,10 @@ Scores Score(const Scene& rigged, const Scene& truth_scene, const CaseTruth& tru
   scores.weight_mean = weight_sum / cloned.vertex_count();
   // Animated positions relative to each side's root joint, at 12 times per clip.
   std::vector<double> errors;
+  double true_root_sum = 0;
   const int root = skin.joints[0];
+  Eigen::Vector3d root_offset(rest[root][12], rest[root][13], rest[root][14]);
+  root_offset -= truth.joints[0];
   for (size_t a = 0; a < rigged.animations.size(); ++a) {
     const float duration = rigged.animations[a].duration_s();
     for (int step = 0; step < 12; ++step) {
@@ -284,6 +296,7 @@ Scores Score(const Scene& rigged, const Scene& truth_scene, const CaseTruth& tru
           d[k] = (moved[v][k] - world[root][12 + k]) - (expected[v][k] - truth_world[root][12 + k]);
         }
         errors.push_back(100 * d.norm() / truth.height);
+        true_root_sum += 100 * (d + root_offset).norm() / truth.height;
         if (std::getenv("RIGCOOK_QUALITY_DEBUG") && errors.back() > 2.0) {
           std::fprintf(stderr, "debug animated vertex %zu at (%.3f %.3f %.3f) clip %zu step %d error %.2f%%; cloned", v,
                        cloned.positions[v][0], cloned.positions[v][1], cloned.positions[v][2], a, step, errors.back());
@@ -315,6 +328,7 @@ Scores Score(const Scene& rigged, const Scene& truth_scene, const CaseTruth& tru
     std::fprintf(stderr, "\n");
   }
   scores.animated_mean = errors.empty() ? 0 : sum / errors.size();
+  scores.animated_mean_true_root = errors.empty() ? 0 : true_root_sum / errors.size();
   scores.animated_p95 = Percentile(errors, 0.95);
   return scores;
 }
@@ -1318,6 +1332,14 @@ void PrintTables(const std::vector<CaseResult>& results, int reference_vertices)
   for (const CaseResult& r : results) {
     if (!r.failed) std::printf("%-17s %-7s | overlay %6.3f %6.3f | closest %6.3f %6.3f\n", r.name.c_str(), r.layout.c_str(),
                                r.correspondence_mean, r.correspondence_p95, r.closest_mean, r.closest_p95);
+  }
+  std::printf("\nthe root joint's share of the animated error (%% of height): root offset, animated mean as measured"
+              " / with the root's bind offset taken out\n");
+  for (const CaseResult& r : results) {
+    if (!r.failed) {
+      std::printf("%-27s %-7s | root %6.3f | animated %6.3f %6.3f\n", r.name.c_str(), r.layout.c_str(),
+                  r.clone.root_error, r.clone.animated_mean, r.clone.animated_mean_true_root);
+    }
   }
   std::printf("\ncases meeting every target: %d of %d\n", met, cases);
 }
