@@ -252,6 +252,7 @@ constexpr double kLargePieceFraction = 0.05;
 // lifted 6 cm off the neck) stays separate. The scales are tried in turn.
 constexpr double kEnvelopeCellFraction = 0.004;
 constexpr double kEnvelopeCellScales[] = {1.0, 1.25, 0.8, 1.5};
+constexpr int kEnvelopeClosingRadii[] = {0, 1};  // voxels, tried in turn (EnvelopeFor)
 // Envelope components smaller than this fraction of its faces (an eye in
 // front of the face) are left out; the vertices around them project onto the body.
 constexpr double kEnvelopeMinComponentFraction = 0.05;
@@ -273,19 +274,29 @@ bool HasLargePieces(const CharacterSurface& surface) {
 std::optional<Envelope> EnvelopeFor(const CharacterSurface& surface, const std::string& file, plugin::Host& host) {
   // A crease finer than the cells (an armpit under a sleeve) can leave a
   // handle through the envelope, which no cut makes a disk: the next cell
-  // size is tried until the envelope is one sphere.
+  // size is tried until the envelope is one sphere. The envelope is first
+  // traced without the morphological closing, which also fills the creases
+  // between the thighs and under the arms (the crotch of the envelope then
+  // lies lower than the body's, and the correspondence slides up the legs
+  // by up to a cell); with the closing only when that leaves pieces apart or
+  // handles at every cell size (air under a loose sleeve reached through a
+  // narrow gap).
   std::string error;
   std::optional<Envelope> envelope;
   EnvelopeOptions options;
   options.min_component_fraction = kEnvelopeMinComponentFraction;
-  for (const double scale : kEnvelopeCellScales) {
-    options.cell_size = scale * kEnvelopeCellFraction * surface.diagonal;
-    envelope = EnvelopeOfPieces(surface.welded.V, surface.welded.F, options, &error);
-    if (!envelope) {
-      host.Warn(file, "mesh", "its pieces could not be enclosed (" + error + "); cloned as separate parts");
-      return std::nullopt;
+  for (const int closing : kEnvelopeClosingRadii) {
+    options.closing_radius = closing;
+    for (const double scale : kEnvelopeCellScales) {
+      options.cell_size = scale * kEnvelopeCellFraction * surface.diagonal;
+      envelope = EnvelopeOfPieces(surface.welded.V, surface.welded.F, options, &error);
+      if (!envelope) {
+        host.Warn(file, "mesh", "its pieces could not be enclosed (" + error + "); cloned as separate parts");
+        return std::nullopt;
+      }
+      if (envelope->euler_characteristic == 2 * envelope->components) break;
     }
-    if (envelope->euler_characteristic == 2 * envelope->components) break;
+    if (envelope->euler_characteristic == 2 && envelope->components == 1) break;
   }
   if (envelope->euler_characteristic != 2 * envelope->components) {
     host.Warn(file, "mesh", "the envelope of its pieces has handles at every cell size tried; cloned as separate parts");
@@ -1100,7 +1111,8 @@ StatusOr<PassOutcome> ClonePass(const CloneInputs& inputs, const Scene& given_re
     if (envelope) {
       (*report)["target_envelope"] = {{"vertices", envelope->V.rows()},
                                       {"triangles", envelope->F.rows()},
-                                      {"cell_size", envelope->cell_size}};
+                                      {"cell_size", envelope->cell_size},
+                                      {"closing_radius", envelope->closing_radius}};
     }
     (*report)["refinements"] = {{"reference", reference_refinements}, {"target", target_refinements}};
   }

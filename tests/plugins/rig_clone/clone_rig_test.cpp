@@ -319,6 +319,14 @@ JointScore ScoreJoints(const Scene& cloned, const json& truth) {
   return score;
 }
 
+// The first skin joint's (the root's) bind error, % of the height.
+double RootJointError(const Scene& cloned, const json& truth) {
+  const Skin& skin = cloned.skins[0];
+  const Eigen::Vector3d position = ToEigen(skin.inverse_bind_matrices[0]).inverse().block<3, 1>(0, 3);
+  const std::vector<double> expected = truth["joints"].at(cloned.nodes[skin.joints[0]].name).get<std::vector<double>>();
+  return 100 * (position - Eigen::Vector3d(expected[0], expected[1], expected[2])).norm() / truth["height_m"].get<double>();
+}
+
 TEST(CloneRig, ProceduralVariantsMeetTheJointTargets) {
   procedural::HumanoidFilesOptions files;  // the quality benchmark's meshing
   files.variants = {"remesh", "tall_thin", "heavy", "child", "long_arms", "short_legs"};
@@ -591,6 +599,11 @@ TEST(CloneRig, ACharacterInOverlappingPiecesIsClonedOnOneEnvelope) {
               pieces_score.mean, pieces_score.max);
   EXPECT_LT(pieces_score.mean, whole_score.mean + 0.15);
   EXPECT_LT(pieces_score.max, whole_score.max + 0.3);
+  // The root, which every animated vertex is measured from: the envelope
+  // keeps the crease between the thighs, so the hips are not pulled down.
+  const double whole_root = RootJointError(*from_whole, truth), pieces_root = RootJointError(*from_pieces, truth);
+  std::printf("root joint error %% of height: whole %.3f, pieces %.3f\n", whole_root, pieces_root);
+  EXPECT_LT(pieces_root, whole_root + 0.05);
   const Primitive& body = from_whole->meshes[0].primitives[0];
   for (int p = 0; p < 3; ++p) {
     const Primitive& piece = from_pieces->meshes[0].primitives[static_cast<size_t>(p)];
@@ -611,6 +624,59 @@ TEST(CloneRig, ACharacterInOverlappingPiecesIsClonedOnOneEnvelope) {
   }
   const std::string output = testing::OutputPath("humanoid_heavy_in_pieces.glb");
   ASSERT_TRUE(WriteSceneAtomically(loaded.registry, *from_pieces, output, {}, loaded.reporter).ok());
+}
+
+// The taller, thinner body at the quality benchmark's meshing, in the same
+// three pieces: the creases between its thighs and under its arms are
+// narrower than two envelope cells. The envelope keeps them (no closing
+// unless the pieces need it), so the legs' correspondence does not slide and
+// their weights agree with the whole body's clone.
+TEST(CloneRig, AnEnvelopeKeepsTheCreasesOfABodyInPieces) {
+  procedural::HumanoidFilesOptions files;  // the quality benchmark's meshing
+  files.variants = {"remesh", "tall_thin", "heavy", "child", "long_arms", "short_legs"};
+  const std::string& folder = testing::HumanoidFiles("humanoid_quality", files);
+  ASSERT_FALSE(folder.empty());
+  Loaded loaded;
+  const Scene reference = loaded.Read(folder + "/reference.gltf");
+  const Scene whole = loaded.Read(folder + "/tall_thin.obj");
+  const json truth = json::parse(testing::ReadFileBytes(folder + "/tall_thin.truth.json"));
+  StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");
+  StatusOr<LandmarkSet> target_landmarks = ReadLandmarks(folder + "/tall_thin.landmarks.json");
+  ASSERT_TRUE(reference_landmarks.ok() && target_landmarks.ok());
+  std::vector<std::vector<uint32_t>> piece_source;
+  const Scene pieces = OverlappingPieces(whole, truth["joints"].at("neck")[1].get<double>(),
+                                         truth["joints"].at("hips")[1].get<double>(),
+                                         0.03 * truth["height_m"].get<double>(), &piece_source);
+  plugin::Host host(nullptr);
+  json whole_report, pieces_report;
+  StatusOr<Scene> from_whole = CloneRig(reference, whole, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &whole_report);
+  StatusOr<Scene> from_pieces = CloneRig(reference, pieces, *reference_landmarks, *target_landmarks, CloneOptions{}, host, &pieces_report);
+  ASSERT_TRUE(from_whole.ok()) << from_whole.status().message();
+  ASSERT_TRUE(from_pieces.ok()) << from_pieces.status().message();
+  ASSERT_TRUE(pieces_report.contains("target_envelope"));
+  const Primitive& body = from_whole->meshes[0].primitives[0];
+  for (int p = 0; p < 3; ++p) {
+    const Primitive& piece = from_pieces->meshes[0].primitives[static_cast<size_t>(p)];
+    double sum = 0;
+    for (size_t v = 0; v < piece.vertex_count(); ++v) {
+      const uint32_t source = piece_source[static_cast<size_t>(p)][v];
+      std::map<int, double> difference;
+      for (int k = 0; k < 4; ++k) {
+        difference[piece.joints[v][k]] += piece.weights[v][k];
+        difference[body.joints[source][k]] -= body.weights[source][k];
+      }
+      for (const auto& entry : difference) sum += 0.5 * std::fabs(entry.second);
+    }
+    const double mean = sum / static_cast<double>(piece.vertex_count());
+    std::printf("piece %d: mean weight difference to the whole body's clone %.4f\n", p, mean);
+    // With the creases filled (a closing of one voxel), the shirt's piece
+    // differed by 0.0057 and the trousers' by 0.0076.
+    EXPECT_LT(mean, p == 2 ? 0.0065 : 0.005) << "piece " << p;
+  }
+  EXPECT_EQ(pieces_report["target_envelope"]["closing_radius"], 0);
+  const double whole_root = RootJointError(*from_whole, truth), pieces_root = RootJointError(*from_pieces, truth);
+  std::printf("root joint error %% of height: whole %.3f, pieces %.3f\n", whole_root, pieces_root);
+  EXPECT_LT(pieces_root, whole_root + 0.05);
 }
 
 // SPEC.md's 6-anchor loop with the other silhouette landmarks left off it: the

@@ -323,6 +323,7 @@ std::optional<Envelope> EnvelopeOfPieces(const Eigen::MatrixXd& V, const Eigen::
   }
   Envelope envelope;
   envelope.cell_size = grid.cell;
+  envelope.closing_radius = options.closing_radius;
   KeepLargeComponents(contour.vertices, contour.faces, options.min_component_fraction, &envelope.V, &envelope.F,
                       &envelope.components);
   // Closed: every edge in two faces.

@@ -43,6 +43,7 @@ struct Envelope {
   int components = 0;  // connected parts kept (1 for a character in touching pieces)
   int euler_characteristic = 0;  // of the parts kept: 2 per part without handles
   double cell_size = 0;  // as used, after the size limit
+  int closing_radius = 0;  // voxels, as used
 };
 
 // V: V by 3, F: F by 3, the pieces together (any orientation, open or closed).
