@@ -278,9 +278,8 @@ std::optional<Envelope> EnvelopeFor(const CharacterSurface& surface, const std::
   // traced without the morphological closing, which also fills the creases
   // between the thighs and under the arms (the crotch of the envelope then
   // lies lower than the body's, and the correspondence slides up the legs
-  // by up to a cell); with the closing only when that leaves pieces apart or
-  // handles at every cell size (air under a loose sleeve reached through a
-  // narrow gap).
+  // by up to a cell); with the closing only when the envelope without it
+  // leaves the pieces apart or keeps a handle at every cell size.
   std::string error;
   std::optional<Envelope> envelope;
   EnvelopeOptions options;
