@@ -12,8 +12,9 @@
 //                                   [--posed-cases tpose,apose,...|all] [--estimate-pose 0|1] [--min-pose-gain G] [--min-pose-degrees D] [--pose-from-bones 0|1] [--min-pose-bone F] [--min-bone-pose-degrees D] [--pose-pass-vertices N] [--pose-search-min-vertices N] [--pose-search-from-landmarks 0|1] [--pose-surface-weight W] [--pose-prior P] [--pose-samples N] [--pose-sweeps N]
 //
 // The flags after --out set CloneOptions for trying settings; with the
-// environment variable RIGCOOK_QUALITY_DEBUG set, per-joint offsets and the
-// worst correspondence vertices are printed to stderr.
+// environment variable RIGCOOK_QUALITY_DEBUG set, per-joint offsets, the
+// worst correspondence vertices and the correspondence's error and slide by
+// height band are printed to stderr.
 //
 // Cases come from the procedural humanoid: a rigged, animated reference and
 // static variants made by known smooth maps (remeshing, bone-length and girth
@@ -31,6 +32,7 @@
 // and CesiumMan cloned onto arnaud with its own rig stripped, whose limb joints
 // are compared with the artist's.
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cstdlib>
 #include <cstring>
@@ -589,6 +591,30 @@ std::optional<CaseResult> EvaluateCase(const std::string& name, const ReferenceC
     }
   }
   // The correspondence alone, against the known pre-images.
+  if (std::getenv("RIGCOOK_QUALITY_DEBUG")) {
+    // By the pre-image's height, ten bands: the mean distance and the mean
+    // slide along the up axis (a sliding correspondence shows as a signed
+    // offset: it is what moves joints placed by chords).
+    const int up = reference.up_axis;
+    double low = std::numeric_limits<double>::max(), high = -low;
+    for (Eigen::Index v = 0; v < truth.pre_images.rows(); ++v) {
+      if (!std::isnan(truth.pre_images(v, 0))) low = std::min(low, truth.pre_images(v, up)), high = std::max(high, truth.pre_images(v, up));
+    }
+    std::array<double, 10> band_error{}, band_slide{};
+    std::array<int, 10> band_count{};
+    for (Eigen::Index v = 0; v < truth.pre_images.rows(); ++v) {
+      if (std::isnan(truth.pre_images(v, 0)) || std::isnan(diagnostics.target_vertex_on_reference(v, 0))) continue;
+      const size_t b = static_cast<size_t>(std::clamp(static_cast<int>(10 * (truth.pre_images(v, up) - low) / std::max(1e-12, high - low)), 0, 9));
+      band_error[b] += 100 * (diagnostics.target_vertex_on_reference.row(v) - truth.pre_images.row(v)).norm() / truth.height;
+      band_slide[b] += 100 * (diagnostics.target_vertex_on_reference(v, up) - truth.pre_images(v, up)) / truth.height;
+      ++band_count[b];
+    }
+    std::fprintf(stderr, "debug %s correspondence by height band, %% of height: mean", name.c_str());
+    for (size_t b = 0; b < 10; ++b) std::fprintf(stderr, " %.3f", band_count[b] ? band_error[b] / band_count[b] : 0.0);
+    std::fprintf(stderr, "; slide up");
+    for (size_t b = 0; b < 10; ++b) std::fprintf(stderr, " %+.3f", band_count[b] ? band_slide[b] / band_count[b] : 0.0);
+    std::fprintf(stderr, "\n");
+  }
   std::vector<double> errors;
   for (Eigen::Index v = 0; v < truth.pre_images.rows(); ++v) {
     if (std::isnan(truth.pre_images(v, 0)) || std::isnan(diagnostics.target_vertex_on_reference(v, 0))) continue;
