@@ -304,39 +304,41 @@ struct JointScore {
   double mean = 0, max = 0;
 };
 
+// Skin joint j's bind error, % of the height.
+double JointError(const Scene& cloned, const json& truth, size_t j) {
+  const Skin& skin = cloned.skins[0];
+  const Eigen::Vector3d position = ToEigen(skin.inverse_bind_matrices[j]).inverse().block<3, 1>(0, 3);
+  const std::vector<double> expected = truth["joints"].at(cloned.nodes[skin.joints[j]].name).get<std::vector<double>>();
+  return 100 * (position - Eigen::Vector3d(expected[0], expected[1], expected[2])).norm() / truth["height_m"].get<double>();
+}
+
 JointScore ScoreJoints(const Scene& cloned, const json& truth) {
   JointScore score;
   const Skin& skin = cloned.skins[0];
-  const double height = truth["height_m"].get<double>();
   for (size_t j = 0; j < skin.joints.size(); ++j) {
-    const std::string& name = cloned.nodes[skin.joints[j]].name;
-    const Eigen::Vector3d position = ToEigen(skin.inverse_bind_matrices[j]).inverse().block<3, 1>(0, 3);
-    const std::vector<double> expected = truth["joints"].at(name).get<std::vector<double>>();
-    const double error = 100 * (position - Eigen::Vector3d(expected[0], expected[1], expected[2])).norm() / height;
+    const double error = JointError(cloned, truth, j);
     score.mean += error / static_cast<double>(skin.joints.size());
     score.max = std::max(score.max, error);
   }
   return score;
 }
 
-// The first skin joint's (the root's) bind error, % of the height.
-double RootJointError(const Scene& cloned, const json& truth) {
-  const Skin& skin = cloned.skins[0];
-  const Eigen::Vector3d position = ToEigen(skin.inverse_bind_matrices[0]).inverse().block<3, 1>(0, 3);
-  const std::vector<double> expected = truth["joints"].at(cloned.nodes[skin.joints[0]].name).get<std::vector<double>>();
-  return 100 * (position - Eigen::Vector3d(expected[0], expected[1], expected[2])).norm() / truth["height_m"].get<double>();
+// The procedural variants at the quality benchmark's meshing.
+const std::vector<std::string> kQualityVariants = {"remesh", "tall_thin", "heavy", "child", "long_arms", "short_legs"};
+const std::string& QualityHumanoidFiles() {
+  procedural::HumanoidFilesOptions files;
+  files.variants = kQualityVariants;
+  return testing::HumanoidFiles("humanoid_quality", files);
 }
 
 TEST(CloneRig, ProceduralVariantsMeetTheJointTargets) {
-  procedural::HumanoidFilesOptions files;  // the quality benchmark's meshing
-  files.variants = {"remesh", "tall_thin", "heavy", "child", "long_arms", "short_legs"};
-  const std::string& folder = testing::HumanoidFiles("humanoid_quality", files);
+  const std::string& folder = QualityHumanoidFiles();
   ASSERT_FALSE(folder.empty());
   Loaded loaded;
   const Scene reference = loaded.Read(folder + "/reference.gltf");
   StatusOr<LandmarkSet> reference_landmarks = ReadLandmarks(folder + "/reference.landmarks.json");
   ASSERT_TRUE(reference_landmarks.ok());
-  for (const std::string& name : files.variants) {
+  for (const std::string& name : kQualityVariants) {
     SCOPED_TRACE(name);
     const Scene target = loaded.Read(folder + "/" + name + ".obj");
     StatusOr<LandmarkSet> target_landmarks = ReadLandmarks(folder + "/" + name + ".landmarks.json");
@@ -411,23 +413,23 @@ Scene SplitAtHeight(const Scene& whole, double height, double rim_inward_m, doub
   return split;
 }
 
-// Mean over the head part's vertices of 0.5 * L1 between its weights and the
-// whole body's clone at the same vertex (joints matched by index: one skin).
-double HeadWeightDifference(const Scene& whole_clone, const Scene& split_clone, const std::vector<uint32_t>& head_vertex_of_part) {
-  const Primitive& whole = whole_clone.meshes[0].primitives[0];
-  const Primitive& head = split_clone.meshes[0].primitives[1];
+// Mean over a part's vertices of 0.5 * L1 between its weights and those of
+// the whole body's clone at the vertex each came from (whole_vertex_of_part;
+// joints matched by index: one skin). 1 for an empty part.
+double PartWeightDifference(const Primitive& part, const Primitive& whole, const std::vector<uint32_t>& whole_vertex_of_part) {
   double sum = 0;
-  for (size_t v = 0; v < head.vertex_count(); ++v) {
+  for (size_t v = 0; v < part.vertex_count(); ++v) {
+    const uint32_t source = whole_vertex_of_part[v];
     std::map<int, double> difference;
     for (int k = 0; k < 4; ++k) {
-      difference[head.joints[v][k]] += head.weights[v][k];
-      difference[whole.joints[head_vertex_of_part[v]][k]] -= whole.weights[head_vertex_of_part[v]][k];
+      difference[part.joints[v][k]] += part.weights[v][k];
+      difference[whole.joints[source][k]] -= whole.weights[source][k];
     }
     double l1 = 0;
     for (const auto& entry : difference) l1 += std::fabs(entry.second);
     sum += 0.5 * l1;
   }
-  return head.vertex_count() ? sum / static_cast<double>(head.vertex_count()) : 1.0;
+  return part.vertex_count() ? sum / static_cast<double>(part.vertex_count()) : 1.0;
 }
 
 TEST(CloneRig, AHeadModelledApartIsStitchedToTheBody) {
@@ -517,7 +519,8 @@ TEST(CloneRig, ASeparateHeadWithItsOwnLandmarksTakesTheReferencesHeadWeights) {
   EXPECT_EQ(split_report["weights"]["nearest_vertices"], 0);
   EXPECT_EQ(split_report["foldovers"], 0);
   ASSERT_TRUE(from_split->Validate().ok());
-  const double difference = HeadWeightDifference(*from_whole, *from_split, head_vertex_of_part);
+  const double difference =
+      PartWeightDifference(from_split->meshes[0].primitives[1], from_whole->meshes[0].primitives[0], head_vertex_of_part);
   std::printf("separate head: mean weight difference to the whole body's clone %.4f\n", difference);
   EXPECT_LT(difference, 0.05);
   const std::string output = testing::OutputPath("humanoid_heavy_separate_head.glb");
@@ -601,24 +604,14 @@ TEST(CloneRig, ACharacterInOverlappingPiecesIsClonedOnOneEnvelope) {
   EXPECT_LT(pieces_score.max, whole_score.max + 0.3);
   // The root, which every animated vertex is measured from: the envelope
   // keeps the crease between the thighs, so the hips are not pulled down.
-  const double whole_root = RootJointError(*from_whole, truth), pieces_root = RootJointError(*from_pieces, truth);
+  const double whole_root = JointError(*from_whole, truth, 0), pieces_root = JointError(*from_pieces, truth, 0);
   std::printf("root joint error %% of height: whole %.3f, pieces %.3f\n", whole_root, pieces_root);
   EXPECT_LT(pieces_root, whole_root + 0.05);
   const Primitive& body = from_whole->meshes[0].primitives[0];
   for (int p = 0; p < 3; ++p) {
     const Primitive& piece = from_pieces->meshes[0].primitives[static_cast<size_t>(p)];
     ASSERT_EQ(piece.vertex_count(), piece_source[static_cast<size_t>(p)].size());
-    double sum = 0;
-    for (size_t v = 0; v < piece.vertex_count(); ++v) {
-      const uint32_t source = piece_source[static_cast<size_t>(p)][v];
-      std::map<int, double> difference;
-      for (int k = 0; k < 4; ++k) {
-        difference[piece.joints[v][k]] += piece.weights[v][k];
-        difference[body.joints[source][k]] -= body.weights[source][k];
-      }
-      for (const auto& entry : difference) sum += 0.5 * std::fabs(entry.second);
-    }
-    const double mean = sum / static_cast<double>(piece.vertex_count());
+    const double mean = PartWeightDifference(piece, body, piece_source[static_cast<size_t>(p)]);
     std::printf("piece %d: %zu vertices, mean weight difference to the whole body's clone %.4f\n", p, piece.vertex_count(), mean);
     EXPECT_LT(mean, 0.03) << "piece " << p;
   }
@@ -632,9 +625,7 @@ TEST(CloneRig, ACharacterInOverlappingPiecesIsClonedOnOneEnvelope) {
 // unless the pieces need it), so the legs' correspondence does not slide and
 // their weights agree with the whole body's clone.
 TEST(CloneRig, AnEnvelopeKeepsTheCreasesOfABodyInPieces) {
-  procedural::HumanoidFilesOptions files;  // the quality benchmark's meshing
-  files.variants = {"remesh", "tall_thin", "heavy", "child", "long_arms", "short_legs"};
-  const std::string& folder = testing::HumanoidFiles("humanoid_quality", files);
+  const std::string& folder = QualityHumanoidFiles();
   ASSERT_FALSE(folder.empty());
   Loaded loaded;
   const Scene reference = loaded.Read(folder + "/reference.gltf");
@@ -657,24 +648,15 @@ TEST(CloneRig, AnEnvelopeKeepsTheCreasesOfABodyInPieces) {
   const Primitive& body = from_whole->meshes[0].primitives[0];
   for (int p = 0; p < 3; ++p) {
     const Primitive& piece = from_pieces->meshes[0].primitives[static_cast<size_t>(p)];
-    double sum = 0;
-    for (size_t v = 0; v < piece.vertex_count(); ++v) {
-      const uint32_t source = piece_source[static_cast<size_t>(p)][v];
-      std::map<int, double> difference;
-      for (int k = 0; k < 4; ++k) {
-        difference[piece.joints[v][k]] += piece.weights[v][k];
-        difference[body.joints[source][k]] -= body.weights[source][k];
-      }
-      for (const auto& entry : difference) sum += 0.5 * std::fabs(entry.second);
-    }
-    const double mean = sum / static_cast<double>(piece.vertex_count());
+    ASSERT_EQ(piece.vertex_count(), piece_source[static_cast<size_t>(p)].size());
+    const double mean = PartWeightDifference(piece, body, piece_source[static_cast<size_t>(p)]);
     std::printf("piece %d: mean weight difference to the whole body's clone %.4f\n", p, mean);
     // With the creases filled (a closing of one voxel), the shirt's piece
     // differed by 0.0057 and the trousers' by 0.0076.
     EXPECT_LT(mean, p == 2 ? 0.0065 : 0.005) << "piece " << p;
   }
   EXPECT_EQ(pieces_report["target_envelope"]["closing_radius"], 0);
-  const double whole_root = RootJointError(*from_whole, truth), pieces_root = RootJointError(*from_pieces, truth);
+  const double whole_root = JointError(*from_whole, truth, 0), pieces_root = JointError(*from_pieces, truth, 0);
   std::printf("root joint error %% of height: whole %.3f, pieces %.3f\n", whole_root, pieces_root);
   EXPECT_LT(pieces_root, whole_root + 0.05);
 }
